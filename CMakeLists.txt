@@ -16,6 +16,15 @@ option(FOLIO_NATIVE "Tune for the build machine (-march=native); never for cross
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# ccache, when installed, caches compiles across build trees and clones (paths relative to the
+# source tree, so two checkouts share hits). FOLIO_CCACHE=OFF turns it off.
+option(FOLIO_CCACHE "Compile through ccache when it is installed" ON)
+find_program(FOLIO_CCACHE_PROGRAM ccache)
+if(FOLIO_CCACHE AND FOLIO_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+      CCACHE_NOHASHDIR=1 ${FOLIO_CCACHE_PROGRAM})
+endif()
+
 # Warnings are errors in our own code; third-party headers come in as SYSTEM.
 add_library(folio_warnings INTERFACE)
 # GCC only (clang rejects the names): maybe-uninitialized, and restrict, which GCC 12 raises falsely

@@ -13,9 +13,13 @@ case "$mode" in
 esac
 
 host_pkgs=(cmake ninja-build pkg-config g++ clang libclang-rt-14-dev libeigen3-dev libgtest-dev
-           libbenchmark-dev)
+           libbenchmark-dev ccache valgrind
+           # display, rendering (Mesa's llvmpipe for headless EGL), images, the sample book's fonts
+           libdrm-dev libgbm-dev libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
+           libpng-dev libjpeg62-turbo-dev libfreetype-dev fonts-dejavu-core poppler-utils)
+cross_libs=(libgtest-dev libdrm-dev libgbm-dev libegl-dev libgles-dev libpng-dev libjpeg62-turbo-dev)
 cross_pkgs=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user qemu-user-static
-            libgtest-dev:arm64 libgtest-dev:armhf)
+            "${cross_libs[@]/%/:arm64}" "${cross_libs[@]/%/:armhf}")
 # Commands the build and test scripts call; checked after installing.
 host_cmds=(cmake ninja pkg-config g++ clang++ timeout)
 cross_cmds=(aarch64-linux-gnu-g++ arm-linux-gnueabihf-g++ qemu-aarch64-static qemu-arm-static)
