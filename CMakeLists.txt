@@ -51,6 +51,7 @@ endif()
 
 enable_testing()
 add_subdirectory(src)
+add_subdirectory(platform)
 if(FOLIO_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -34,3 +34,11 @@ target_link_libraries(folio-sim PRIVATE folio_input folio_sim folio_warnings)
 # Tools land at the top of the build tree: build/<preset>/folio-sim.
 set_target_properties(folio-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS folio-sim)
+
+# Floors above the simulation (mesh, images, rendering, the reader): each folder with a
+# CMakeLists.txt of its own defines its library (folio_<folder>).
+foreach(dir mesh image render reader)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

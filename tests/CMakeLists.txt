@@ -10,15 +10,17 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
       ${CMAKE_CROSSCOMPILING_EMULATOR})
 endif()
 
+set(FOLIO_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
 # One GoogleTest binary per folder of src/ (tests/unit/<folder>/*.cpp), plus shared test support.
 function(folio_unit_tests folder)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/*.cpp)
+  file(GLOB srcs CONFIGURE_DEPENDS ${FOLIO_TESTS_DIR}/unit/${folder}/*.cpp)
   if(NOT srcs)
     return()
   endif()
   set(exe test_${folder})
   add_executable(${exe} ${srcs})
-  target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${exe} PRIVATE ${FOLIO_TESTS_DIR})
   target_link_libraries(${exe} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main folio_warnings)
   target_compile_definitions(${exe} PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(FOLIO_TEST_EMULATOR)
@@ -37,6 +39,13 @@ folio_unit_tests(solver folio_solver)
 folio_unit_tests(sim folio_sim)
 folio_unit_tests(view folio_view)
 folio_unit_tests(input folio_input)
+# Folders whose tests need more than a library (GL, a fake DRM layer): tests/unit/<folder>/
+# CMakeLists.txt calls folio_unit_tests(<folder> <libraries>) itself.
+foreach(folder mesh image render headless kms reader)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/CMakeLists.txt)
+    add_subdirectory(unit/${folder})
+  endif()
+endforeach()
 
 # Integration tests: every tests/integration/*.sh is one CTest test (label integration).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
