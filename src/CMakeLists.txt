@@ -37,7 +37,7 @@ install(TARGETS folio-sim)
 
 # Floors above the simulation (mesh, images, rendering, the reader): each folder with a
 # CMakeLists.txt of its own defines its library (folio_<folder>).
-foreach(dir mesh image render reader)
+foreach(dir mesh image eink render reader)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -41,7 +41,7 @@ folio_unit_tests(view folio_view)
 folio_unit_tests(input folio_input)
 # Folders whose tests need more than a library (GL, a fake DRM layer): tests/unit/<folder>/
 # CMakeLists.txt calls folio_unit_tests(<folder> <libraries>) itself.
-foreach(folder mesh image render headless kms reader)
+foreach(folder mesh image eink render headless kms reader)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/CMakeLists.txt)
     add_subdirectory(unit/${folder})
   endif()
