@@ -1,0 +1,157 @@
+#pragma once
+// The book as triangles (seed Sec. 3.5): the simulation's nodes turned into one interleaved vertex
+// buffer and one static uint16 index buffer, redone every frame without allocating.
+//
+//  - Active page: its nodes offset by +-n*t/2 (n = activeLeaves(), t = leaf thickness) along the
+//    vertex normals, the two sheets joined by a closed rim. Each row of nodes from the binding to
+//    the fore-edge is length-adapted to the page width (the soft isometry may stretch it).
+//  - Page blocks: the midline polyline is the block's BOTTOM (the sim keeps it on the table or
+//    the boards); the top is the midline offset by T = blockThickness(side) along the node
+//    normals, glued to the binding edge at the block's share of it (as sim topSurface() does).
+//    At the binding node the top is upsampled: kBindingArc directions between the binding edge's
+//    direction and the first segment's normal give a rounded profile. Top and bottom are each
+//    length-adapted to the page width, so the block's fore-edge shows the sheared profile of a
+//    real book. The profile is extruded along Z over [0, H] and closed at both ends.
+//  - Hard cover: the two boards (centre line binding node -> cover node, thickness
+//    cover_thickness, reaching cover_overhang past the leaves at head and tail) and a spine strip
+//    under the binding edge, each a closed box.
+//
+// World frame as in view/camera.h (X across, Y up, Z along the binding, pages span Z in [0, H],
+// Z = 0 is the head of the page, nearer the top of the screen).
+//
+// Page-image convention. Leaves are numbered 0..N-1 from the front of the book; leaf k has
+// recto = image 2k and verso = image 2k+1. With L = leftLeaves() and n = activeLeaves():
+//  - LeftTop shows the verso of leaf L-1 (image 2L-1; range empty when L = 0);
+//  - the active page holds leaves L..L+n-1: PageFront (the side facing up while it lies on the
+//    right block) shows image 2L, PageBack image 2(L+n-1)+1;
+//  - RightTop shows the recto of its top leaf: image 2(L+n) (2L without an active page; empty
+//    when the right block is empty).
+// DrawRange::page carries these numbers; it is -1 for parts without an image. An image number
+// past the book's last page is the renderer's to handle (blank paper).
+//
+// Texture coordinates. Image parts: uv = (0, 0) at the image's top-left (row 0 as stored), u to
+// the right, v down; v = z / H. u runs from the binding (0) to the fore-edge (1) on right-facing
+// sides (PageFront, RightTop) and from the fore-edge (0) to the binding (1) on left-facing ones
+// (PageBack, LeftTop). Edge parts (LeftEdges, RightEdges, PageRim): u runs along the edge
+// (0..1: z / H on the fore-edge, the profile's arc length / W on head and tail), v across the
+// thickness from 0 (bottom leaf) to the number of leaves of that part (top leaf), so
+// fract(v) stripes once per leaf. v reaches a few hundred: sample it with highp (or use
+// fract in the vertex shader's precision) on GLES2. Boards and block bottoms: uv = position in
+// metres (x or z along the face, for a tiled cloth/board texture).
+//
+// Buffers are sized once in the constructor from the grid, the midline count and the cover; the
+// topology never changes, so the index buffer is static (upload once). Parts that do not exist
+// this frame (no active page, an empty block) have index_count 0 in ranges().
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sim/simulation.h"
+
+namespace folio::mesh {
+
+// Interleaved, 32 bytes: glVertexAttribPointer(stride = sizeof(Vertex), offsets 0, 12, 24).
+struct Vertex {
+  float pos[3];
+  float normal[3];
+  float uv[2];
+};
+static_assert(sizeof(Vertex) == 32, "interleaved vertex layout is part of the API");
+
+enum class Part : std::uint8_t {
+  PageFront,   // active page, side facing up on the right block (image 2L)
+  PageBack,    // active page, other side (image 2(L+n-1)+1)
+  PageRim,     // active page's four thin edges (stripes: n leaves)
+  LeftTop,     // left block's top leaf (image 2L-1)
+  LeftEdges,   // left block's fore-edge, head and tail (stripes: L leaves)
+  LeftBottom,  // left block's underside and binding face (hidden on a table; plain paper)
+  RightTop,    // right block's top leaf
+  RightEdges,
+  RightBottom,
+  Boards,      // hard cover: two boards and the spine strip (empty without a hard cover)
+};
+inline constexpr int kPartCount = 10;
+
+struct DrawRange {
+  Part part;
+  int page;         // 0-based image index, -1 for parts without an image
+  int first_index;  // into indices(); fixed at construction
+  int index_count;  // 0 when the part is absent this frame
+};
+
+// A run of vertices rewritten by the last update() (for glBufferSubData).
+struct VertexSpan {
+  int first = 0;
+  int count = 0;
+};
+
+class BookMesh {
+ public:
+  // Upsampled directions at each block's binding node (the rounded profile).
+  static constexpr int kBindingArc = 5;
+
+  // Sizes every buffer for `sim` and builds the first frame. Works for book scenes and for a
+  // validation sheet (no midline: the page alone). After construction changedSpans() covers
+  // every vertex and changedBox() the whole book (the first upload).
+  explicit BookMesh(const sim::Simulation& sim);
+
+  // Rebuilds the vertices from the simulation's current nodes. Returns true when anything the
+  // renderer shows changed (vertex data or ranges); false for a book at rest. Allocates nothing.
+  bool update(const sim::Simulation& sim);
+
+  const Vertex* vertices() const { return vertices_.data(); }
+  int vertexCount() const { return int(vertices_.size()); }
+  const std::uint16_t* indices() const { return indices_.data(); }
+  int indexCount() const { return int(indices_.size()); }
+
+  // One range per Part, in Part order (ranges()[int(part)].part == part).
+  std::span<const DrawRange> ranges() const { return ranges_; }
+  const DrawRange& range(Part part) const { return ranges_[int(part)]; }
+
+  // Vertex runs rewritten by the last update() (at most one per group: page, left block, right
+  // block, boards), ascending and disjoint; empty when nothing changed.
+  std::span<const VertexSpan> changedSpans() const { return {spans_.data(), std::size_t(span_count_)}; }
+  // World-space box of what changed on screen in the last update(): where the changed geometry
+  // was before and where it is now (a page that vanished damages where it was). Empty box
+  // (isEmpty()) when nothing changed.
+  const Eigen::AlignedBox3f& changedBox() const { return changed_box_; }
+  // Box of everything drawn this frame.
+  const Eigen::AlignedBox3f& bookBox() const { return book_box_; }
+
+ private:
+  enum Group { kPage, kLeft, kRight, kBoards, kGroups };
+  struct GroupInfo {
+    int first_vertex = 0, vertex_count = 0;
+    bool visible = false;
+    Eigen::AlignedBox3f box;  // of its vertices when last visible
+  };
+
+  void buildIndices();
+  void writePage(const sim::Simulation& sim);
+  void writeBlock(const sim::Simulation& sim, sim::Side side);
+  void writeBoards(const sim::Simulation& sim);
+  void setRanges(const sim::Simulation& sim);
+
+  // Sizes (fixed at construction).
+  int qx_ = 0, qy_ = 0, midline_ = 0, cover_ = 0;
+  int chain_[2] = {0, 0};  // midline nodes of each block's chain, binding node first
+
+  std::vector<Vertex> vertices_, previous_;
+  std::vector<std::uint16_t> indices_;
+  std::array<DrawRange, kPartCount> ranges_{};
+  std::array<int, kPartCount> full_count_{};  // index count of each part when present
+  std::array<GroupInfo, kGroups> groups_{};
+  std::array<VertexSpan, kGroups> spans_{};
+  int span_count_ = 0;
+  Eigen::AlignedBox3f changed_box_, book_box_;
+
+  // Scratch (sized once): node positions, normals, profiles.
+  std::vector<Eigen::Vector3f> nodes_, normals_, top_, bottom_;
+  std::vector<Eigen::Vector2f> profile_top_, profile_bottom_;
+  std::vector<float> profile_top_s_, profile_bottom_s_;
+};
+
+}  // namespace folio::mesh
