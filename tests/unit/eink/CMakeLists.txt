@@ -1,0 +1,1 @@
+folio_unit_tests(eink folio_eink)
