@@ -1,0 +1,225 @@
+// The renderer's shaders. Lighting is linear; page images are sRGB (decoded with pow 2.2 after
+// filtering) and the output is sRGB-encoded in the fragment shader (GLES2 has no sRGB
+// framebuffers). The BTDF is the seed's Eq. 15-17:
+//   f   = k_d f_Lambert + k_s f_CookTorrance + k_t f_Lambert,back
+//   k_t = (1 - F_Schlick,back) e^{-alpha t}       (light from the other side that gets through)
+//   k_d = (1 - F_Schlick) (1 - e^{-alpha t})       (what is not transmitted is diffusely reflected)
+//   k_s = F_Schlick
+// with t the page's thickness (leaves held x leaf thickness) and alpha the paper preset's
+// material parameter. u_transmit = e^{-alpha t} on the active page; on the blocks' top leaves the
+// light that passes the leaf comes back from the leaves below, so there u_transmit = 0 and
+// k_d = 1 - F (no light reaches them from behind).
+#include "render/shaders.h"
+
+namespace folio::render::shaders {
+
+const char* const kMeshAttributes[] = {"a_pos", "a_normal", "a_uv", nullptr};
+const char* const kPostAttributes[] = {"a_corner", nullptr};
+
+const char* const kSceneVertex = R"(#version 100
+attribute vec3 a_pos;
+attribute vec3 a_normal;
+attribute vec2 a_uv;
+uniform mat4 u_view_proj;
+uniform mat4 u_light_view_proj;
+varying vec3 v_world;
+varying vec3 v_normal;
+varying highp vec2 v_uv;
+varying vec4 v_light_clip;
+void main() {
+  v_world = a_pos;
+  v_normal = a_normal;
+  v_uv = a_uv;
+  v_light_clip = u_light_view_proj * vec4(a_pos, 1.0);
+  gl_Position = u_view_proj * vec4(a_pos, 1.0);
+}
+)";
+
+const char* const kSceneFragment = R"(#version 100
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
+precision mediump float;
+#endif
+varying vec3 v_world;
+varying vec3 v_normal;
+varying highp vec2 v_uv;
+varying vec4 v_light_clip;
+
+uniform sampler2D u_albedo;     // this side's page image (sRGB)
+uniform sampler2D u_other;      // the other side of the same leaf (seen through it)
+uniform sampler2D u_shadow;     // depth texture, or RGBA-packed depth
+uniform sampler2D u_env_spec;   // prefiltered environment, lat-long, radiance / u_env_scale
+uniform float u_material;       // 0 page image, 1 leaf-edge stripes, 2 board, 3 plain paper
+uniform vec3 u_tint;            // linear albedo of the paper or board
+uniform float u_transmit;       // e^{-alpha t} on the active page, 0 on opaque parts
+uniform vec3 u_eye;
+uniform vec3 u_light_pos;
+uniform vec3 u_light_intensity; // radiant intensity: irradiance at distance d is I / d^2
+uniform vec3 u_sh[9];           // environment irradiance E(n), cosine-convolved SH
+uniform float u_env_scale;
+uniform float u_roughness;
+uniform float u_f0;
+uniform float u_shadow_on;
+uniform float u_shadow_packed;
+uniform float u_shadow_texel;
+uniform float u_shadow_bias;
+uniform float u_exposure;
+
+const float PI = 3.14159265;
+
+vec3 toLinear(vec3 c) { return pow(c, vec3(2.2)); }
+vec3 toSrgb(vec3 c) {
+  vec3 lo = c * 12.92;
+  vec3 hi = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
+  return mix(lo, hi, step(vec3(0.0031308), c));
+}
+
+vec3 irradiance(vec3 n) {
+  vec3 e = u_sh[0] * 0.282095
+         + u_sh[1] * (0.488603 * n.y) + u_sh[2] * (0.488603 * n.z) + u_sh[3] * (0.488603 * n.x)
+         + u_sh[4] * (1.092548 * n.x * n.y) + u_sh[5] * (1.092548 * n.y * n.z)
+         + u_sh[6] * (0.315392 * (3.0 * n.z * n.z - 1.0)) + u_sh[7] * (1.092548 * n.x * n.z)
+         + u_sh[8] * (0.546274 * (n.x * n.x - n.y * n.y));
+  return max(e, vec3(0.0));
+}
+
+vec3 envSpecular(vec3 r) {
+  float u = atan(r.z, r.x) / (2.0 * PI) + 0.5;
+  float v = acos(clamp(r.y, -1.0, 1.0)) / PI;
+  return texture2D(u_env_spec, vec2(u, v)).rgb * u_env_scale;
+}
+
+float fresnel(float c) { return u_f0 + (1.0 - u_f0) * pow(1.0 - clamp(c, 0.0, 1.0), 5.0); }
+
+float ggx(float nh, float a) {
+  float a2 = a * a;
+  float d = nh * nh * (a2 - 1.0) + 1.0;
+  return a2 / (PI * d * d);
+}
+
+float smith(float nl, float nv, float r) {
+  float k = (r + 1.0) * (r + 1.0) / 8.0;
+  return (nl / (nl * (1.0 - k) + k)) * (nv / (nv * (1.0 - k) + k));
+}
+
+float unpackDepth(vec4 e) { return dot(e, vec4(1.0, 1.0 / 255.0, 1.0 / 65025.0, 1.0 / 16581375.0)); }
+
+float shadowDepth(vec2 uv) {
+  vec4 s = texture2D(u_shadow, uv);
+  return u_shadow_packed > 0.5 ? unpackDepth(s) : s.r;
+}
+
+// Fraction of the point light reaching this point (2x2 taps); both sides of a thin page count
+// as lit when the page itself is the first thing the light meets (bias > page thickness).
+float lightVisible() {
+  if (u_shadow_on < 0.5) return 1.0;
+  vec3 p = v_light_clip.xyz / v_light_clip.w * 0.5 + 0.5;
+  if (v_light_clip.w <= 0.0 || p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0) return 1.0;
+  float z = p.z - u_shadow_bias;
+  float h = 0.5 * u_shadow_texel;
+  float lit = step(z, shadowDepth(p.xy + vec2(-h, -h))) + step(z, shadowDepth(p.xy + vec2(h, -h)))
+            + step(z, shadowDepth(p.xy + vec2(-h, h))) + step(z, shadowDepth(p.xy + vec2(h, h)));
+  return lit * 0.25;
+}
+
+void main() {
+  vec3 v = normalize(u_eye - v_world);
+  vec3 n = normalize(v_normal);
+  if (dot(n, v) < 0.0) n = -n;   // a side seen from behind (thin rims, grazing views)
+  vec3 albedo = u_tint;
+  vec3 other = u_tint;
+  if (u_material < 0.5) {
+    albedo *= toLinear(texture2D(u_albedo, v_uv).rgb);
+    // The other side's image at the same point of the leaf: mirrored across the page (see the
+    // mesh's uv convention: u runs binding -> fore-edge on one side, the reverse on the other).
+    other *= toLinear(texture2D(u_other, vec2(1.0 - v_uv.x, v_uv.y)).rgb);
+  } else if (u_material < 1.5) {
+    float f = fract(v_uv.y);
+    albedo *= 0.93 + 0.07 * smoothstep(0.0, 0.35, f) * smoothstep(1.0, 0.65, f);
+  }
+
+  vec3 lvec = u_light_pos - v_world;
+  float dist2 = dot(lvec, lvec);
+  vec3 l = lvec * inversesqrt(dist2);
+  vec3 e_light = u_light_intensity / dist2 * lightVisible();
+  vec3 h = normalize(l + v);
+  float nl = dot(n, l);
+  float nv = max(dot(n, v), 1e-3);
+  float a = u_roughness * u_roughness;
+
+  // Front: Lambert + Cook-Torrance (Eq. 15), k_d as Eq. 17, k_s = F.
+  float f_front = fresnel(dot(h, v));
+  float kd = (1.0 - f_front) * (1.0 - u_transmit);
+  vec3 color = vec3(0.0);
+  if (nl > 0.0) {
+    float spec = ggx(max(dot(n, h), 0.0), a) * smith(nl, nv, u_roughness) / (4.0 * nl * nv);
+    color += (kd * albedo / PI + vec3(f_front * spec)) * e_light * nl;
+  }
+  // Back: light entering the other side, through the other side's print and this side's (Eq. 16).
+  float nl_back = -nl;
+  if (u_transmit > 0.0 && nl_back > 0.0) {
+    float kt = (1.0 - fresnel(nl_back)) * u_transmit;
+    color += kt * albedo * other / PI * e_light * nl_back;
+  }
+  // Environment: diffuse from the SH irradiance, specular from the prefiltered map.
+  float f_env = u_f0 + (max(1.0 - u_roughness, u_f0) - u_f0) * pow(1.0 - nv, 5.0);
+  color += (1.0 - f_env) * (1.0 - u_transmit) * albedo / PI * irradiance(n);
+  color += u_transmit * (1.0 - u_f0) * albedo * other / PI * irradiance(-n);
+  color += f_env * envSpecular(reflect(-v, n));
+
+  gl_FragColor = vec4(toSrgb(clamp(color * u_exposure, 0.0, 1.0)), 1.0);
+}
+)";
+
+const char* const kShadowVertex = R"(#version 100
+attribute vec3 a_pos;
+uniform mat4 u_light_view_proj;
+void main() { gl_Position = u_light_view_proj * vec4(a_pos, 1.0); }
+)";
+
+const char* const kShadowFragment = R"(#version 100
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
+precision mediump float;
+#endif
+uniform float u_packed;
+vec4 packDepth(float d) {
+  vec4 e = fract(d * vec4(1.0, 255.0, 65025.0, 16581375.0));
+  return e - e.yzww * vec4(1.0 / 255.0, 1.0 / 255.0, 1.0 / 255.0, 0.0);
+}
+void main() { gl_FragColor = u_packed > 0.5 ? packDepth(gl_FragCoord.z) : vec4(1.0); }
+)";
+
+const char* const kPostVertex = R"(#version 100
+attribute vec2 a_corner;
+void main() { gl_Position = vec4(a_corner, 0.0, 1.0); }
+)";
+
+const char* const kCopyFragment = R"(#version 100
+precision mediump float;
+uniform sampler2D u_scene;
+uniform vec2 u_size;
+void main() { gl_FragColor = vec4(texture2D(u_scene, gl_FragCoord.xy / u_size).rgb, 1.0); }
+)";
+
+const char* const kEinkFragmentHead = R"(#version 100
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
+precision mediump float;
+#endif
+uniform sampler2D u_scene;
+uniform vec2 u_size;
+)";
+
+const char* const kEinkFragmentMain = R"(
+void main() {
+  vec3 srgb = texture2D(u_scene, gl_FragCoord.xy / u_size).rgb;
+  float g = folio_dither(folio_luma(srgb), vec2(gl_FragCoord.x, u_size.y - gl_FragCoord.y));
+  gl_FragColor = vec4(g, g, g, 1.0);
+}
+)";
+
+}  // namespace folio::render::shaders

@@ -1,0 +1,20 @@
+#pragma once
+// GLSL ES 1.00 sources of the renderer (shaders.cpp says what each computes).
+namespace folio::render::shaders {
+
+// Attributes of every mesh program, bound to locations 0, 1, 2 (nullptr-terminated).
+extern const char* const kMeshAttributes[];
+
+extern const char* const kSceneVertex;    // world -> clip, light clip, normal, uv
+extern const char* const kSceneFragment;  // Eq. 15-17 + environment + shadow + sRGB out
+extern const char* const kShadowVertex;
+extern const char* const kShadowFragment;  // FOLIO_PACKED_DEPTH: RGBA-packed depth, else nothing
+
+extern const char* const kPostAttributes[];
+extern const char* const kPostVertex;     // one full-screen triangle
+extern const char* const kCopyFragment;   // offscreen scene -> display, unchanged
+// The e-ink last pass: the display branch's dither snippet is pasted between the two halves.
+extern const char* const kEinkFragmentHead;
+extern const char* const kEinkFragmentMain;
+
+}  // namespace folio::render::shaders
