@@ -34,7 +34,7 @@ function(folio_unit_tests folder)
 endfunction()
 
 folio_unit_tests(core folio_core)
-folio_unit_tests(book folio_book)
+folio_unit_tests(book folio_book folio_image)
 folio_unit_tests(solver folio_solver)
 folio_unit_tests(sim folio_sim)
 folio_unit_tests(view folio_view)

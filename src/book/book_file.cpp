@@ -17,12 +17,13 @@ namespace {
 using ini::Document;
 using ini::Entry;
 
-constexpr std::string_view kSections[] = {"book",    "sheet", "paper",  "cover",
-                                          "binding", "sim",   "weights"};
+constexpr std::string_view kSections[] = {"book", "sheet",   "paper", "cover",
+                                          "binding", "sim", "weights", "pages"};
 constexpr std::string_view kPapers[] = {"copy", "book", "art", "seed"};
 constexpr std::string_view kCoverTypes[] = {"none", "soft", "hard"};
 constexpr std::string_view kPrecisions[] = {"float", "double"};
 constexpr std::string_view kClamps[] = {"none", "x0"};
+constexpr std::string_view kFills[] = {"error", "blank"};
 
 // Allowed ranges, inclusive (documented in book_file.h).
 struct Range {
@@ -39,6 +40,8 @@ constexpr Range kGlue{0.0, 1000.0};
 constexpr Range kDt{0.0005, 0.2};
 constexpr Range kClampAngleDeg{-89.0, 89.0};
 constexpr Range kWeight{0.0, 1e7};
+constexpr int kMaxPageImages = 10000;
+constexpr int kMaxFirstPage = 1000000;
 
 // One key a section accepts, and what it sets.
 using Setter = std::function<void(const Entry&)>;
@@ -86,6 +89,34 @@ void setGrid(const Document& doc, const Entry& e, SimSpec& sim) {
   ini::fail(doc, e, "expected one of the built-in grids " + gridNames() + ", got " + ini::quote(v));
 }
 
+// A [pages] pattern: a relative path inside the folder with exactly one %d / %0Nd. Returns
+// what is wrong with it, or an empty string.
+std::string patternProblem(std::string_view p) {
+  if (p.front() == '/') return "must be relative to the book folder";
+  int conversions = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p[i] != '%') continue;
+    if (i + 1 < p.size() && p[i + 1] == '%') {
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    if (j < p.size() && p[j] == '0') ++j;
+    if (j < p.size() && p[j] >= '1' && p[j] <= '9') ++j;
+    if (j >= p.size() || p[j] != 'd') return "only %d, %0Nd (N 1..9) and %% may follow a '%'";
+    ++conversions;
+    i = j;
+  }
+  if (conversions != 1) return "needs exactly one %d (the page image's number)";
+  std::size_t start = 0;
+  while (start <= p.size()) {
+    const std::size_t end = std::min(p.find('/', start), p.size());
+    if (p.substr(start, end - start) == "..") return "may not leave the book folder ('..')";
+    start = end + 1;
+  }
+  return {};
+}
+
 class SceneReader {
  public:
   explicit SceneReader(const Document& doc) : doc_(doc) { spec_.source = doc.source; }
@@ -121,11 +152,14 @@ class SceneReader {
     }
     if (main_ == "book") {
       spec_.book.emplace();
+      for (const ini::Section& s : doc_.sections) {
+        if (s.name == "pages") spec_.pages.emplace();
+      }
     } else {
       spec_.sheet.emplace();
     }
     for (const ini::Section& s : doc_.sections) {
-      if (main_ == "sheet" && (s.name == "cover" || s.name == "binding")) {
+      if (main_ == "sheet" && (s.name == "cover" || s.name == "binding" || s.name == "pages")) {
         throw InputError(doc_.source, s.line, "[" + s.name + "] does not apply to a [sheet] scene");
       }
     }
@@ -228,6 +262,21 @@ class SceneReader {
                   {"newton_iterations", integer(sim.newton_iterations, 1, 50)},
                   {"precision", choice(sim.precision, kPrecisions)},
                   {"constraint_hessian", flag(sim.constraint_hessian)}}});
+    if (spec_.pages) {
+      PagesSpec& pg = *spec_.pages;
+      t.push_back({"pages",
+                   {{"pattern",
+                     [this, &pg](const Entry& e) {
+                       const std::string problem = patternProblem(e.value);
+                       if (!problem.empty()) ini::fail(doc_, e, problem + ", got " + ini::quote(e.value));
+                       pg.pattern = e.value;
+                     }},
+                    {"first", integer(pg.first, 0, kMaxFirstPage)},
+                    {"count", integer(pg.count, 1, kMaxPageImages)},
+                    {"fill", [this, &pg](const Entry& e) {
+                       pg.fill_blank = ini::toChoice(doc_, e, kFills) == 1;
+                     }}}});
+    }
     t.push_back({"weights",
                  {{"bend3d", weight(&SeedWeights::bend3d, &WeightOverrides::bend3d)},
                   {"bend2d", weight(&SeedWeights::bend2d, &WeightOverrides::bend2d)},
@@ -252,6 +301,8 @@ class SceneReader {
       b.open_at_leaf = b.leaves / 2;  // open in the middle
     }
 
+    if (spec_.pages) checkPageCount();
+
     const double aspect = b.height_mm / b.width_mm;
     if (aspect < kAspect.lo || aspect > kAspect.hi) {
       // Blame the later of the two keys: the one that made the pair wrong.
@@ -262,6 +313,31 @@ class SceneReader {
                        "page aspect height_mm/width_mm = " + ini::number(b.height_mm) + "/" +
                            ini::number(b.width_mm) + " = " + ini::number(aspect) + " is outside " +
                            ini::number(kAspect.lo) + ".." + ini::number(kAspect.hi));
+    }
+  }
+
+  // Images against pages: 2 * leaves pages, each showing one image or (fill = blank) none.
+  void checkPageCount() {
+    const int pages = 2 * spec_.book->leaves;
+    PagesSpec& pg = *spec_.pages;
+    const Entry* count = find(doc_, "pages", "count");
+    if (!count) {
+      pg.count = pages;
+      return;
+    }
+    const std::string have = "count = " + std::to_string(pg.count) + " page images, but " +
+                             std::to_string(spec_.book->leaves) + " leaves have " +
+                             std::to_string(pages) + " pages";
+    if (pg.count > pages) {
+      throw InputError(doc_.source, count->line,
+                       have + "; raise leaves to " + std::to_string((pg.count + 1) / 2) +
+                           " or lower count");
+    }
+    if (pg.count < pages && !pg.fill_blank) {
+      throw InputError(doc_.source, count->line,
+                       have + "; set leaves = " + std::to_string((pg.count + 1) / 2) +
+                           ", or fill = blank in [pages] to leave pages " +
+                           std::to_string(pg.count + 1) + ".." + std::to_string(pages) + " blank");
     }
   }
 
@@ -292,6 +368,31 @@ class SceneReader {
 SceneSpec parseSceneText(std::string_view text, const std::string& source_name) {
   const Document doc = ini::parse(text, source_name);
   return SceneReader(doc).read();
+}
+
+std::string formatPagePath(const std::string& pattern, int n) {
+  std::string out;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '%') {
+      out += pattern[i];
+      continue;
+    }
+    if (pattern[i + 1] == '%') {
+      out += '%';
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    const bool zero = pattern[j] == '0';
+    if (zero) ++j;
+    int width = 0;
+    if (pattern[j] >= '1' && pattern[j] <= '9') width = pattern[j++] - '0';
+    std::string digits = std::to_string(n);
+    if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), zero ? '0' : ' ');
+    out += digits;
+    i = j;  // the 'd'
+  }
+  return out;
 }
 
 SceneSpec loadSceneFile(const std::string& path) {

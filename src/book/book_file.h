@@ -16,6 +16,13 @@
 //   [sim]     grid (one of kBuiltInGrids, e.g. 11x8), midline_nodes 5..63, dt 0.0005..0.2,
 //             newton_iterations 1..50, precision = float|double, constraint_hessian = true|false
 //   [weights] bend3d, bend2d, glue, iso3d, pos: 0..1e7 (override the seed's weights)
+//   [pages]   (books only: the page images of a book folder, see book_folder.h)
+//             pattern = pages/%03d.png (default; relative to the folder, no '..', one %d or
+//             %0Nd with N 1..9, %% for a '%'), first 0..1000000 (file number of the first image,
+//             default 1), count 1..10000 (default 2 * leaves), fill = error|blank (default error).
+//             count may not exceed 2 * leaves (images no page can show); fewer images than pages
+//             is an error unless fill = blank, which leaves the pages after the last image blank
+//             (e.g. an odd page count: the last verso blank).
 #include <string>
 #include <string_view>
 
@@ -29,6 +36,10 @@ SceneSpec parseSceneText(std::string_view text, const std::string& source_name);
 
 // Reads and parses a file; a missing or unreadable file is an InputError too.
 SceneSpec loadSceneFile(const std::string& path);
+
+// The file name of page image number n for a [pages] pattern: "pages/%03d.png", 7 ->
+// "pages/007.png". The pattern must be one parseSceneText accepted.
+std::string formatPagePath(const std::string& pattern, int n);
 
 // Paper presets by name: copy, book, art, seed. Returns false for an unknown name.
 bool paperPreset(std::string_view name, PaperSpec& out);

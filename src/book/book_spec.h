@@ -64,6 +64,15 @@ struct SheetPart {
   double clamp_angle_deg = 0.0;  // 0 = horizontal, positive up
 };
 
+// Where a book folder's page images are (book_folder.h): image number i (0-based; leaf k's
+// recto is 2k, its verso 2k + 1) is the file formatPagePath(pattern, first + i) in the folder.
+struct PagesSpec {
+  std::string pattern = "pages/%03d.png";  // relative, one %d (optionally %0Nd); %% is a '%'
+  int first = 1;                           // file number of image 0
+  int count = 0;                           // images; 2 * leaves unless the file says otherwise
+  bool fill_blank = false;                 // count < 2 * leaves: the pages after them are blank
+};
+
 struct SceneSpec {
   std::string source;            // the file it came from, for messages
   std::optional<BookPart> book;  // exactly one of book / sheet is set
@@ -74,6 +83,7 @@ struct SceneSpec {
   SimSpec sim;
   SeedWeights seed_weights;      // seed values with [weights] overrides applied
   WeightOverrides overrides;     // which of them the file set
+  std::optional<PagesSpec> pages;  // books only, when the file has a [pages] section
 };
 
 // Grid sizes folio is built with (compile-time page templates).

@@ -271,8 +271,10 @@ TEST(BookFile, MalformedScenesNameTheLine) {
       {"[sheet]\n[cover]\ntype = soft\n", 2, "[cover] does not apply to a [sheet] scene"},
       {"[sheet]\n[binding]\nglue = 2\n", 2, "[binding] does not apply to a [sheet] scene"},
       // Names.
-      {"[book]\n[pages]\n", 2,
-       "unknown section [pages]; expected one of book, sheet, paper, cover, binding, sim, weights"},
+      {"[book]\n[page]\n", 2,
+       "unknown section [page]; expected one of book, sheet, paper, cover, binding, sim, weights, "
+       "pages"},
+      {"[sheet]\n[pages]\n", 2, "[pages] does not apply to a [sheet] scene"},
       {"[book]\nfoo = 1\n", 2,
        "unknown key 'foo' in [book]; expected one of leaves, width_mm, height_mm, open_at_leaf, "
        "paper"},
@@ -357,6 +359,27 @@ TEST(BookFile, MalformedScenesNameTheLine) {
       {"[sheet]\nclamp_angle_deg = 90\n", 2, "expected a number in -89..89, got '90'"},
       {"[sheet]\nclamp_angle_deg = -89.5\n", 2, "expected a number in -89..89"},
       {"[sheet]\nwidth_mm = 10\n", 2, "'width_mm' in [sheet]: " + kMm},
+      // [pages]
+      {"[book]\n[pages]\npattern = /abs/%03d.png\n", 3,
+       "'pattern' in [pages]: must be relative to the book folder, got '/abs/%03d.png'"},
+      {"[book]\n[pages]\npattern = ../other/%d.png\n", 3, "may not leave the book folder"},
+      {"[book]\n[pages]\npattern = a/../../%d.png\n", 3, "may not leave the book folder"},
+      {"[book]\n[pages]\npattern = pages/page.png\n", 3, "needs exactly one %d"},
+      {"[book]\n[pages]\npattern = %d-%d.png\n", 3, "needs exactly one %d"},
+      {"[book]\n[pages]\npattern = %s.png\n", 3, "only %d, %0Nd (N 1..9) and %% may follow"},
+      {"[book]\n[pages]\npattern = %010d.png\n", 3, "only %d, %0Nd"},
+      {"[book]\n[pages]\npattern = %d%\n", 3, "only %d, %0Nd"},
+      {"[book]\n[pages]\nfirst = -1\n", 3, "'first' in [pages]: expected an integer in 0..1000000"},
+      {"[book]\n[pages]\ncount = 0\n", 3, "'count' in [pages]: expected an integer in 1..10000"},
+      {"[book]\n[pages]\nfill = white\n", 3, "'fill' in [pages]: expected one of error, blank"},
+      {"[book]\n[pages]\nsize = 3\n", 3,
+       "unknown key 'size' in [pages]; expected one of pattern, first, count, fill"},
+      {"[book]\nleaves = 10\n[pages]\ncount = 21\n", 4,
+       "count = 21 page images, but 10 leaves have 20 pages; raise leaves to 11"},
+      {"[book]\nleaves = 10\n[pages]\ncount = 19\n", 4,
+       "count = 19 page images, but 10 leaves have 20 pages; set leaves = 10, or fill = blank in "
+       "[pages] to leave pages 20..20 blank"},
+      {"[book]\n[pages]\ncount = 7\n[book]\n", 4, "duplicate section"},
       // Syntax errors come through with their line.
       {"[book]\nleaves 200\n", 2, "expected '[section]' or 'key = value'"},
       {"[book]\nleaves = 100\nleaves = 200\n", 3, "duplicate key 'leaves' in [book]"},
