@@ -57,10 +57,11 @@ std::vector<std::uint8_t> toRgb(const Image& img) {
 
 }  // namespace
 
-TextureCache::TextureCache(std::vector<std::string> page_paths, const TextureCacheOptions& options,
+TextureCache::TextureCache(std::vector<PageSource> pages, const TextureCacheOptions& options,
                            WarningSink warn)
-    : paths_(std::move(page_paths)), failed_(paths_.size(), 0), options_(options),
+    : pages_(std::move(pages)), failed_(pages_.size(), 0), options_(options),
       warn_(std::move(warn)) {
+  for (std::size_t i = 0; i < pages_.size(); ++i) failed_[i] = pages_[i].failed ? 1 : 0;
   options_.slots = std::max(1, options_.slots);
   slots_.resize(std::size_t(options_.slots));
   for (Slot& s : slots_) {
@@ -109,7 +110,7 @@ int TextureCache::victim(std::span<const int> keep_a, std::span<const int> keep_
 bool TextureCache::upload(Slot& slot, int page) {
   Image img;
   try {
-    img = resized(loadImage(paths_[std::size_t(page)]), options_.width, options_.height);
+    img = resized(loadImage(pages_[std::size_t(page)].path), options_.width, options_.height);
   } catch (const std::exception& e) {
     failed_[std::size_t(page)] = 1;
     ++warnings_;
@@ -131,7 +132,7 @@ int TextureCache::prepare(std::span<const int> visible, std::span<const int> ahe
   ++frame_;
   int uploaded = 0;
   auto wants = [&](int page) {  // a page that has a file, has not failed and is not resident
-    if (page < 0 || page >= pageCount() || paths_[std::size_t(page)].empty()) return false;
+    if (page < 0 || page >= pageCount() || pages_[std::size_t(page)].path.empty()) return false;
     if (failed_[std::size_t(page)]) return false;
     const int s = slotOf(page);
     if (s >= 0) {

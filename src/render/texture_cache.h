@@ -21,6 +21,14 @@ namespace folio::render {
 
 using WarningSink = std::function<void(const std::string&)>;
 
+// One image number: its file (empty = blank paper by design) and whether it is already known to
+// be missing or unreadable (shown as the placeholder without loading; its warning was given by
+// whoever found out, e.g. book::loadBookFolder).
+struct PageSource {
+  std::string path;
+  bool failed = false;
+};
+
 struct TextureCacheOptions {
   int slots = 10;
   int width = 1024, height = 1024;  // texture size of every slot (powers of two for mipmaps)
@@ -28,7 +36,7 @@ struct TextureCacheOptions {
 
 class TextureCache {
  public:
-  TextureCache(std::vector<std::string> page_paths, const TextureCacheOptions& options,
+  TextureCache(std::vector<PageSource> pages, const TextureCacheOptions& options,
                WarningSink warn);
   ~TextureCache();
   TextureCache(const TextureCache&) = delete;
@@ -44,7 +52,7 @@ class TextureCache {
   GLuint texture(int page) const;
   bool resident(int page) const;
 
-  int pageCount() const { return int(paths_.size()); }
+  int pageCount() const { return int(pages_.size()); }
   int slots() const { return int(slots_.size()); }
   long long bytes() const;       // GPU memory of the slots and the two fallbacks (with mip levels)
   long long uploads() const { return uploads_; }  // total since start
@@ -60,7 +68,7 @@ class TextureCache {
   int slotOf(int page) const;
   int victim(std::span<const int> keep_a, std::span<const int> keep_b) const;
 
-  std::vector<std::string> paths_;
+  std::vector<PageSource> pages_;
   std::vector<char> failed_;  // per page: warned once, shows the placeholder
   std::vector<Slot> slots_;
   TextureCacheOptions options_;

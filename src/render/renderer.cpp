@@ -1,0 +1,484 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "eink/eink.h"
+#include "render/shaders.h"
+
+namespace folio::render {
+namespace {
+
+using mesh::Part;
+
+int nearestPowerOfTwo(double v) {
+  const int e = int(std::lround(std::log2(std::max(1.0, v))));
+  return 1 << std::clamp(e, 0, 14);
+}
+
+// Linear albedo of each part's material (page images multiply the paper's).
+const Eigen::Vector3f kPaper(0.88f, 0.87f, 0.83f);
+const Eigen::Vector3f kEdges(0.80f, 0.78f, 0.72f);
+const Eigen::Vector3f kBoard(0.22f, 0.06f, 0.05f);
+
+float materialOf(Part p) {
+  switch (p) {
+    case Part::PageFront: case Part::PageBack: case Part::LeftTop: case Part::RightTop: return 0.0f;
+    case Part::PageRim: case Part::LeftEdges: case Part::RightEdges: return 1.0f;
+    case Part::Boards: return 2.0f;
+    case Part::LeftBottom: case Part::RightBottom: return 3.0f;
+  }
+  return 3.0f;
+}
+
+GLuint texture2d(GLint filter, GLint wrap) {
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+  return t;
+}
+
+void bindMeshAttributes(bool position_only) {
+  const auto stride = GLsizei(sizeof(mesh::Vertex));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(0));
+  if (position_only) {
+    glDisableVertexAttribArray(1);
+    glDisableVertexAttribArray(2);
+    return;
+  }
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(12));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(24));
+}
+
+const void* indexOffset(int first) {
+  return reinterpret_cast<const void*>(std::uintptr_t(first) * sizeof(std::uint16_t));
+}
+
+}  // namespace
+
+int pageTextureSize(int width, int height, double page_width, double page_height) {
+  const float aspect = float(width) / float(std::max(1, height));
+  const float hw = float(page_width), h = float(page_height);
+  float px = 0.0f;
+  for (const view::Camera& cam : {view::Camera::defaultForBook(hw, h, aspect),
+                                  view::Camera::readingForBook(hw, h, aspect)}) {
+    const Eigen::Vector2f a = cam.project({hw * 0.5f, 0.0f, 0.0f});
+    const Eigen::Vector2f b = cam.project({hw * 0.5f, 0.0f, h});
+    px = std::max(px, (b - a).cwiseProduct(Eigen::Vector2f(float(width), float(height))).norm());
+  }
+  return std::clamp(nearestPowerOfTwo(px), 256, 2048);
+}
+
+Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) : options_(options) {
+  if (options_.width < 1 || options_.height < 1)
+    throw RenderError("renderer: framebuffer size must be positive");
+  if (!options_.warn)
+    options_.warn = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  GLint target_fbo = 0, depth_bits = 0, max_tex = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &target_fbo);
+  glGetIntegerv(GL_DEPTH_BITS, &depth_bits);
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
+
+  // Page textures: sized to the display, the page's aspect, powers of two (mipmaps in ES 2.0).
+  const int side = std::min(options_.page_texture_size > 0 ? nearestPowerOfTwo(options_.page_texture_size)
+                                                           : pageTextureSize(options_.width, options_.height,
+                                                                             options_.page_width,
+                                                                             options_.page_height),
+                            std::max(64, max_tex));
+  page_tex_h_ = side;
+  page_tex_w_ = std::min(side, nearestPowerOfTwo(side * options_.page_width / options_.page_height));
+  cache_ = std::make_unique<TextureCache>(
+      options_.pages, TextureCacheOptions{std::max(4, options_.cache_slots), page_tex_w_, page_tex_h_},
+      options_.warn);
+
+  // Programs.
+  scene_prog_ = buildProgram("scene", shaders::kSceneVertex, shaders::kSceneFragment,
+                             shaders::kMeshAttributes);
+  shadow_prog_ = buildProgram("shadow", shaders::kShadowVertex, shaders::kShadowFragment,
+                              shaders::kMeshAttributes);
+  copy_prog_ = buildProgram("copy", shaders::kPostVertex, shaders::kCopyFragment,
+                            shaders::kPostAttributes);
+  const GLuint p = scene_prog_;
+  su_ = {glGetUniformLocation(p, "u_view_proj"),     glGetUniformLocation(p, "u_light_view_proj"),
+         glGetUniformLocation(p, "u_albedo"),        glGetUniformLocation(p, "u_other"),
+         glGetUniformLocation(p, "u_shadow"),        glGetUniformLocation(p, "u_env_spec"),
+         glGetUniformLocation(p, "u_material"),      glGetUniformLocation(p, "u_tint"),
+         glGetUniformLocation(p, "u_transmit"),      glGetUniformLocation(p, "u_eye"),
+         glGetUniformLocation(p, "u_light_pos"),     glGetUniformLocation(p, "u_light_intensity"),
+         glGetUniformLocation(p, "u_sh"),            glGetUniformLocation(p, "u_env_scale"),
+         glGetUniformLocation(p, "u_roughness"),     glGetUniformLocation(p, "u_f0"),
+         glGetUniformLocation(p, "u_shadow_on"),     glGetUniformLocation(p, "u_shadow_packed"),
+         glGetUniformLocation(p, "u_shadow_texel"),  glGetUniformLocation(p, "u_shadow_bias"),
+         glGetUniformLocation(p, "u_exposure")};
+  shadow_vp_ = glGetUniformLocation(shadow_prog_, "u_light_view_proj");
+  shadow_packed_u_ = glGetUniformLocation(shadow_prog_, "u_packed");
+  copy_scene_ = glGetUniformLocation(copy_prog_, "u_scene");
+  copy_size_ = glGetUniformLocation(copy_prog_, "u_size");
+  if (options_.eink) {
+    const std::string src = std::string(shaders::kEinkFragmentHead) + eink::ditherGlsl() +
+                            shaders::kEinkFragmentMain;
+    eink_prog_ = buildProgram("eink", shaders::kPostVertex, src.c_str(), shaders::kPostAttributes);
+    eink_scene_ = glGetUniformLocation(eink_prog_, "u_scene");
+    eink_size_ = glGetUniformLocation(eink_prog_, "u_size");
+    eink_dither_ = glGetUniformLocation(eink_prog_, "u_folio_dither");
+    eink_levels_ = glGetUniformLocation(eink_prog_, "u_folio_levels");
+    dither_tex_ = texture2d(GL_NEAREST, GL_REPEAT);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, 8, 8, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE,
+                 eink::ditherThresholdTexture().data());
+  }
+
+  // Environment light (start-up, CPU) and its prefiltered map.
+  env_ = makeEnvironment(options_.roughness);
+  env_tex_ = texture2d(GL_LINEAR, GL_REPEAT);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, Environment::kSpecWidth, Environment::kSpecHeight, 0,
+               GL_RGBA, GL_UNSIGNED_BYTE, env_.spec_rgba.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+
+  // Geometry: the index buffer never changes; the vertex buffer is sized once and refilled
+  // where the mesh changed.
+  glGenBuffers(1, &ibo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indexCount() * sizeof(std::uint16_t)),
+               mesh.indices(), GL_STATIC_DRAW);
+  glGenBuffers(1, &vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.vertexCount() * sizeof(mesh::Vertex)),
+               mesh.vertices(), GL_DYNAMIC_DRAW);
+  const float tri[] = {-1.0f, -1.0f, 3.0f, -1.0f, -1.0f, 3.0f};
+  glGenBuffers(1, &post_vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, post_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(tri), tri, GL_STATIC_DRAW);
+
+  // The book's reach (a turning page rises up to a page width above the table).
+  const float w = float(options_.page_width), h = float(options_.page_height);
+  book_box_ = Eigen::AlignedBox3f(Eigen::Vector3f(-1.05f * w, -0.01f, -0.01f),
+                                  Eigen::Vector3f(1.05f * w, 1.05f * w, h + 0.01f));
+  buildShadowMap();
+
+  // An offscreen target when the last pass is needed (e-ink) or the display has no depth buffer.
+  offscreen_ = options_.eink || depth_bits <= 0;
+  if (offscreen_) {
+    off_color_ = texture2d(GL_NEAREST, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, options_.width, options_.height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, nullptr);
+    glGenRenderbuffers(1, &off_depth_);
+    glBindRenderbuffer(GL_RENDERBUFFER, off_depth_);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT16, options_.width, options_.height);
+    glGenFramebuffers(1, &off_fbo_);
+    glBindFramebuffer(GL_FRAMEBUFFER, off_fbo_);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, off_color_, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, off_depth_);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError("renderer: the offscreen framebuffer is incomplete");
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target_fbo));
+
+  // Pages for the opening, and the ones a turn either way shows next.
+  int visible[4], ahead[4];
+  pagesInView(mesh, visible, ahead);
+  cache_->prepare(visible, ahead, 4);
+  if (glGetError() != GL_NO_ERROR) throw RenderError("renderer: GL error during set-up");
+}
+
+Renderer::~Renderer() {
+  const GLuint buffers[] = {vbo_, ibo_, post_vbo_};
+  glDeleteBuffers(3, buffers);
+  for (GLuint prog : {scene_prog_, shadow_prog_, copy_prog_, eink_prog_})
+    if (prog) glDeleteProgram(prog);
+  const GLuint textures[] = {env_tex_, dither_tex_, shadow_tex_, off_color_};
+  glDeleteTextures(4, textures);
+  const GLuint rbs[] = {shadow_depth_rb_, off_depth_};
+  glDeleteRenderbuffers(2, rbs);
+  const GLuint fbos[] = {shadow_fbo_, off_fbo_};
+  glDeleteFramebuffers(2, fbos);
+}
+
+void Renderer::buildShadowMap() {
+  const float w = float(options_.page_width), h = float(options_.page_height);
+  const Eigen::Vector3f centre(0.0f, 0.0f, 0.5f * h);
+  light_pos_ = options_.light_position.value_or(
+      centre + Eigen::Vector3f(-0.35f, 0.75f, 0.55f).normalized() * (2.5f * std::max(w, h)));
+  const float dist = (light_pos_ - centre).norm();
+  const float radius = 0.5f * book_box_.sizes().norm();
+  const float fov = 2.0f * std::asin(std::min(0.95f, radius / std::max(dist, 1e-3f)));
+  const float z_near = std::max(0.01f * dist, dist - radius), z_far = dist + radius;
+  const Eigen::Vector3f up = std::abs((centre - light_pos_).normalized().y()) > 0.99f
+                                 ? Eigen::Vector3f(0.0f, 0.0f, -1.0f)
+                                 : Eigen::Vector3f(0.0f, 1.0f, 0.0f);
+  const view::Camera light(light_pos_, centre, up, fov, 1.0f, z_near, z_far);
+  light_view_proj_ = light.viewProjection();
+  // Window depth changes by f n / ((f - n) z^2) per metre at distance z: the bias is ~2 mm there,
+  // more than a page's thickness (both sides of a lit page count as lit), less than any gap
+  // that should cast a visible shadow.
+  shadow_bias_ = 0.002f * z_far * z_near / ((z_far - z_near) * dist * dist);
+
+  const int s = std::max(64, options_.shadow_size);
+  packed_ = options_.force_packed_depth || !hasGlExtension("GL_OES_depth_texture");
+  glGenFramebuffers(1, &shadow_fbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_);
+  if (!packed_) {
+    shadow_tex_ = texture2d(GL_NEAREST, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT, s, s, 0, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT,
+                 nullptr);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_tex_, 0);
+    if (glGetError() != GL_NO_ERROR ||
+        glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      glDeleteTextures(1, &shadow_tex_);
+      shadow_tex_ = 0;
+      packed_ = true;  // a driver that lists the extension but cannot render to it
+    }
+  }
+  if (packed_) {
+    shadow_tex_ = texture2d(GL_NEAREST, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, s, s, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, shadow_tex_, 0);
+    glGenRenderbuffers(1, &shadow_depth_rb_);
+    glBindRenderbuffer(GL_RENDERBUFFER, shadow_depth_rb_);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT16, s, s);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, shadow_depth_rb_);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError("renderer: the shadow-map framebuffer is incomplete");
+  }
+  shadow_stale_ = true;
+}
+
+long long Renderer::textureBytes() const {
+  const long long s = std::max(64, options_.shadow_size);
+  long long bytes = cache_->bytes() + Environment::kSpecWidth * Environment::kSpecHeight * 4;
+  bytes += packed_ ? s * s * (4 + 2) : s * s * 4;
+  if (dither_tex_) bytes += 64;
+  if (offscreen_) bytes += (long long)options_.width * options_.height * (4 + 2);
+  return bytes;
+}
+
+void Renderer::upload(const mesh::BookMesh& mesh) {
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  for (const mesh::VertexSpan& s : mesh.changedSpans())
+    if (s.count > 0)
+      glBufferSubData(GL_ARRAY_BUFFER, GLintptr(s.first * sizeof(mesh::Vertex)),
+                      GLsizeiptr(s.count * sizeof(mesh::Vertex)), mesh.vertices() + s.first);
+  if (!mesh.changedSpans().empty()) shadow_stale_ = true;
+}
+
+Rect Renderer::damage(const mesh::BookMesh& mesh, const view::Camera& camera) const {
+  const Eigen::AlignedBox3f& box = mesh.changedBox();
+  if (box.isEmpty()) return {};
+  // The changed box's shadow on the table plane (y = 0) from the point light.
+  Eigen::AlignedBox3f reach = box;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3f p = box.corner(Eigen::AlignedBox3f::CornerType(c));
+    const float drop = light_pos_.y() - p.y();
+    if (drop > 1e-4f) reach.extend(light_pos_ + (p - light_pos_) * (light_pos_.y() / drop));
+  }
+  reach = reach.intersection(book_box_.merged(box));
+  return eink::damageRect(reach.min(), reach.max(), camera.viewProjection(), options_.width,
+                          options_.height, eink::DamageOptions{2, 8});
+}
+
+void Renderer::pagesInView(const mesh::BookMesh& mesh, int visible[4], int ahead[4]) const {
+  const mesh::DrawRange& front = mesh.range(Part::PageFront);
+  const mesh::DrawRange& back = mesh.range(Part::PageBack);
+  const mesh::DrawRange& left = mesh.range(Part::LeftTop);
+  const mesh::DrawRange& right = mesh.range(Part::RightTop);
+  auto shown = [](const mesh::DrawRange& r) { return r.index_count > 0 ? r.page : -1; };
+  visible[0] = shown(front);
+  visible[1] = shown(back);
+  visible[2] = shown(left);
+  visible[3] = shown(right);
+  // L leaves on the left, n in the hand (mesh/book_mesh.h's convention).
+  int l = 0, n = 0;
+  if (front.index_count > 0) {
+    l = front.page / 2;
+    n = std::max(1, (back.page - 1) / 2 - l + 1);
+  } else if (right.index_count > 0) {
+    l = right.page / 2;
+  } else if (left.index_count > 0) {
+    l = (left.page + 1) / 2;
+  }
+  ahead[0] = 2 * (l + n) + 1;  // a turn forward shows the right top's verso and the next recto
+  ahead[1] = 2 * (l + n) + 2;
+  ahead[2] = 2 * l - 2;        // a turn back: the left top's recto and the verso under it
+  ahead[3] = 2 * l - 3;
+}
+
+void Renderer::drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls) {
+  const int s = std::max(64, options_.shadow_size);
+  glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_);
+  glViewport(0, 0, s, s);
+  glDisable(GL_SCISSOR_TEST);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glColorMask(packed_, packed_, packed_, packed_);
+  glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+  glClear(GL_DEPTH_BUFFER_BIT | (packed_ ? GL_COLOR_BUFFER_BIT : 0));
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.5f, 2.0f);
+  glUseProgram(shadow_prog_);
+  glUniformMatrix4fv(shadow_vp_, 1, GL_FALSE, light_view_proj_.data());
+  glUniform1f(shadow_packed_u_, packed_ ? 1.0f : 0.0f);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+  bindMeshAttributes(true);
+  // Consecutive present parts share one call (their index runs are adjacent).
+  int first = -1, count = 0;
+  for (const mesh::DrawRange& r : mesh.ranges()) {
+    if (r.index_count <= 0) continue;
+    if (first >= 0 && first + count == r.first_index) {
+      count += r.index_count;
+      continue;
+    }
+    if (first >= 0) {
+      glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_SHORT, indexOffset(first));
+      ++draw_calls;
+    }
+    first = r.first_index;
+    count = r.index_count;
+  }
+  if (first >= 0) {
+    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_SHORT, indexOffset(first));
+    ++draw_calls;
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  shadow_stale_ = false;
+}
+
+void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls) {
+  glUseProgram(scene_prog_);
+  glUniformMatrix4fv(su_.view_proj, 1, GL_FALSE, camera.viewProjection().data());
+  glUniformMatrix4fv(su_.light_view_proj, 1, GL_FALSE, light_view_proj_.data());
+  glUniform1i(su_.albedo, 0);
+  glUniform1i(su_.other, 1);
+  glUniform1i(su_.shadow, 2);
+  glUniform1i(su_.env_spec, 3);
+  glUniform3fv(su_.eye, 1, camera.eye().data());
+  glUniform3fv(su_.light_pos, 1, light_pos_.data());
+  const float d2 = (light_pos_ - Eigen::Vector3f(0.0f, 0.0f, 0.5f * float(options_.page_height)))
+                       .squaredNorm();
+  const Eigen::Vector3f intensity = Eigen::Vector3f(1.0f, 0.97f, 0.92f) * options_.light_irradiance * d2;
+  glUniform3fv(su_.light_intensity, 1, intensity.data());
+  glUniform3fv(su_.sh, 9, env_.irradiance_sh[0].data());
+  glUniform1f(su_.env_scale, env_.spec_scale);
+  glUniform1f(su_.roughness, env_.roughness);
+  glUniform1f(su_.f0, 0.04f);
+  glUniform1f(su_.shadow_on, options_.shadows ? 1.0f : 0.0f);
+  glUniform1f(su_.shadow_packed, packed_ ? 1.0f : 0.0f);
+  glUniform1f(su_.shadow_texel, 1.0f / float(std::max(64, options_.shadow_size)));
+  glUniform1f(su_.shadow_bias, shadow_bias_);
+  glUniform1f(su_.exposure, options_.exposure);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, shadow_tex_);
+  glActiveTexture(GL_TEXTURE3);
+  glBindTexture(GL_TEXTURE_2D, env_tex_);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+  bindMeshAttributes(false);
+
+  const int front_page = mesh.range(Part::PageFront).page, back_page = mesh.range(Part::PageBack).page;
+  for (const mesh::DrawRange& r : mesh.ranges()) {
+    if (r.index_count <= 0) continue;
+    const float material = materialOf(r.part);
+    const bool active_side = r.part == Part::PageFront || r.part == Part::PageBack;
+    const Eigen::Vector3f& tint = material == 1.0f ? kEdges : material == 2.0f ? kBoard : kPaper;
+    glUniform1f(su_.material, material);
+    glUniform3fv(su_.tint, 1, tint.data());
+    glUniform1f(su_.transmit, active_side ? transmit_ : 0.0f);
+    if (material == 0.0f) {
+      const int other = r.part == Part::PageFront ? back_page : r.part == Part::PageBack ? front_page : r.page;
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_2D, cache_->texture(r.page));
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D, cache_->texture(other));
+    }
+    glDrawElements(GL_TRIANGLES, r.index_count, GL_UNSIGNED_SHORT, indexOffset(r.first_index));
+    ++draw_calls;
+  }
+}
+
+FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect* region,
+                          Output output) {
+  FrameStats stats;
+  GLint target = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &target);
+  const Rect screen{0, 0, options_.width, options_.height};
+  stats.region = region ? region->intersected(screen) : screen;
+  if (stats.region.empty()) {
+    stats.texture_bytes = textureBytes();
+    return stats;
+  }
+
+  int visible[4], ahead[4];
+  pagesInView(mesh, visible, ahead);
+  stats.uploads = cache_->prepare(visible, ahead, 1);
+  // e^{-alpha t} for the pages in the hand: t = leaves held x one leaf.
+  const mesh::DrawRange& front = mesh.range(Part::PageFront);
+  const int held = front.index_count > 0
+                       ? std::max(1, (mesh.range(Part::PageBack).page - 1) / 2 - front.page / 2 + 1)
+                       : 1;
+  transmit_ = options_.translucency
+                  ? float(std::exp(-options_.translucency_alpha * options_.leaf_thickness_um * held))
+                  : 0.0f;
+
+  if (options_.shadows && shadow_stale_) {
+    drawShadowPass(mesh, stats.draw_calls);
+    stats.shadow_pass = true;
+  }
+
+  const bool post = offscreen_ || output != Output::Color;
+  glBindFramebuffer(GL_FRAMEBUFFER, post ? off_fbo_ : GLuint(target));
+  glViewport(0, 0, options_.width, options_.height);
+  glEnable(GL_SCISSOR_TEST);
+  const Rect& r = stats.region;
+  glScissor(r.x, options_.height - r.bottom(), r.w, r.h);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);  // thin parts are seen from both sides; the shader flips the normal
+  const Eigen::Vector3f& bg = options_.clear_color;
+  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  drawScene(mesh, camera, stats.draw_calls);
+
+  if (post) {
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
+    glDisable(GL_DEPTH_TEST);
+    const bool dither = output != Output::Color && eink_prog_;
+    glUseProgram(dither ? eink_prog_ : copy_prog_);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, off_color_);
+    if (dither) {
+      glUniform1i(eink_scene_, 0);
+      glUniform2f(eink_size_, float(options_.width), float(options_.height));
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D, dither_tex_);
+      glUniform1i(eink_dither_, 1);
+      glUniform1f(eink_levels_, output == Output::Mono ? 2.0f : 16.0f);
+    } else {
+      glUniform1i(copy_scene_, 0);
+      glUniform2f(copy_size_, float(options_.width), float(options_.height));
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, post_vbo_);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glDisableVertexAttribArray(1);
+    glDisableVertexAttribArray(2);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    ++stats.draw_calls;
+  }
+  glDisable(GL_SCISSOR_TEST);
+  stats.texture_bytes = textureBytes();
+  return stats;
+}
+
+}  // namespace folio::render

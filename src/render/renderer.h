@@ -1,0 +1,127 @@
+#pragma once
+// The book on screen: draws a mesh::BookMesh through a view::Camera into the framebuffer bound
+// when draw() is called (the display's), GLES2 only.
+//
+// Per frame: a shadow pass from the point light (only when the mesh changed), the scene pass
+// (seed Eq. 15-17 with the environment light and the shadow map; shaders.cpp), and — for e-ink
+// output or a target without a depth buffer — a last full-screen pass from an offscreen buffer
+// that dithers to 16 or 2 grays (the display branch's snippet, eink::ditherGlsl()) or copies.
+// Everything GL is allocated in the constructor; draw() allocates nothing on the heap (page
+// images entering the texture cache are decoded, which allocates: see texture_cache.h).
+//
+// The GL context must be current (display.beginFrame() called) for construction, every call
+// and destruction.
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/rect.h"
+#include "mesh/book_mesh.h"
+#include "render/environment.h"
+#include "render/gl.h"
+#include "render/texture_cache.h"
+#include "view/camera.h"
+
+namespace folio::render {
+
+// Colour (sRGB), or the e-ink last pass: gray dithered to 16 levels or to 2.
+enum class Output { Color, Gray16, Mono };
+
+struct RendererOptions {
+  int width = 0, height = 0;            // pixels of the framebuffer draw() renders into
+  double page_width = 0.148;            // m, binding to fore-edge
+  double page_height = 0.210;           // m, along the binding
+  double leaf_thickness_um = 100.0;     // the paper preset's t (one leaf)
+  double translucency_alpha = 0.012;    // the paper preset's alpha (1/um)
+  std::vector<PageSource> pages;        // by image number (2k recto, 2k+1 verso of leaf k)
+  int cache_slots = 10;                 // page textures resident at once (>= 4)
+  int page_texture_size = 0;            // longest side; 0: from the display (pageTextureSize)
+  int shadow_size = 1024;               // shadow map, square
+  bool shadows = true;
+  bool translucency = true;             // off: k_t = 0, k_d = 1 - F (tests compare the two)
+  bool eink = false;                    // draw() will be asked for Gray16 / Mono
+  bool force_packed_depth = false;      // use the RGBA-packed shadow map even with depth textures
+  std::optional<Eigen::Vector3f> light_position;  // world m; default above the left shoulder
+  float light_irradiance = 1.3f;        // of the point light at the book's centre
+  float exposure = 1.0f;
+  float roughness = 0.6f;               // paper's GGX roughness
+  Eigen::Vector3f clear_color{0.13f, 0.14f, 0.16f};  // sRGB background
+  WarningSink warn;                     // one line per broken page image; default: stderr
+};
+
+struct FrameStats {
+  int draw_calls = 0;            // glDrawElements/glDrawArrays this frame (all passes)
+  int uploads = 0;               // page textures uploaded this frame
+  bool shadow_pass = false;      // the shadow map was redrawn
+  long long texture_bytes = 0;   // GPU texture + renderbuffer memory held by the renderer
+  Rect region;                   // what was redrawn (top-left origin)
+};
+
+// Side of the page textures for a display: the page's height on screen through the default
+// camera, rounded to the nearer power of two, clamped to [256, 2048].
+int pageTextureSize(int width, int height, double page_width, double page_height);
+
+class Renderer {
+ public:
+  // Uploads the whole mesh (static index buffer, vertex buffer sized once), builds the
+  // environment, the shadow map and the programs, and prefetches the pages around the opening.
+  // Throws RenderError (with the shader log) when GL set-up fails.
+  Renderer(const RendererOptions& options, const mesh::BookMesh& mesh);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // After mesh.update() returned true: copies the changed vertex spans (glBufferSubData) and
+  // marks the shadow map stale.
+  void upload(const mesh::BookMesh& mesh);
+
+  // Pixels the last mesh change touches on screen: the changed box, and its shadow on the book
+  // (the box cast from the light onto the table plane), through the camera. Empty when nothing
+  // changed.
+  Rect damage(const mesh::BookMesh& mesh, const view::Camera& camera) const;
+
+  // Draws the book into the framebuffer bound now. region: only this rectangle is redrawn
+  // (scissor; the rest keeps the last frame); nullptr = everything.
+  FrameStats draw(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect* region,
+                  Output output = Output::Color);
+
+  const TextureCache& cache() const { return *cache_; }
+  bool depthTextureShadows() const { return !packed_; }
+  const Eigen::Vector3f& lightPosition() const { return light_pos_; }
+  long long textureBytes() const;
+  const RendererOptions& options() const { return options_; }
+
+ private:
+  struct SceneUniforms {
+    GLint view_proj, light_view_proj, albedo, other, shadow, env_spec, material, tint, transmit,
+        eye, light_pos, light_intensity, sh, env_scale, roughness, f0, shadow_on, shadow_packed,
+        shadow_texel, shadow_bias, exposure;
+  };
+  void buildShadowMap();
+  void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
+  void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls);
+  void pagesInView(const mesh::BookMesh& mesh, int visible[4], int ahead[4]) const;
+
+  RendererOptions options_;
+  std::unique_ptr<TextureCache> cache_;
+  Environment env_;
+  GLuint vbo_ = 0, ibo_ = 0, post_vbo_ = 0;
+  GLuint scene_prog_ = 0, shadow_prog_ = 0, copy_prog_ = 0, eink_prog_ = 0;
+  SceneUniforms su_{};
+  GLint shadow_vp_ = -1, shadow_packed_u_ = -1;
+  GLint copy_scene_ = -1, copy_size_ = -1, eink_scene_ = -1, eink_size_ = -1, eink_dither_ = -1,
+        eink_levels_ = -1;
+  GLuint env_tex_ = 0, dither_tex_ = 0;
+  GLuint shadow_fbo_ = 0, shadow_tex_ = 0, shadow_depth_rb_ = 0;
+  GLuint off_fbo_ = 0, off_color_ = 0, off_depth_ = 0;
+  bool packed_ = false, offscreen_ = false, shadow_stale_ = true;
+  Eigen::Vector3f light_pos_ = Eigen::Vector3f::Zero();
+  Eigen::Matrix4f light_view_proj_ = Eigen::Matrix4f::Identity();
+  float shadow_bias_ = 0.002f, transmit_ = 0.0f;
+  int page_tex_w_ = 0, page_tex_h_ = 0;
+  Eigen::AlignedBox3f book_box_;
+};
+
+}  // namespace folio::render
