@@ -1,0 +1,566 @@
+#include "mesh/book_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace folio::mesh {
+namespace {
+
+using V2 = Eigen::Vector2f;
+using V3 = Eigen::Vector3f;
+
+// A block's binding nodes as the simulation numbers its midline (book_sim_impl.h setupBook):
+// b1 = n/2 - 1 ends the left chain, b2 = n/2 starts the right one.
+int bindingNode(int midline, sim::Side side) { return side == sim::Side::Left ? midline / 2 - 1 : midline / 2; }
+int chainLength(int midline, sim::Side side) {
+  return side == sim::Side::Left ? bindingNode(midline, side) + 1 : midline - bindingNode(midline, side);
+}
+
+// Left of d (the outward side of a counter-clockwise ring's reversed direction, see below).
+V2 leftOf(const V2& d) { return V2(-d[1], d[0]); }
+
+void put(Vertex& v, const V3& p, const V3& n, float u, float t) {
+  v.pos[0] = p[0];
+  v.pos[1] = p[1];
+  v.pos[2] = p[2];
+  v.normal[0] = n[0];
+  v.normal[1] = n[1];
+  v.normal[2] = n[2];
+  v.uv[0] = u;
+  v.uv[1] = t;
+}
+
+V3 at(const V2& p, float z) { return V3(p[0], p[1], z); }
+V3 flat(const V2& n) { return V3(n[0], n[1], 0.0f); }
+
+// Moves the last point of a polyline along its last segment so the polyline is `length` long
+// (seed Sec. 3.5, segment length adaptation). The last segment keeps at least a quarter of its
+// length so a polyline much longer than the page cannot fold back on itself.
+void adaptLength(V2* pts, int count, float length) {
+  if (count < 2) return;
+  float sum = 0;
+  for (int k = 0; k + 1 < count; ++k) sum += (pts[k + 1] - pts[k]).norm();
+  const V2 last = pts[count - 1] - pts[count - 2];
+  const float seg = last.norm();
+  if (seg <= 0.0f) return;
+  const float delta = std::max(length - sum, -0.75f * seg);
+  pts[count - 1] += (delta / seg) * last;
+}
+void adaptLength3(V3* pts, int count, int stride, float length) {
+  if (count < 2) return;
+  float sum = 0;
+  for (int k = 0; k + 1 < count; ++k) sum += (pts[(k + 1) * stride] - pts[k * stride]).norm();
+  const V3 last = pts[(count - 1) * stride] - pts[(count - 2) * stride];
+  const float seg = last.norm();
+  if (seg <= 0.0f) return;
+  const float delta = std::max(length - sum, -0.75f * seg);
+  pts[(count - 1) * stride] += (delta / seg) * last;
+}
+
+// Index writer: triangles, optionally with reversed winding (the left block is the right one
+// mirrored in X, so the same ring order runs clockwise there).
+struct Tris {
+  std::vector<std::uint16_t>& out;
+  bool flip = false;
+  void tri(int a, int b, int c) {
+    out.push_back(std::uint16_t(a));
+    out.push_back(std::uint16_t(flip ? c : b));
+    out.push_back(std::uint16_t(flip ? b : c));
+  }
+  // Side face of a ring segment P -> Q extruded along +Z (lo at z0, hi at z1): outward for a
+  // ring that runs counter-clockwise seen from +Z.
+  void side(int p_lo, int p_hi, int q_lo, int q_hi) {
+    tri(p_lo, q_lo, q_hi);
+    tri(p_lo, q_hi, p_hi);
+  }
+};
+
+// Block profile sizes: bottom = the chain's nodes, top = spine point, arc, one per outer node.
+int bottomCount(int chain) { return chain; }
+int topCount(int chain) { return 1 + BookMesh::kBindingArc + (chain - 1); }
+int blockVertices(int chain) {
+  if (chain < 2) return 0;
+  const int nt = topCount(chain), nb = bottomCount(chain);
+  return 2 * nt + 2 * nb + 8 + 2 * (nb + nt);
+}
+constexpr int kBoxVertices = 24;
+
+}  // namespace
+
+BookMesh::BookMesh(const sim::Simulation& sim)
+    : qx_(sim.gridX()), qy_(sim.gridY()), midline_(sim.midlineCount()), cover_(sim.coverCount()) {
+  if (midline_ >= 4) {
+    chain_[0] = chainLength(midline_, sim::Side::Left);
+    chain_[1] = chainLength(midline_, sim::Side::Right);
+  }
+  const int nx = qx_ + 1, ny = qy_ + 1;
+  groups_[kPage].vertex_count = 2 * nx * ny + 4 * ny + 4 * nx;
+  groups_[kLeft].vertex_count = blockVertices(chain_[0]);
+  groups_[kRight].vertex_count = blockVertices(chain_[1]);
+  groups_[kBoards].vertex_count = cover_ == 2 ? 3 * kBoxVertices : 0;
+  int first = 0;
+  for (auto& g : groups_) {
+    g.first_vertex = first;
+    first += g.vertex_count;
+  }
+  vertices_.assign(std::size_t(first), Vertex{});
+  previous_ = vertices_;
+
+  const int scratch = std::max({nx * ny, 2 * topCount(std::max(chain_[0], chain_[1])), 8});
+  nodes_.resize(std::size_t(nx * ny));
+  normals_.resize(std::size_t(nx * ny));
+  top_.resize(std::size_t(nx * ny));
+  bottom_.resize(std::size_t(nx * ny));
+  profile_top_.resize(std::size_t(scratch));
+  profile_bottom_.resize(std::size_t(scratch));
+  profile_top_s_.resize(std::size_t(scratch));
+  profile_bottom_s_.resize(std::size_t(scratch));
+
+  buildIndices();
+  writePage(sim);
+  writeBlock(sim, sim::Side::Left);
+  writeBlock(sim, sim::Side::Right);
+  writeBoards(sim);
+  setRanges(sim);
+  previous_ = vertices_;
+  span_count_ = 0;
+  changed_box_.setEmpty();
+  book_box_.setEmpty();
+  for (int g = 0; g < kGroups; ++g) {
+    if (groups_[g].vertex_count > 0) spans_[span_count_++] = {groups_[g].first_vertex, groups_[g].vertex_count};
+    if (groups_[g].visible) book_box_.extend(groups_[g].box);
+  }
+  changed_box_ = book_box_;
+}
+
+// ---------------------------------------------------------------- topology (once)
+
+void BookMesh::buildIndices() {
+  const int nx = qx_ + 1, ny = qy_ + 1, nxy = nx * ny;
+  indices_.clear();
+  Tris t{indices_};
+  auto begin = [&](Part p) { ranges_[int(p)].part = p; ranges_[int(p)].first_index = int(indices_.size()); };
+  auto end = [&](Part p) { full_count_[int(p)] = int(indices_.size()) - ranges_[int(p)].first_index; };
+
+  // Active page: front grid (outward +Y while it lies on the right block), back grid, rim.
+  const int P = groups_[kPage].first_vertex;
+  auto front = [&](int i, int j) { return P + i * ny + j; };
+  auto back = [&](int i, int j) { return P + nxy + i * ny + j; };
+  begin(Part::PageFront);
+  for (int i = 0; i < qx_; ++i)
+    for (int j = 0; j < qy_; ++j) {
+      t.tri(front(i, j), front(i, j + 1), front(i + 1, j + 1));
+      t.tri(front(i, j), front(i + 1, j + 1), front(i + 1, j));
+    }
+  end(Part::PageFront);
+  begin(Part::PageBack);
+  for (int i = 0; i < qx_; ++i)
+    for (int j = 0; j < qy_; ++j) {
+      t.tri(back(i, j), back(i + 1, j + 1), back(i, j + 1));
+      t.tri(back(i, j), back(i + 1, j), back(i + 1, j + 1));
+    }
+  end(Part::PageBack);
+  // Rim vertices come in (front, back) pairs: binding side (i = 0) and fore-edge (i = QX) by j,
+  // head (j = 0) and tail (j = QY) by i.
+  const int rim = P + 2 * nxy;
+  auto rimF = [&](int side, int k) {
+    const int base = side < 2 ? rim + side * 2 * ny : rim + 4 * ny + (side - 2) * 2 * nx;
+    return base + 2 * k;
+  };
+  begin(Part::PageRim);
+  for (int j = 0; j < qy_; ++j) {
+    // Fore-edge, outward +X on the right block: F_j, F_j+1, B_j+1 / F_j, B_j+1, B_j.
+    const int f0 = rimF(1, j), f1 = rimF(1, j + 1);
+    t.tri(f0, f1, f1 + 1);
+    t.tri(f0, f1 + 1, f0 + 1);
+    const int g0 = rimF(0, j), g1 = rimF(0, j + 1);  // binding side, outward -X
+    t.tri(g0, g1 + 1, g1);
+    t.tri(g0, g0 + 1, g1 + 1);
+  }
+  for (int i = 0; i < qx_; ++i) {
+    const int h0 = rimF(2, i), h1 = rimF(2, i + 1);  // head, outward -Z
+    t.tri(h0, h1, h1 + 1);
+    t.tri(h0, h1 + 1, h0 + 1);
+    const int k0 = rimF(3, i), k1 = rimF(3, i + 1);  // tail, outward +Z
+    t.tri(k0, k1 + 1, k1);
+    t.tri(k0, k0 + 1, k1 + 1);
+  }
+  end(Part::PageRim);
+
+  // Blocks. Ring of the profile, counter-clockwise seen from +Z for the right block:
+  // bottom B0 -> Bm, fore-edge Bm -> Tm, top Tm -> T0, binding face T0 -> B0.
+  for (int s = 0; s < 2; ++s) {
+    const Part top = s == 0 ? Part::LeftTop : Part::RightTop;
+    const Part edges = s == 0 ? Part::LeftEdges : Part::RightEdges;
+    const Part bottom = s == 0 ? Part::LeftBottom : Part::RightBottom;
+    const int chain = chain_[s];
+    if (chain < 2) {
+      for (Part p : {top, edges, bottom}) {
+        begin(p);
+        end(p);
+      }
+      continue;
+    }
+    t.flip = s == 0;
+    const int nt = topCount(chain), nb = bottomCount(chain), m = chain - 1, A = kBindingArc;
+    const int G = groups_[s == 0 ? kLeft : kRight].first_vertex;
+    const int vt = G, vb = G + 2 * nt, vbind = vb + 2 * nb, vfore = vbind + 4, vcap0 = vfore + 4,
+              vcap1 = vcap0 + nb + nt;
+    begin(top);
+    for (int a = 0; a + 1 < nt; ++a)  // ring direction T_{a+1} -> T_a
+      t.side(vt + 2 * (a + 1), vt + 2 * (a + 1) + 1, vt + 2 * a, vt + 2 * a + 1);
+    end(top);
+    begin(edges);
+    t.side(vfore, vfore + 1, vfore + 2, vfore + 3);  // Bm -> Tm
+    for (int cap = 0; cap < 2; ++cap) {
+      const int c = cap == 0 ? vcap0 : vcap1;
+      auto B = [&](int k) { return c + k; };
+      auto T = [&](int a) { return c + nb + a; };
+      // Seen from +Z the ring is counter-clockwise: the far cap (z = H) keeps its order, the
+      // near one (z = 0, outward -Z) is reversed.
+      const bool keep = cap == 1;
+      auto face = [&](int a, int b, int d) { keep ? t.tri(a, b, d) : t.tri(a, d, b); };
+      for (int a = 0; a < A; ++a) face(B(0), T(a + 1), T(a));
+      for (int k = 0; k < m; ++k) {
+        face(B(k), B(k + 1), T(A + k + 1));
+        face(B(k), T(A + k + 1), T(A + k));
+      }
+    }
+    end(edges);
+    begin(bottom);
+    for (int k = 0; k + 1 < nb; ++k) t.side(vb + 2 * k, vb + 2 * k + 1, vb + 2 * k + 2, vb + 2 * k + 3);
+    t.side(vbind, vbind + 1, vbind + 2, vbind + 3);  // T0 -> B0
+    end(bottom);
+    t.flip = false;
+  }
+
+  // Boards: boxes whose XY ring (4 corners) runs counter-clockwise seen from +Z; four sides of
+  // four vertices (lo p, hi p, lo q, hi q) then the two caps of four.
+  begin(Part::Boards);
+  if (cover_ == 2)
+    for (int b = 0; b < 3; ++b) {
+      const int v = groups_[kBoards].first_vertex + b * kBoxVertices;
+      for (int k = 0; k < 4; ++k) t.side(v + 4 * k, v + 4 * k + 1, v + 4 * k + 2, v + 4 * k + 3);
+      const int c0 = v + 16, c1 = v + 20;
+      t.tri(c0, c0 + 2, c0 + 1);  // z0 cap, outward -Z
+      t.tri(c0, c0 + 3, c0 + 2);
+      t.tri(c1, c1 + 1, c1 + 2);  // z1 cap, outward +Z
+      t.tri(c1, c1 + 2, c1 + 3);
+    }
+  end(Part::Boards);
+}
+
+// ---------------------------------------------------------------- geometry (every frame)
+
+void BookMesh::writePage(const sim::Simulation& sim) {
+  GroupInfo& g = groups_[kPage];
+  g.visible = sim.hasActivePage() || sim.midlineCount() == 0;
+  if (!g.visible) return;
+  const sim::SimParams& p = sim.params();
+  const int nx = qx_ + 1, ny = qy_ + 1, nxy = nx * ny;
+  const int leaves = std::max(sim.activeLeaves(), 1);
+  const float half = 0.5f * float(leaves) * float(p.leaf_thickness);
+  const float width = float(p.width);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) nodes_[std::size_t(i * ny + j)] = sim.pageNode(i, j).cast<float>();
+  auto node = [&](int i, int j) -> const V3& { return nodes_[std::size_t(i * ny + j)]; };
+  // Vertex normals from central differences (one-sided at the border); dv x du faces up on
+  // the right block (du = +X, dv = +Z).
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const V3 du = node(std::min(i + 1, qx_), j) - node(std::max(i - 1, 0), j);
+      const V3 dv = node(i, std::min(j + 1, qy_)) - node(i, std::max(j - 1, 0));
+      V3 n = dv.cross(du);
+      const float len = n.norm();
+      n = len > 0.0f ? V3(n / len) : V3(0.0f, 1.0f, 0.0f);
+      normals_[std::size_t(i * ny + j)] = n;
+      top_[std::size_t(i * ny + j)] = node(i, j) + half * n;
+      bottom_[std::size_t(i * ny + j)] = node(i, j) - half * n;
+    }
+  // Each row from the binding to the fore-edge is as long as the page, on both sheets.
+  for (int j = 0; j < ny; ++j) {
+    adaptLength3(&top_[std::size_t(j)], nx, ny, width);
+    adaptLength3(&bottom_[std::size_t(j)], nx, ny, width);
+  }
+  Vertex* v = vertices_.data() + g.first_vertex;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t k = std::size_t(i * ny + j);
+      const float u = float(i) / float(qx_), t = float(j) / float(qy_);
+      put(v[k], top_[k], normals_[k], u, t);
+      put(v[nxy + k], bottom_[k], -normals_[k], 1.0f - u, t);
+    }
+  // Rim: (front, back) pairs; normal along the sheet, out of the edge.
+  Vertex* rim = v + 2 * nxy;
+  const float n_leaves = float(leaves);
+  for (int side = 0; side < 2; ++side) {
+    const int i = side == 0 ? 0 : qx_, inner = side == 0 ? 1 : qx_ - 1;
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t k = std::size_t(i * ny + j);
+      V3 out = node(i, j) - node(inner, j);
+      out -= out.dot(normals_[k]) * normals_[k];
+      const float len = out.norm();
+      out = len > 0.0f ? V3(out / len) : V3(side == 0 ? -1.0f : 1.0f, 0.0f, 0.0f);
+      const float u = float(j) / float(qy_);
+      put(rim[side * 2 * ny + 2 * j], top_[k], out, u, n_leaves);
+      put(rim[side * 2 * ny + 2 * j + 1], bottom_[k], out, u, 0.0f);
+    }
+  }
+  rim += 4 * ny;
+  for (int side = 0; side < 2; ++side) {
+    const int j = side == 0 ? 0 : qy_, inner = side == 0 ? 1 : qy_ - 1;
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t k = std::size_t(i * ny + j);
+      V3 out = node(i, j) - node(i, inner);
+      out -= out.dot(normals_[k]) * normals_[k];
+      const float len = out.norm();
+      out = len > 0.0f ? V3(out / len) : V3(0.0f, 0.0f, side == 0 ? -1.0f : 1.0f);
+      const float u = float(i) / float(qx_);
+      put(rim[side * 2 * nx + 2 * i], top_[k], out, u, n_leaves);
+      put(rim[side * 2 * nx + 2 * i + 1], bottom_[k], out, u, 0.0f);
+    }
+  }
+  g.box.setEmpty();
+  for (int k = 0; k < g.vertex_count; ++k) g.box.extend(Eigen::Map<const V3>(v[k].pos));
+}
+
+void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
+  const int s = side == sim::Side::Left ? 0 : 1;
+  GroupInfo& g = groups_[s == 0 ? kLeft : kRight];
+  const int chain = chain_[s];
+  const int leaves = s == 0 ? sim.leftLeaves() : sim.rightLeaves();
+  g.visible = chain >= 2 && leaves > 0;
+  if (chain < 2) return;
+  const sim::SimParams& p = sim.params();
+  const float W = float(p.width), H = float(p.height), T = float(sim.blockThickness(side));
+  const int b1 = bindingNode(midline_, sim::Side::Left), b2 = bindingNode(midline_, sim::Side::Right);
+  const int nt = topCount(chain), nb = bottomCount(chain), m = chain - 1, A = kBindingArc;
+  // The mirror image of the right block's frame: outward normals of the ring's pieces.
+  const float mirror = s == 0 ? -1.0f : 1.0f;
+  auto node = [&](int k) -> V2 {
+    const int n = s == 0 ? b1 - k : b2 + k;
+    return sim.midlineNode(n).head<2>().cast<float>();
+  };
+  auto chainNormal = [&](int k) -> V2 {  // normal of chain segment k, towards the leaves
+    const V2 d = (node(k + 1) - node(k)).normalized();
+    return mirror * leftOf(d);
+  };
+
+  // Bottom: the chain itself.
+  V2* bot = profile_bottom_.data();
+  for (int k = 0; k < nb; ++k) bot[k] = node(k);
+  // Top: glued to the binding edge at the block's share of it (the left block holds [0, L] of
+  // the edge from b1, the right block [L + n, N]), then round the binding node, then the outer
+  // nodes offset along their normals (averaged between neighbouring segments).
+  V2* top = profile_top_.data();
+  const int total = std::max(p.leaves, 1);
+  const int held = sim.hasActivePage() ? sim.activeLeaves() : 0;
+  const float q = float(sim.leftLeaves() + (s == 1 ? held : 0)) / float(total);
+  const V2 e1 = sim.midlineNode(b1).head<2>().cast<float>(), e2 = sim.midlineNode(b2).head<2>().cast<float>();
+  top[0] = (1.0f - q) * e1 + q * e2;
+  {
+    const V2 b0 = bot[0], n0 = chainNormal(0);
+    V2 d0 = top[0] - b0;
+    const float r0 = d0.norm();
+    d0 = r0 > 0.0f ? V2(d0 / r0) : n0;
+    const float a0 = std::atan2(d0[1], d0[0]);
+    float sweep = std::atan2(n0[1], n0[0]) - a0;
+    constexpr float kPi = 3.14159265358979f;
+    if (sweep > kPi) sweep -= 2.0f * kPi;
+    if (sweep < -kPi) sweep += 2.0f * kPi;
+    for (int a = 1; a <= A; ++a) {
+      const float f = float(a) / float(A);
+      const float ang = a0 + f * sweep, r = r0 + f * (T - r0);
+      top[a] = b0 + r * V2(std::cos(ang), std::sin(ang));
+    }
+  }
+  for (int k = 1; k <= m; ++k) {
+    V2 n = chainNormal(k - 1);
+    if (k < m) n = (n + chainNormal(k)).normalized();
+    top[A + k] = bot[k] + T * n;
+  }
+  // Top and bottom leaves are as long as the page: the fore-edge shears.
+  adaptLength(bot, nb, W);
+  adaptLength(top, nt, W);
+  float* st = profile_top_s_.data();
+  float* sb = profile_bottom_s_.data();
+  st[0] = sb[0] = 0.0f;
+  for (int a = 1; a < nt; ++a) st[a] = st[a - 1] + (top[a] - top[a - 1]).norm();
+  for (int k = 1; k < nb; ++k) sb[k] = sb[k - 1] + (bot[k] - bot[k - 1]).norm();
+
+  // Smooth outward normals along a profile: central differences, outward side of the
+  // direction of travel (mirror * left for the top, which faces the leaves' outside; the
+  // bottom faces the other way).
+  auto profileNormal = [&](const V2* pts, int count, int k, float sign) -> V2 {
+    const V2 d = pts[std::min(k + 1, count - 1)] - pts[std::max(k - 1, 0)];
+    const float len = d.norm();
+    return len > 0.0f ? V2(sign * mirror * leftOf(d / len)) : V2(0.0f, sign);
+  };
+  const float stripes = float(leaves);
+  Vertex* v = vertices_.data() + g.first_vertex;
+  for (int a = 0; a < nt; ++a) {
+    const V3 n = flat(profileNormal(top, nt, a, 1.0f));
+    const float u = s == 0 ? 1.0f - st[a] / W : st[a] / W;
+    put(v[2 * a], at(top[a], 0.0f), n, u, 0.0f);
+    put(v[2 * a + 1], at(top[a], H), n, u, 1.0f);
+  }
+  v += 2 * nt;
+  for (int k = 0; k < nb; ++k) {
+    const V3 n = flat(profileNormal(bot, nb, k, -1.0f));
+    put(v[2 * k], at(bot[k], 0.0f), n, sb[k], 0.0f);
+    put(v[2 * k + 1], at(bot[k], H), n, sb[k], H);
+  }
+  v += 2 * nb;
+  // Flat faces of ring segments P -> Q: outward is right of the direction (mirrored on the left).
+  auto ringOut = [&](const V2& from, const V2& to, const V2& fallback) -> V3 {
+    const V2 d = to - from;
+    const float len = d.norm();
+    return flat(len > 0.0f ? V2(-mirror * leftOf(d / len)) : fallback);
+  };
+  {  // binding face T0 -> B0 (glued to the spine)
+    const V3 n = ringOut(top[0], bot[0], V2(0.0f, -1.0f));
+    const float w = (top[0] - bot[0]).norm();
+    put(v[0], at(top[0], 0.0f), n, w, 0.0f);
+    put(v[1], at(top[0], H), n, w, H);
+    put(v[2], at(bot[0], 0.0f), n, 0.0f, 0.0f);
+    put(v[3], at(bot[0], H), n, 0.0f, H);
+  }
+  v += 4;
+  {  // fore-edge Bm -> Tm
+    const V3 n = ringOut(bot[nb - 1], top[nt - 1], V2(mirror, 0.0f));
+    put(v[0], at(bot[nb - 1], 0.0f), n, 0.0f, 0.0f);
+    put(v[1], at(bot[nb - 1], H), n, 1.0f, 0.0f);
+    put(v[2], at(top[nt - 1], 0.0f), n, 0.0f, stripes);
+    put(v[3], at(top[nt - 1], H), n, 1.0f, stripes);
+  }
+  v += 4;
+  for (int cap = 0; cap < 2; ++cap) {  // head (z = 0) and tail (z = H): the profile itself
+    const float z = cap == 0 ? 0.0f : H;
+    const V3 n(0.0f, 0.0f, cap == 0 ? -1.0f : 1.0f);
+    for (int k = 0; k < nb; ++k) put(v[k], at(bot[k], z), n, sb[k] / W, 0.0f);
+    for (int a = 0; a < nt; ++a) put(v[nb + a], at(top[a], z), n, st[a] / W, stripes);
+    v += nb + nt;
+  }
+  g.box.setEmpty();
+  const Vertex* w = vertices_.data() + g.first_vertex;
+  for (int k = 0; k < g.vertex_count; ++k) g.box.extend(Eigen::Map<const V3>(w[k].pos));
+}
+
+void BookMesh::writeBoards(const sim::Simulation& sim) {
+  GroupInfo& g = groups_[kBoards];
+  g.visible = cover_ == 2 && midline_ >= 4;
+  if (!g.visible) return;
+  const sim::SimParams& p = sim.params();
+  const float h = 0.5f * float(p.cover_thickness), over = float(p.cover_overhang);
+  const float z0 = -over, z1 = float(p.height) + over;
+  const int b1 = bindingNode(midline_, sim::Side::Left), b2 = bindingNode(midline_, sim::Side::Right);
+  const V2 e1 = sim.midlineNode(b1).head<2>().cast<float>(), e2 = sim.midlineNode(b2).head<2>().cast<float>();
+  // The simulation's board is the segment binding node -> cover node, `h` either side (blocks
+  // rest h above it); the spine strip lies under the binding edge.
+  V2 seg[3][2] = {{e1, sim.coverNode(0).head<2>().cast<float>()},
+                  {e2, sim.coverNode(1).head<2>().cast<float>()},
+                  {e1, e2}};
+  {
+    const V2 d = e2 - e1;
+    const float len = d.norm();
+    const V2 up = len > 0.0f ? V2(leftOf(d / len)) : V2(0.0f, 1.0f);
+    seg[2][0] -= h * up;
+    seg[2][1] -= h * up;
+  }
+  Vertex* v = vertices_.data() + g.first_vertex;
+  for (auto& sg : seg) {
+    const V2 d = sg[1] - sg[0];
+    const float len = d.norm();
+    const V2 dir = len > 0.0f ? V2(d / len) : V2(1.0f, 0.0f);
+    const V2 l = leftOf(dir);
+    // Counter-clockwise from +Z: along the right side, across, back along the left side.
+    const V2 ring[4] = {sg[0] - h * l, sg[1] - h * l, sg[1] + h * l, sg[0] + h * l};
+    for (int k = 0; k < 4; ++k) {
+      const V2 a = ring[k], b = ring[(k + 1) % 4];
+      const V2 e = b - a;
+      const float el = e.norm();
+      const V3 n = flat(el > 0.0f ? V2(-leftOf(e / el)) : V2(0.0f, -1.0f));
+      const float u0 = 0.0f, u1 = el;
+      put(v[4 * k + 0], at(a, z0), n, u0, z0);
+      put(v[4 * k + 1], at(a, z1), n, u0, z1);
+      put(v[4 * k + 2], at(b, z0), n, u1, z0);
+      put(v[4 * k + 3], at(b, z1), n, u1, z1);
+    }
+    for (int k = 0; k < 4; ++k) {
+      put(v[16 + k], at(ring[k], z0), V3(0.0f, 0.0f, -1.0f), ring[k][0], ring[k][1]);
+      put(v[20 + k], at(ring[k], z1), V3(0.0f, 0.0f, 1.0f), ring[k][0], ring[k][1]);
+    }
+    v += kBoxVertices;
+  }
+  g.box.setEmpty();
+  const Vertex* w = vertices_.data() + g.first_vertex;
+  for (int k = 0; k < g.vertex_count; ++k) g.box.extend(Eigen::Map<const V3>(w[k].pos));
+}
+
+void BookMesh::setRanges(const sim::Simulation& sim) {
+  const int L = sim.leftLeaves(), n = sim.hasActivePage() ? sim.activeLeaves() : 0;
+  auto set = [&](Part part, bool present, int page) {
+    DrawRange& r = ranges_[int(part)];
+    r.index_count = present ? full_count_[int(part)] : 0;
+    r.page = page;
+  };
+  const bool page = groups_[kPage].visible, left = groups_[kLeft].visible, right = groups_[kRight].visible;
+  set(Part::PageFront, page, page ? 2 * L : -1);
+  set(Part::PageBack, page, page ? 2 * (L + std::max(n, 1) - 1) + 1 : -1);
+  set(Part::PageRim, page, -1);
+  set(Part::LeftTop, left, left ? 2 * L - 1 : -1);
+  set(Part::LeftEdges, left, -1);
+  set(Part::LeftBottom, left, -1);
+  set(Part::RightTop, right, right ? 2 * (L + n) : -1);
+  set(Part::RightEdges, right, -1);
+  set(Part::RightBottom, right, -1);
+  set(Part::Boards, groups_[kBoards].visible, -1);
+}
+
+bool BookMesh::update(const sim::Simulation& sim) {
+  std::array<bool, kGroups> was{};
+  std::array<Eigen::AlignedBox3f, kGroups> old_box;
+  for (int g = 0; g < kGroups; ++g) {
+    was[g] = groups_[g].visible;
+    old_box[g] = groups_[g].box;
+  }
+  const std::array<DrawRange, kPartCount> old_ranges = ranges_;
+  writePage(sim);
+  writeBlock(sim, sim::Side::Left);
+  writeBlock(sim, sim::Side::Right);
+  writeBoards(sim);
+  setRanges(sim);
+
+  span_count_ = 0;
+  changed_box_.setEmpty();
+  book_box_.setEmpty();
+  for (int g = 0; g < kGroups; ++g) {
+    GroupInfo& gi = groups_[g];
+    const std::size_t bytes = std::size_t(gi.vertex_count) * sizeof(Vertex);
+    Vertex* now = vertices_.data() + gi.first_vertex;
+    Vertex* before = previous_.data() + gi.first_vertex;
+    const bool moved = gi.visible && bytes > 0 && std::memcmp(now, before, bytes) != 0;
+    if (moved) {
+      spans_[span_count_++] = {gi.first_vertex, gi.vertex_count};
+      std::memcpy(before, now, bytes);
+    }
+    if (moved || was[g] != gi.visible) {
+      if (was[g]) changed_box_.extend(old_box[g]);
+      if (gi.visible) changed_box_.extend(gi.box);
+    }
+    if (gi.visible) book_box_.extend(gi.box);
+  }
+  bool ranges_changed = false;
+  for (int k = 0; k < kPartCount; ++k)
+    ranges_changed |= ranges_[k].index_count != old_ranges[k].index_count || ranges_[k].page != old_ranges[k].page;
+  if (ranges_changed && changed_box_.isEmpty()) {
+    // A page number changed with no geometry moving (not expected from the simulation, which
+    // always moves a block when its leaves change): damage the parts that show images.
+    for (int g = 0; g < kGroups; ++g)
+      if (groups_[g].visible) changed_box_.extend(groups_[g].box);
+  }
+  return span_count_ > 0 || ranges_changed || !changed_box_.isEmpty();
+}
+
+}  // namespace folio::mesh
