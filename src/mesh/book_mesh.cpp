@@ -105,7 +105,7 @@ BookMesh::BookMesh(const sim::Simulation& sim)
     first += g.vertex_count;
   }
   vertices_.assign(std::size_t(first), Vertex{});
-  previous_ = vertices_;
+  moved_.assign(std::size_t(first), 0);
 
   const int scratch = std::max({nx * ny, 2 * topCount(std::max(chain_[0], chain_[1])), 8});
   nodes_.resize(std::size_t(nx * ny));
@@ -124,6 +124,7 @@ BookMesh::BookMesh(const sim::Simulation& sim)
   writeBoards(sim);
   setRanges(sim);
   previous_ = vertices_;
+  shown_ = vertices_;
   span_count_ = 0;
   changed_box_.setEmpty();
   book_box_.setEmpty();
@@ -520,11 +521,7 @@ void BookMesh::setRanges(const sim::Simulation& sim) {
 
 bool BookMesh::update(const sim::Simulation& sim) {
   std::array<bool, kGroups> was{};
-  std::array<Eigen::AlignedBox3f, kGroups> old_box;
-  for (int g = 0; g < kGroups; ++g) {
-    was[g] = groups_[g].visible;
-    old_box[g] = groups_[g].box;
-  }
+  for (int g = 0; g < kGroups; ++g) was[g] = groups_[g].visible;
   const std::array<DrawRange, kPartCount> old_ranges = ranges_;
   writePage(sim);
   writeBlock(sim, sim::Side::Left);
@@ -532,33 +529,68 @@ bool BookMesh::update(const sim::Simulation& sim) {
   writeBoards(sim);
   setRanges(sim);
 
+  // Vertex spans: exact, for the upload.
   span_count_ = 0;
-  changed_box_.setEmpty();
   book_box_.setEmpty();
   for (int g = 0; g < kGroups; ++g) {
     GroupInfo& gi = groups_[g];
     const std::size_t bytes = std::size_t(gi.vertex_count) * sizeof(Vertex);
     Vertex* now = vertices_.data() + gi.first_vertex;
     Vertex* before = previous_.data() + gi.first_vertex;
-    const bool moved = gi.visible && bytes > 0 && std::memcmp(now, before, bytes) != 0;
-    if (moved) {
+    if (gi.visible && bytes > 0 && std::memcmp(now, before, bytes) != 0) {
       spans_[span_count_++] = {gi.first_vertex, gi.vertex_count};
       std::memcpy(before, now, bytes);
     }
-    if (moved || was[g] != gi.visible) {
-      if (was[g]) changed_box_.extend(old_box[g]);
-      if (gi.visible) changed_box_.extend(gi.box);
-    }
     if (gi.visible) book_box_.extend(gi.box);
   }
+
+  // Damage: triangles with a corner that moved past the tolerance, before and after.
+  changed_box_.setEmpty();
+  auto extendShown = [&](int first, int count) {
+    for (int v = first; v < first + count; ++v) changed_box_.extend(Eigen::Map<const V3>(shown_[std::size_t(v)].pos));
+  };
+  for (int g = 0; g < kGroups; ++g) {
+    const GroupInfo& gi = groups_[g];
+    if (was[g] && !gi.visible) extendShown(gi.first_vertex, gi.vertex_count);  // where it was
+    if (!gi.visible) continue;
+    if (!was[g])  // appeared: only where it is now
+      std::copy(vertices_.begin() + gi.first_vertex, vertices_.begin() + gi.first_vertex + gi.vertex_count,
+                shown_.begin() + gi.first_vertex);
+    for (int v = gi.first_vertex; v < gi.first_vertex + gi.vertex_count; ++v) {
+      const Vertex& a = vertices_[std::size_t(v)];
+      const Vertex& b = shown_[std::size_t(v)];
+      const V3 dp = Eigen::Map<const V3>(a.pos) - Eigen::Map<const V3>(b.pos);
+      const V3 dn = Eigen::Map<const V3>(a.normal) - Eigen::Map<const V3>(b.normal);
+      moved_[std::size_t(v)] = !was[g] || dp.squaredNorm() > kDamageTolerance * kDamageTolerance ||
+                               dn.squaredNorm() > kNormalTolerance * kNormalTolerance;
+    }
+  }
+  for (const DrawRange& r : ranges_)
+    for (int k = r.first_index; k < r.first_index + r.index_count; k += 3) {
+      const std::uint16_t* t = indices_.data() + k;
+      if (!(moved_[t[0]] | moved_[t[1]] | moved_[t[2]])) continue;
+      for (int c = 0; c < 3; ++c) {
+        changed_box_.extend(Eigen::Map<const V3>(vertices_[t[c]].pos));
+        changed_box_.extend(Eigen::Map<const V3>(shown_[t[c]].pos));
+      }
+    }
+  for (int g = 0; g < kGroups; ++g) {
+    const GroupInfo& gi = groups_[g];
+    if (!gi.visible) continue;
+    for (int v = gi.first_vertex; v < gi.first_vertex + gi.vertex_count; ++v)
+      if (moved_[std::size_t(v)]) shown_[std::size_t(v)] = vertices_[std::size_t(v)];
+  }
+
   bool ranges_changed = false;
   for (int k = 0; k < kPartCount; ++k)
     ranges_changed |= ranges_[k].index_count != old_ranges[k].index_count || ranges_[k].page != old_ranges[k].page;
-  if (ranges_changed && changed_box_.isEmpty()) {
-    // A page number changed with no geometry moving (not expected from the simulation, which
-    // always moves a block when its leaves change): damage the parts that show images.
-    for (int g = 0; g < kGroups; ++g)
-      if (groups_[g].visible) changed_box_.extend(groups_[g].box);
+  if (ranges_changed) {
+    // A part's image changed (a page number moved on): its whole surface is damaged.
+    for (int k = 0; k < kPartCount; ++k)
+      if (ranges_[k].page != old_ranges[k].page && ranges_[k].index_count > 0)
+        for (int i = ranges_[k].first_index; i < ranges_[k].first_index + ranges_[k].index_count; ++i) {
+          changed_box_.extend(Eigen::Map<const V3>(vertices_[indices_[std::size_t(i)]].pos));
+        }
   }
   return span_count_ > 0 || ranges_changed || !changed_box_.isEmpty();
 }

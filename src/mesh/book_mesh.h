@@ -92,6 +92,10 @@ class BookMesh {
  public:
   // Upsampled directions at each block's binding node (the rounded profile).
   static constexpr int kBindingArc = 5;
+  // Screen damage thresholds (see changedBox()): 20 um is a fraction of a pixel for a book
+  // filling a 1872-pixel display (about 170 um a pixel).
+  static constexpr float kDamageTolerance = 20e-6f;
+  static constexpr float kNormalTolerance = 2e-3f;
 
   // Sizes every buffer for `sim` and builds the first frame. Works for book scenes and for a
   // validation sheet (no midline: the page alone). After construction changedSpans() covers
@@ -114,9 +118,12 @@ class BookMesh {
   // Vertex runs rewritten by the last update() (at most one per group: page, left block, right
   // block, boards), ascending and disjoint; empty when nothing changed.
   std::span<const VertexSpan> changedSpans() const { return {spans_.data(), std::size_t(span_count_)}; }
-  // World-space box of what changed on screen in the last update(): where the changed geometry
-  // was before and where it is now (a page that vanished damages where it was). Empty box
-  // (isEmpty()) when nothing changed.
+  // World-space box of what changed on screen in the last update(): every triangle with a corner
+  // that moved, where it was drawn and where it is now (a page that vanished damages where it
+  // was). A corner counts as moved once it is kDamageTolerance from where it was last damaged
+  // (or its normal turned by more than about kNormalTolerance rad), so sub-pixel creep of a
+  // block does not damage the screen every frame but never adds up to more than that. Empty
+  // (isEmpty()) when nothing changed on screen.
   const Eigen::AlignedBox3f& changedBox() const { return changed_box_; }
   // Box of everything drawn this frame.
   const Eigen::AlignedBox3f& bookBox() const { return book_box_; }
@@ -139,7 +146,9 @@ class BookMesh {
   int qx_ = 0, qy_ = 0, midline_ = 0, cover_ = 0;
   int chain_[2] = {0, 0};  // midline nodes of each block's chain, binding node first
 
-  std::vector<Vertex> vertices_, previous_;
+  std::vector<Vertex> vertices_, previous_;  // now, and as last reported in changedSpans()
+  std::vector<Vertex> shown_;                 // as last counted in changedBox()
+  std::vector<std::uint8_t> moved_;
   std::vector<std::uint16_t> indices_;
   std::array<DrawRange, kPartCount> ranges_{};
   std::array<int, kPartCount> full_count_{};  // index count of each part when present

@@ -1,0 +1,59 @@
+// BookMesh::update() timings on the sample book: the bundled turn gesture replayed through the
+// gesture driver, one simulation step and one mesh update per 1/60 s frame, 600 frames. Prints
+// the median and p90 update time with and without an active page, and the vertex bytes a frame
+// rewrites. Not a test. Build and run:
+//   cmake --build build/host --target bench_mesh && build/host/tests/unit/mesh/bench_mesh
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "book/book_file.h"
+#include "input/gesture_driver.h"
+#include "mesh/book_mesh.h"
+#include "sim/simulation.h"
+
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::size_t(q * double(v.size() - 1))];
+}
+
+}  // namespace
+
+int main() {
+  using namespace folio;
+  const std::string dir = FOLIO_SOURCE_DIR;
+  auto sim = sim::createSimulation(book::loadSceneFile(dir + "/assets/sample/book.ini"));
+  input::GestureDriver driver(*sim, input::GestureDriver::defaultCamera(*sim, 1404.0f / 1872.0f));
+  const auto events = input::loadGestureFile(dir + "/assets/sample/turn.gesture");
+  mesh::BookMesh mesh(*sim);
+  std::vector<double> with_page, without_page, bytes;
+  const double dt_ms = sim->params().dt * 1e3;
+  std::size_t next = 0;
+  for (int f = 0; f < 600; ++f) {
+    while (next < events.size() && events[next].t_ms <= f * dt_ms) driver.apply(events[next++]);
+    sim->step();
+    const auto t0 = std::chrono::steady_clock::now();
+    mesh.update(*sim);
+    const auto t1 = std::chrono::steady_clock::now();
+    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    (sim->hasActivePage() ? with_page : without_page).push_back(us);
+    double b = 0;
+    for (const auto& s : mesh.changedSpans()) b += double(s.count) * sizeof(mesh::Vertex);
+    bytes.push_back(b);
+  }
+  std::printf("sample book: %d vertices (%zu bytes), %d indices, grid %dx%d, midline %d\n",
+              mesh.vertexCount(), std::size_t(mesh.vertexCount()) * sizeof(mesh::Vertex), mesh.indexCount(),
+              sim->gridX(), sim->gridY(), sim->midlineCount());
+  std::printf("update() with active page:    %4zu frames, median %.1f us, p90 %.1f us\n", with_page.size(),
+              percentile(with_page, 0.5), percentile(with_page, 0.9));
+  std::printf("update() without active page: %4zu frames, median %.1f us, p90 %.1f us\n", without_page.size(),
+              percentile(without_page, 0.5), percentile(without_page, 0.9));
+  std::printf("vertex bytes rewritten per frame: median %.0f, max %.0f\n", percentile(bytes, 0.5),
+              percentile(bytes, 1.0));
+  return 0;
+}
