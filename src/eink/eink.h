@@ -59,7 +59,7 @@ struct Update {
 };
 
 // Per-frame decisions; allocation-free. Rules:
-//  - the first frame is a full refresh (the panel's content is unknown);
+//  - the first frame is a full refresh, moving or not (the panel's content is unknown);
 //  - while moving (and animate): kFast frames (every fast_frame_every-th) of this frame's damage
 //    united with the previous drawn frame's (so what the mover left behind is cleared);
 //    frames skipped in between add their damage to the next drawn one;
@@ -91,7 +91,8 @@ class UpdatePolicy {
   Rect last_fast_;          // region of the last kFast frame (cleared by the next one)
   int moving_frames_ = 0;   // frames of the current motion
   int turns_since_refresh_ = 0;
-  bool refresh_pending_ = true;  // first frame: full refresh
+  bool first_ = true;            // the first frame is a full refresh, moving or not
+  bool refresh_pending_ = false;
   bool was_moving_ = false;
 };
 
