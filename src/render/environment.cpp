@@ -26,13 +26,13 @@ Eigen::Vector3f direction(float u, float v) {  // lat-long cell centre -> unit d
 Eigen::Vector3f environmentRadiance(const Eigen::Vector3f& dir) {
   const float up = dir.y();
   // Ceiling and walls: cool white, brighter towards the zenith; table: warm and dim.
-  const Eigen::Vector3f ceiling(0.55f, 0.58f, 0.62f), wall(0.30f, 0.30f, 0.29f),
-      table(0.16f, 0.12f, 0.09f);
+  const Eigen::Vector3f ceiling(0.36f, 0.38f, 0.41f), wall(0.20f, 0.20f, 0.19f),
+      table(0.11f, 0.08f, 0.06f);
   Eigen::Vector3f c = up >= 0.0f ? Eigen::Vector3f(wall + (ceiling - wall) * std::sqrt(up))
                                  : Eigen::Vector3f(wall + (table - wall) * std::min(1.0f, -4.0f * up));
   // A window behind the reader's left shoulder, high up: a soft bright lobe.
   const Eigen::Vector3f window = Eigen::Vector3f(-0.35f, 0.75f, 0.55f).normalized();
-  c += Eigen::Vector3f(1.6f, 1.55f, 1.45f) * std::exp(6.0f * (dir.dot(window) - 1.0f));
+  c += Eigen::Vector3f(1.0f, 0.97f, 0.9f) * std::exp(6.0f * (dir.dot(window) - 1.0f));
   return c;
 }
 

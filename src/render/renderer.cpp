@@ -112,13 +112,14 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
          glGetUniformLocation(p, "u_albedo"),        glGetUniformLocation(p, "u_other"),
          glGetUniformLocation(p, "u_shadow"),        glGetUniformLocation(p, "u_env_spec"),
          glGetUniformLocation(p, "u_material"),      glGetUniformLocation(p, "u_tint"),
-         glGetUniformLocation(p, "u_transmit"),      glGetUniformLocation(p, "u_eye"),
+         glGetUniformLocation(p, "u_transmit"),      glGetUniformLocation(p, "u_diffuse"),
+         glGetUniformLocation(p, "u_eye"),
          glGetUniformLocation(p, "u_light_pos"),     glGetUniformLocation(p, "u_light_intensity"),
          glGetUniformLocation(p, "u_sh"),            glGetUniformLocation(p, "u_env_scale"),
          glGetUniformLocation(p, "u_roughness"),     glGetUniformLocation(p, "u_f0"),
          glGetUniformLocation(p, "u_shadow_on"),     glGetUniformLocation(p, "u_shadow_packed"),
          glGetUniformLocation(p, "u_shadow_texel"),  glGetUniformLocation(p, "u_shadow_bias"),
-         glGetUniformLocation(p, "u_exposure")};
+         glGetUniformLocation(p, "u_exposure"),      glGetUniformLocation(p, "u_block_top")};
   shadow_vp_ = glGetUniformLocation(shadow_prog_, "u_light_view_proj");
   shadow_packed_u_ = glGetUniformLocation(shadow_prog_, "u_packed");
   copy_scene_ = glGetUniformLocation(copy_prog_, "u_scene");
@@ -183,6 +184,7 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   }
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target_fbo));
 
+  block_top_ = blockTops(mesh);
   // Pages for the opening, and the ones a turn either way shows next.
   int visible[4], ahead[4];
   pagesInView(mesh, visible, ahead);
@@ -268,11 +270,35 @@ void Renderer::upload(const mesh::BookMesh& mesh) {
       glBufferSubData(GL_ARRAY_BUFFER, GLintptr(s.first * sizeof(mesh::Vertex)),
                       GLsizeiptr(s.count * sizeof(mesh::Vertex)), mesh.vertices() + s.first);
   if (!mesh.changedSpans().empty()) shadow_stale_ = true;
+  // The mesh's changed box holds what moved; a part whose normals turned without its vertices
+  // moving much changes its shading too, so the damage also covers the rewritten vertices where
+  // they are now and where they were at the last upload.
+  Eigen::AlignedBox3f now;
+  for (const mesh::VertexSpan& s : mesh.changedSpans())
+    for (int i = s.first; i < s.first + s.count; ++i)
+      now.extend(Eigen::Vector3f(mesh.vertices()[i].pos));
+  changed_reach_ = mesh.changedBox();
+  if (!now.isEmpty()) changed_reach_.extend(now);
+  if (!last_spans_box_.isEmpty() && !changed_reach_.isEmpty()) changed_reach_.extend(last_spans_box_);
+  last_spans_box_ = now;
+  block_top_ = blockTops(mesh);
+}
+
+Eigen::Vector2f Renderer::blockTops(const mesh::BookMesh& mesh) {
+  Eigen::Vector2f top(0.0f, 0.0f);
+  for (int side = 0; side < 2; ++side) {
+    const mesh::DrawRange& r = mesh.range(side == 0 ? Part::LeftTop : Part::RightTop);
+    float y = 0.0f;
+    for (int i = r.first_index; i < r.first_index + r.index_count; ++i)
+      y = std::max(y, mesh.vertices()[mesh.indices()[i]].pos[1]);
+    top[side] = y;
+  }
+  return top;
 }
 
 Rect Renderer::damage(const mesh::BookMesh& mesh, const view::Camera& camera) const {
-  const Eigen::AlignedBox3f& box = mesh.changedBox();
-  if (box.isEmpty()) return {};
+  if (mesh.changedBox().isEmpty()) return {};
+  const Eigen::AlignedBox3f box = changed_reach_.isEmpty() ? mesh.changedBox() : changed_reach_;
   // The changed box's shadow on the table plane (y = 0) from the point light.
   Eigen::AlignedBox3f reach = box;
   for (int c = 0; c < 8; ++c) {
@@ -376,6 +402,7 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
   glUniform1f(su_.shadow_texel, 1.0f / float(std::max(64, options_.shadow_size)));
   glUniform1f(su_.shadow_bias, shadow_bias_);
   glUniform1f(su_.exposure, options_.exposure);
+  glUniform2f(su_.block_top, block_top_.x(), block_top_.y());
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_2D, shadow_tex_);
   glActiveTexture(GL_TEXTURE3);
@@ -392,7 +419,9 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
     const Eigen::Vector3f& tint = material == 1.0f ? kEdges : material == 2.0f ? kBoard : kPaper;
     glUniform1f(su_.material, material);
     glUniform3fv(su_.tint, 1, tint.data());
+    const bool block_top = r.part == Part::LeftTop || r.part == Part::RightTop;
     glUniform1f(su_.transmit, active_side ? transmit_ : 0.0f);
+    glUniform1f(su_.diffuse, active_side ? 1.0f - transmit_ : block_top ? block_diffuse_ : 1.0f);
     if (material == 0.0f) {
       const int other = r.part == Part::PageFront ? back_page : r.part == Part::PageBack ? front_page : r.page;
       glActiveTexture(GL_TEXTURE0);
@@ -425,6 +454,10 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   const int held = front.index_count > 0
                        ? std::max(1, (mesh.range(Part::PageBack).page - 1) / 2 - front.page / 2 + 1)
                        : 1;
+  // The blocks' top leaves always use the paper's one-leaf T (what the translucency switch turns
+  // off is the active page's transmission only).
+  const float t1 = float(std::exp(-options_.translucency_alpha * options_.leaf_thickness_um));
+  block_diffuse_ = 1.0f - t1 + t1 * t1 * kPaper.mean();
   transmit_ = options_.translucency
                   ? float(std::exp(-options_.translucency_alpha * options_.leaf_thickness_um * held))
                   : 0.0f;

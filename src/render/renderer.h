@@ -40,11 +40,11 @@ struct RendererOptions {
   int page_texture_size = 0;            // longest side; 0: from the display (pageTextureSize)
   int shadow_size = 1024;               // shadow map, square
   bool shadows = true;
-  bool translucency = true;             // off: k_t = 0, k_d = 1 - F (tests compare the two)
+  bool translucency = true;             // off: the active page opaque, k_t = 0, k_d = 1 - F
   bool eink = false;                    // draw() will be asked for Gray16 / Mono
   bool force_packed_depth = false;      // use the RGBA-packed shadow map even with depth textures
   std::optional<Eigen::Vector3f> light_position;  // world m; default above the left shoulder
-  float light_irradiance = 1.3f;        // of the point light at the book's centre
+  float light_irradiance = 2.0f;        // of the point light at the book's centre
   float exposure = 1.0f;
   float roughness = 0.6f;               // paper's GGX roughness
   Eigen::Vector3f clear_color{0.13f, 0.14f, 0.16f};  // sRGB background
@@ -96,8 +96,8 @@ class Renderer {
  private:
   struct SceneUniforms {
     GLint view_proj, light_view_proj, albedo, other, shadow, env_spec, material, tint, transmit,
-        eye, light_pos, light_intensity, sh, env_scale, roughness, f0, shadow_on, shadow_packed,
-        shadow_texel, shadow_bias, exposure;
+        diffuse, eye, light_pos, light_intensity, sh, env_scale, roughness, f0, shadow_on, shadow_packed,
+        shadow_texel, shadow_bias, exposure, block_top;
   };
   void buildShadowMap();
   void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
@@ -119,9 +119,11 @@ class Renderer {
   bool packed_ = false, offscreen_ = false, shadow_stale_ = true;
   Eigen::Vector3f light_pos_ = Eigen::Vector3f::Zero();
   Eigen::Matrix4f light_view_proj_ = Eigen::Matrix4f::Identity();
-  float shadow_bias_ = 0.002f, transmit_ = 0.0f;
+  float shadow_bias_ = 0.002f, transmit_ = 0.0f, block_diffuse_ = 1.0f;
   int page_tex_w_ = 0, page_tex_h_ = 0;
-  Eigen::AlignedBox3f book_box_;
+  Eigen::AlignedBox3f book_box_, changed_reach_, last_spans_box_;
+  Eigen::Vector2f block_top_ = Eigen::Vector2f::Zero();
+  static Eigen::Vector2f blockTops(const mesh::BookMesh& mesh);
 };
 
 }  // namespace folio::render

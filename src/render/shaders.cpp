@@ -6,9 +6,11 @@
 //   k_d = (1 - F_Schlick) (1 - e^{-alpha t})       (what is not transmitted is diffusely reflected)
 //   k_s = F_Schlick
 // with t the page's thickness (leaves held x leaf thickness) and alpha the paper preset's
-// material parameter. u_transmit = e^{-alpha t} on the active page; on the blocks' top leaves the
-// light that passes the leaf comes back from the leaves below, so there u_transmit = 0 and
-// k_d = 1 - F (no light reaches them from behind).
+// material parameter: u_transmit = e^{-alpha t} and u_diffuse = 1 - e^{-alpha t} on the active page.
+// A block's top leaf has no light behind it (u_transmit = 0), but what it transmits is reflected
+// by the leaf below and comes back through it once more: u_diffuse = (1 - T) + T^2 rho
+// (T = e^{-alpha t}, rho the paper's albedo, one bounce) - so a page that lands on a block
+// brightens only a little, as a real leaf does. Other parts: u_diffuse = 1.
 #include "render/shaders.h"
 
 namespace folio::render::shaders {
@@ -53,6 +55,7 @@ uniform sampler2D u_env_spec;   // prefiltered environment, lat-long, radiance /
 uniform float u_material;       // 0 page image, 1 leaf-edge stripes, 2 board, 3 plain paper
 uniform vec3 u_tint;            // linear albedo of the paper or board
 uniform float u_transmit;       // e^{-alpha t} on the active page, 0 on opaque parts
+uniform float u_diffuse;        // weight of the diffuse reflection after (1 - F), see renderer.cpp
 uniform vec3 u_eye;
 uniform vec3 u_light_pos;
 uniform vec3 u_light_intensity; // radiant intensity: irradiance at distance d is I / d^2
@@ -65,6 +68,7 @@ uniform float u_shadow_packed;
 uniform float u_shadow_texel;
 uniform float u_shadow_bias;
 uniform float u_exposure;
+uniform vec2 u_block_top;       // height of the left (x < 0) and right block's top leaf
 
 const float PI = 3.14159265;
 
@@ -150,22 +154,32 @@ void main() {
 
   // Front: Lambert + Cook-Torrance (Eq. 15), k_d as Eq. 17, k_s = F.
   float f_front = fresnel(dot(h, v));
-  float kd = (1.0 - f_front) * (1.0 - u_transmit);
+  float kd = (1.0 - f_front) * u_diffuse;
   vec3 color = vec3(0.0);
   if (nl > 0.0) {
     float spec = ggx(max(dot(n, h), 0.0), a) * smith(nl, nv, u_roughness) / (4.0 * nl * nv);
     color += (kd * albedo / PI + vec3(f_front * spec)) * e_light * nl;
   }
   // Back: light entering the other side, through the other side's print and this side's (Eq. 16).
-  float nl_back = -nl;
-  if (u_transmit > 0.0 && nl_back > 0.0) {
-    float kt = (1.0 - fresnel(nl_back)) * u_transmit;
-    color += kt * albedo * other / PI * e_light * nl_back;
+  // Close to a block the other side faces the block's top leaf, not the room: what reaches it
+  // is then the light this leaf let through, reflected by the leaf below (the blocks' one-bounce
+  // model), blended over the first 2 cm above the block.
+  vec3 e_front = irradiance(n) + e_light * max(nl, 0.0);
+  float open_back = 1.0;
+  if (u_transmit > 0.0) {
+    float top = v_world.x < 0.0 ? u_block_top.x : u_block_top.y;
+    open_back = smoothstep(0.002, 0.02, v_world.y - top);
+    float nl_back = -nl;
+    if (nl_back > 0.0) {
+      float kt = (1.0 - fresnel(nl_back)) * u_transmit;
+      color += kt * albedo * other / PI * e_light * nl_back * open_back;
+    }
+    vec3 e_back = mix(u_transmit * u_tint * e_front, irradiance(-n), open_back);
+    color += u_transmit * (1.0 - u_f0) * albedo * other / PI * e_back;
   }
   // Environment: diffuse from the SH irradiance, specular from the prefiltered map.
   float f_env = u_f0 + (max(1.0 - u_roughness, u_f0) - u_f0) * pow(1.0 - nv, 5.0);
-  color += (1.0 - f_env) * (1.0 - u_transmit) * albedo / PI * irradiance(n);
-  color += u_transmit * (1.0 - u_f0) * albedo * other / PI * irradiance(-n);
+  color += (1.0 - f_env) * u_diffuse * albedo / PI * irradiance(n);
   color += f_env * envSpecular(reflect(-v, n));
 
   gl_FragColor = vec4(toSrgb(clamp(color * u_exposure, 0.0, 1.0)), 1.0);

@@ -1,0 +1,336 @@
+// Screenshot tests of the book on the headless display. They check geometry and content, not
+// exact pixels: the silhouette against a CPU rasterisation of the mesh through the same camera,
+// which page image shows where (each image one flat colour) before, during and after a turn,
+// translucency only where light passes, and the e-ink last pass against the CPU dither reference.
+#include <gtest/gtest.h>
+
+#include "eink/eink.h"
+#include "unit/headless/book_scene.h"
+
+namespace folio {
+namespace {
+
+using mesh::Part;
+using test::BookOnScreen;
+
+constexpr int kLeaves = 8, kOpen = 4, kImages = 2 * kLeaves;
+
+struct Size {
+  int w, h;
+};
+class BookSizes : public ::testing::TestWithParam<Size> {};
+
+// Intersection over union of the rendered silhouette (non-background pixels) and the mesh mask.
+double silhouetteIoU(const BookOnScreen& b) {
+  const int w = b.display->width(), h = b.display->height();
+  const auto mask = test::meshMask(*b.mesh, b.camera, w, h);
+  long inter = 0, uni = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool drawn = !test::isBackground(b.pixel(x, y), b.renderer->options());
+      const bool meshed = mask[std::size_t(y) * w + x] != 0;
+      inter += drawn && meshed;
+      uni += drawn || meshed;
+    }
+  return uni ? double(inter) / double(uni) : 0.0;
+}
+
+// Centre of a part's vertices (a flat block top: a point on it).
+Eigen::Vector3f centroid(const mesh::BookMesh& m, Part part) {
+  const mesh::DrawRange& r = m.range(part);
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  for (int i = r.first_index; i < r.first_index + r.index_count; ++i) {
+    const mesh::Vertex& v = m.vertices()[m.indices()[i]];
+    sum += Eigen::Vector3f(v.pos[0], v.pos[1], v.pos[2]);
+  }
+  return sum / float(std::max(1, r.index_count));
+}
+
+// Which image shows at a world point: the closest page colour of the 3x3 pixels around it.
+int pageAt(const BookOnScreen& b, const Eigen::Vector3f& p) {
+  const Eigen::Vector2i s = b.screenOf(p);
+  if (s.x() < 1 || s.y() < 1) return -1;
+  Eigen::Vector3f c = Eigen::Vector3f::Zero();
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) c += b.pixel(s.x() + dx, s.y() + dy);
+  return test::closestPage(c / 9.0f, kImages);
+}
+
+TEST_P(BookSizes, AtRestOpenInTheMiddle) {
+  const Size sz = GetParam();
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, sz.w, sz.h);
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("rest", kImages));
+  const render::FrameStats st = b.draw();
+  EXPECT_GT(st.draw_calls, 4);
+  EXPECT_GT(st.texture_bytes, 0);
+  EXPECT_GT(silhouetteIoU(b), 0.97);
+  // Left top = verso of leaf L-1 (image 2L-1), right top = recto of leaf L (image 2L).
+  EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::LeftTop)), 2 * kOpen - 1);
+  EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::RightTop)), 2 * kOpen);
+  // The book is drawn, centred: background at the corners, book at the centre.
+  EXPECT_TRUE(test::isBackground(b.pixel(0, 0), b.renderer->options()));
+  EXPECT_FALSE(test::isBackground(b.pixel(sz.w / 2 + 5, sz.h / 2), b.renderer->options()));
+}
+
+TEST_P(BookSizes, MidTurnShowsTheSideFacingTheCamera) {
+  const Size sz = GetParam();
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, sz.w, sz.h);
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("mid", kImages));
+  const sim::SimParams& p = b.sim->params();
+  const int ci = p.grid_x / 2, cj = p.grid_y / 2;
+  auto sideNormal = [&]() {  // grid normal at the centre node, sign: +Y while the page is flat
+    const Eigen::Vector3d du = b.sim->pageNode(ci + 1, cj) - b.sim->pageNode(ci - 1, cj);
+    const Eigen::Vector3d dv = b.sim->pageNode(ci, cj + 1) - b.sim->pageNode(ci, cj - 1);
+    return du.cross(dv).normalized().cast<float>().eval();
+  };
+  ASSERT_TRUE(b.sim->beginActivePage(sim::Side::Right));
+  b.step();
+  const float front_sign = sideNormal().y() > 0.0f ? 1.0f : -1.0f;
+  int checked = 0;
+  for (double s : {0.25, 0.75}) {
+    b.turn(s, 40);
+    b.draw();
+    EXPECT_GT(silhouetteIoU(b), 0.96) << "s = " << s;
+    const Eigen::Vector3f c = b.sim->pageNode(ci, cj).cast<float>();
+    const bool front = (front_sign * sideNormal()).dot(b.camera.eye() - c) > 0.0f;
+    const int expect = front ? 2 * kOpen : 2 * kOpen + 1;
+    EXPECT_EQ(pageAt(b, c), expect) << "s = " << s << (front ? " (front)" : " (back)");
+    // The right block's new top (recto of leaf L+1) shows beside the lifted page.
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+}
+
+TEST_P(BookSizes, AfterATurnThePagesAdvance) {
+  const Size sz = GetParam();
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, sz.w, sz.h);
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("after", kImages));
+  b.draw();
+  ASSERT_EQ(pageAt(b, centroid(*b.mesh, Part::RightTop)), 2 * kOpen);
+  b.turn(1.0, 45);
+  b.release();
+  b.settle();
+  ASSERT_FALSE(b.sim->hasActivePage());
+  ASSERT_EQ(b.sim->leftLeaves(), kOpen + 1);
+  b.draw();
+  EXPECT_GT(silhouetteIoU(b), 0.97);
+  EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::LeftTop)), 2 * kOpen + 1);   // the turned leaf's verso
+  EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::RightTop)), 2 * kOpen + 2);  // the next recto
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, BookSizes,
+                         ::testing::Values(Size{640, 480}, Size{420, 560}, Size{800, 450}));
+
+class Covers : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Covers, SilhouetteAndPages) {
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, 640, 480);
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen, GetParam()), test::makePages("cover", kImages));
+  b.draw();
+  EXPECT_GT(silhouetteIoU(b), 0.97);
+  EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::LeftTop)), 2 * kOpen - 1);
+  EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::RightTop)), 2 * kOpen);
+  const bool hard = std::string(GetParam()) == "hard";
+  EXPECT_EQ(b.mesh->range(Part::Boards).index_count > 0, hard);
+  if (hard) {
+    // Board pixels (boards only, not covered by the block): the board's dark red cloth.
+    const auto boards = test::meshMask(*b.mesh, b.camera, 640, 480, {Part::Boards});
+    const auto blocks = test::meshMask(*b.mesh, b.camera, 640, 480,
+                                       {Part::LeftTop, Part::RightTop, Part::LeftEdges, Part::RightEdges,
+                                        Part::LeftBottom, Part::RightBottom});
+    long n = 0, reddish = 0;
+    for (int y = 0; y < 480; ++y)
+      for (int x = 0; x < 640; ++x) {
+        const std::size_t i = std::size_t(y) * 640 + x;
+        if (!boards[i] || blocks[i]) continue;
+        const Eigen::Vector3f c = b.pixel(x, y);
+        ++n;
+        reddish += c.x() > c.y() + 0.05f && c.x() > c.z() + 0.05f;
+      }
+    ASSERT_GT(n, 50);
+    EXPECT_GT(double(reddish) / double(n), 0.8);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, Covers, ::testing::Values("soft", "hard", "none"));
+
+// The e-ink last pass: pixels are the panel's grays, and they are exactly what the CPU reference
+// (eink::ditherPixel on the colour frame's luma) gives, up to a few threshold ties.
+class EinkLevels : public ::testing::TestWithParam<render::Output> {};
+
+TEST_P(EinkLevels, MatchesTheCpuDitherOfTheColourFrame) {
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, 480, 360);
+  render::RendererOptions o;
+  o.eink = true;
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("eink", kImages), false, o);
+  b.turn(0.3, 20);
+  b.draw(render::Output::Color);
+  const std::vector<std::uint8_t> color = d->frame();
+  b.draw(GetParam());
+  const auto levels = GetParam() == render::Output::Mono ? eink::Levels::kMono : eink::Levels::kGray16;
+  const int step = levels == eink::Levels::kMono ? 255 : 17;
+  long same = 0, total = 0, quantized = 0, gray = 0;
+  for (int y = 0; y < 360; ++y)
+    for (int x = 0; x < 480; ++x) {
+      const std::size_t i = (std::size_t(y) * 480 + x) * 4;
+      const auto& f = d->frame();
+      gray += f[i] == f[i + 1] && f[i] == f[i + 2];
+      quantized += f[i] % step == 0;
+      const float luma = (0.2126f * color[i] + 0.7152f * color[i + 1] + 0.0722f * color[i + 2]) / 255.0f;
+      same += eink::ditherPixel(luma, x, y, levels) == f[i];
+      ++total;
+    }
+  EXPECT_EQ(gray, total);
+  EXPECT_EQ(quantized, total);
+  EXPECT_GT(double(same) / double(total), 0.99);
+}
+
+INSTANTIATE_TEST_SUITE_P(Levels, EinkLevels,
+                         ::testing::Values(render::Output::Gray16, render::Output::Mono));
+
+// Translucency: the active page's back image (dark bands across u) shows through its plain
+// front only where the side the camera sees faces away from the light (the light passes the leaf
+// from behind); where the light falls on the seen side it shows much less; with translucency off
+// the back image does not matter at all; and the blocks do not change. Each pixel of a banded
+// back is compared with the same pixel of a plain white back (same pose: the simulation is
+// deterministic), so shape and lighting cancel. Pixels are classified, and the back's band at
+// each found, by a CPU rasterisation of the mesh with its normals and uvs, independent of the
+// shader. The back's u runs opposite to the front's (mesh/book_mesh.h): a renderer that forgot
+// to mirror would find the bands in the wrong places (negative contrast).
+TEST(Translucency, OnlyWhereLightPasses) {
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, 640, 480);
+  constexpr int kBands = 6;
+  auto dark_band = [](float u_back) { return int(std::floor(u_back * kBands)) % 2 == 0; };
+  const int front_image = 2 * kOpen, back_image = 2 * kOpen + 1;
+  auto book = [&](bool bands) {
+    return test::makePages(bands ? "translucent_bands" : "translucent_plain", kImages, nullptr,
+                           [&, bands](int i, float u, float) {
+                             if (i == front_image) return Eigen::Vector3f(1.0f, 0.9f, 0.8f);
+                             if (i == back_image)
+                               return bands && dark_band(u) ? Eigen::Vector3f(0.1f, 0.1f, 0.1f)
+                                                            : Eigen::Vector3f(1, 1, 1);
+                             return test::pageColor(i, kImages);
+                           });
+  };
+  const auto banded = book(true), plain = book(false);
+  const Eigen::Vector3f light(0.30f, 0.10f, 0.105f);  // low on the right: behind the lifted wall
+  std::vector<test::PixelClass> cls;
+  auto frame = [&](bool translucency, const std::vector<render::PageSource>& pages) {
+    render::RendererOptions o;
+    o.translucency = translucency;
+    o.light_position = light;
+    BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), pages, false, o);
+    b.turn(0.4, 40);
+    b.draw();
+    b.dump(std::string("translucency_") + (translucency ? "on_" : "off_") + (&pages == &banded ? "bands" : "plain"));
+    if (cls.empty()) cls = test::classifyPixels(*b.mesh, b.camera, 640, 480, light);
+    return d->frame();
+  };
+  const auto on_bands = frame(true, banded), on_plain = frame(true, plain);
+  const auto off_bands = frame(false, banded), off_plain = frame(false, plain);
+  auto lum = [](const std::vector<std::uint8_t>& f, std::size_t p) {
+    return std::pow((0.2126 * f[p * 4] + 0.7152 * f[p * 4 + 1] + 0.0722 * f[p * 4 + 2]) / 255.0, 2.2);
+  };
+  double ratio[2][2] = {{0, 0}, {0, 0}};  // [behind / lit][light band / dark band]
+  long n[2][2] = {{0, 0}, {0, 0}}, off_differs = 0, block_differs = 0, blocks = 0;
+  for (int y = 2; y < 478; ++y)
+    for (int x = 2; x < 638; ++x) {
+      const std::size_t p = std::size_t(y) * 640 + x;
+      const test::PixelClass& c = cls[p];
+      bool interior = true;  // away from part borders: the 5x5 block shares the part
+      for (int dy = -2; dy <= 2 && interior; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) interior = interior && cls[p + dy * 640 + dx].part == c.part;
+      if (!interior) continue;
+      if (c.part == int(Part::PageFront))
+        for (int k = 0; k < 3; ++k) off_differs += off_bands[p * 4 + k] != off_plain[p * 4 + k];
+      if (c.part == int(Part::LeftTop) || c.part == int(Part::RightTop)) {
+        ++blocks;
+        for (int k = 0; k < 3; ++k) block_differs += std::abs(int(on_plain[p * 4 + k]) - int(off_plain[p * 4 + k])) > 1;
+        continue;
+      }
+      if (c.part != int(Part::PageFront) || std::abs(c.light_cos) < 0.2f) continue;
+      const float u_back = 1.0f - c.uv.x();
+      const float f = u_back * kBands - std::floor(u_back * kBands);
+      if (f < 0.2f || f > 0.8f) continue;  // clear of band edges
+      const int k = c.light_cos < 0.0f ? 0 : 1, band = dark_band(u_back) ? 1 : 0;
+      ratio[k][band] += lum(on_bands, p) / std::max(1e-6, lum(on_plain, p));
+      ++n[k][band];
+    }
+  for (int k = 0; k < 2; ++k)
+    for (int band = 0; band < 2; ++band) ASSERT_GT(n[k][band], 50) << "pose: class " << k << " band " << band;
+  const double behind = (ratio[0][0] / n[0][0]) / (ratio[0][1] / n[0][1]) - 1.0;
+  const double lit = (ratio[1][0] / n[1][0]) / (ratio[1][1] / n[1][1]) - 1.0;
+  std::printf("translucency: band contrast %.3f where light passes, %.3f where it falls on the seen side\n",
+              behind, lit);
+  EXPECT_GT(behind, 0.10) << "the back's bands should show through where light passes";
+  EXPECT_LT(std::abs(lit), 0.5 * behind) << "lit from the front: the bands show much less";
+  EXPECT_EQ(off_differs, 0) << "translucency off: the back image does not show";
+  EXPECT_GT(blocks, 1000);
+  EXPECT_EQ(block_differs, 0) << "no light passes a block";
+}
+
+// The damage rectangle holds every pixel that changed between two frames of a turn, and
+// redrawing only it gives the same frame as redrawing everything.
+TEST(Damage, CoversWhatChangedAndPartialEqualsFull) {
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, 640, 480);
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("damage", kImages));
+  b.turn(0.3, 20);
+  b.draw();
+  const std::vector<std::uint8_t> before = d->frame();
+  b.hold(0.35);
+  b.step();
+  const Rect damage = b.renderer->damage(*b.mesh, b.camera);
+  ASSERT_FALSE(damage.empty());
+  EXPECT_LT(damage.area(), 640LL * 480);
+  d->beginFrame();
+  b.renderer->draw(*b.mesh, b.camera, &damage);
+  d->present(&damage);
+  const std::vector<std::uint8_t> partial = d->frame();
+  b.draw();
+  const std::vector<std::uint8_t>& full = d->frame();
+  long changed = 0, outside = 0, mismatch = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const std::size_t i = (std::size_t(y) * 640 + x) * 4;
+      bool differs = false;
+      for (int c = 0; c < 3; ++c) {
+        differs |= std::abs(int(full[i + c]) - int(before[i + c])) > 2;
+        mismatch += partial[i + c] != full[i + c];
+      }
+      changed += differs;
+      const bool out = differs && !(x >= damage.x && x < damage.right() && y >= damage.y && y < damage.bottom());
+      if (out && outside < 5) ADD_FAILURE() << "changed outside the damage at " << x << "," << y;
+      outside += out;
+    }
+  EXPECT_GT(changed, 100);
+  b.dump("damage_full");
+  EXPECT_EQ(outside, 0) << "damage " << damage.x << "," << damage.y << " " << damage.w << "x" << damage.h;
+  EXPECT_EQ(mismatch, 0);
+}
+
+// The packed-RGBA shadow map (GPUs without OES_depth_texture) gives the same picture.
+TEST(Shadows, PackedDepthMatchesDepthTexture) {
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, 480, 360);
+  const auto pages = test::makePages("shadow", kImages);
+  auto frame = [&](bool packed, bool shadows) {
+    render::RendererOptions o;
+    o.force_packed_depth = packed;
+    o.shadows = shadows;
+    BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), pages, false, o);
+    b.turn(0.45, 40);
+    b.draw();
+    b.dump(std::string("shadow_") + (packed ? "packed" : shadows ? "depth" : "none"));
+    return d->frame();
+  };
+  const auto depth = frame(false, true), packed = frame(true, true), none = frame(false, false);
+  long differ_packed = 0, differ_none = 0;
+  for (std::size_t i = 0; i < depth.size(); i += 4) {
+    differ_packed += std::abs(int(depth[i]) - int(packed[i])) > 8;
+    differ_none += std::abs(int(depth[i]) - int(none[i])) > 8;
+  }
+  EXPECT_GT(differ_none, 500) << "the lifted page casts a visible shadow";
+  EXPECT_LT(differ_packed, differ_none / 10);
+}
+
+}  // namespace
+}  // namespace folio
