@@ -4,6 +4,7 @@
 # `bash <script>` in a scratch directory <build>/tests/integration/work/<stem> (created, not emptied)
 # with these environment variables:
 #   FOLIO_SIM         absolute path of the built folio-sim
+#   FOLIO_PACK        absolute path of the built folio-pack (when it is built)
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
 #   FOLIO_BINARY_DIR  the build tree
 #   FOLIO_WORK_DIR    the scratch directory (= working directory)
@@ -43,6 +44,9 @@ function(folio_integration_test name script)
     "FOLIO_BINARY_DIR=${PROJECT_BINARY_DIR}"
     "FOLIO_WORK_DIR=${work}"
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
+  if(TARGET folio-pack)
+    list(APPEND env "FOLIO_PACK=$<TARGET_FILE:folio-pack>")
+  endif()
   if(FOLIO_EMULATOR_CMD)
     list(APPEND env LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true)
   endif()

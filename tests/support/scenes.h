@@ -8,9 +8,18 @@
 
 namespace folio::test {
 
-// The bundled sample book's parameters (assets/sample/book.ini).
+// The reference paperback the simulation tests are tuned on: the sample book as it was for
+// issue 2 (200 leaves of "book" paper, A5, opened at 100, soft cover, 11x8 float). Kept here
+// as text since assets/sample/book.ini became the 24-leaf manual with page images (issue 4);
+// that file has its own tests (test_book_file, page_turns.sh, test_frame_alloc).
+inline constexpr const char* kReferencePaperback =
+    "[book]\nleaves = 200\nwidth_mm = 148\nheight_mm = 210\nopen_at_leaf = 100\npaper = book\n"
+    "[cover]\ntype = soft\n"
+    "[sim]\ngrid = 11x8\nmidline_nodes = 15\ndt = 0.0166667\nnewton_iterations = 1\n"
+    "precision = float\n";
+
 inline sim::SimParams sampleBook() {
-  return sim::deriveParams(book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/assets/sample/book.ini"));
+  return sim::deriveParams(book::parseSceneText(kReferencePaperback, "reference-paperback.ini"));
 }
 
 inline sim::SimParams sceneFromText(const std::string& text) {

@@ -32,10 +32,10 @@ TEST(BookFile, SampleBookParses) {
   const SceneSpec s = loadSceneFile(FOLIO_SOURCE_DIR "/assets/sample/book.ini");
   ASSERT_TRUE(s.book.has_value());
   EXPECT_FALSE(s.sheet.has_value());
-  EXPECT_EQ(s.book->leaves, 200);
+  EXPECT_EQ(s.book->leaves, 24);
   EXPECT_DOUBLE_EQ(s.book->width_mm, 148.0);
   EXPECT_DOUBLE_EQ(s.book->height_mm, 210.0);
-  EXPECT_EQ(s.book->open_at_leaf, 100);
+  EXPECT_EQ(s.book->open_at_leaf, 12);
   EXPECT_EQ(s.paper.preset, "book");
   EXPECT_DOUBLE_EQ(s.paper.grammage_gsm, 70.0);
   EXPECT_DOUBLE_EQ(s.paper.bending_stiffness_mNm, 0.20);
@@ -54,6 +54,9 @@ TEST(BookFile, SampleBookParses) {
   EXPECT_FALSE(s.sim.constraint_hessian);
   EXPECT_DOUBLE_EQ(s.glue, 1.0);
   EXPECT_FALSE(s.overrides.any());
+  ASSERT_TRUE(s.pages.has_value());
+  EXPECT_EQ(s.pages->pattern, "pages/%03d.png");
+  EXPECT_EQ(s.pages->count, 48);
 }
 
 TEST(BookFile, EmptyBookSectionTakesTheDefaults) {

@@ -1,0 +1,387 @@
+// folio-pack: turns a PDF (rendered by poppler's pdftoppm) or a folder of images into a book
+// folder (book_folder.h) whose pages fit the target display.
+//
+//   folio-pack (--pdf FILE | --images DIR) --display WxH --out DIR
+//              [--dpi N] [--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard]
+//              [--gray] [--quiet]
+//
+// An open book shows two pages side by side, so each page is scaled to fit (W/2) x H, keeping
+// the first page's aspect; pages of another shape are fitted inside it on white. The page size
+// in millimetres is the PDF's own, or for images --height-mm (default 210) at the first image's
+// aspect. Images are taken in natural name order (page2 before page10). An odd page count
+// leaves the last verso blank ([pages] fill = blank).
+//
+// Everything is written to DIR.partial-PID next to DIR and renamed to DIR at the end, after
+// the finished folder has been loaded back with loadBookFolder; on any error the partial
+// folder is removed. Bad input (a PDF poppler cannot read, an empty folder, an image that does
+// not decode, an existing DIR) is one line on stderr naming it, exit status 2.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "book/book_file.h"
+#include "book/book_folder.h"
+#include "core/error.h"
+#include "core/ini.h"
+#include "image/image.h"
+#include "tools/pack/child_process.h"
+
+namespace folio::pack {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Options {
+  std::string pdf, images, out;
+  int display_w = 0, display_h = 0;
+  int dpi = 0;             // 0: chosen from the PDF's page size and the display
+  double height_mm = 0;    // 0: the PDF's own size, or 210 mm for images
+  std::string paper = "book", cover = "soft";
+  bool gray = false, quiet = false;
+};
+
+constexpr const char* kUsage =
+    "usage: folio-pack (--pdf FILE | --images DIR) --display WxH --out DIR [--dpi N] "
+    "[--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard] [--gray] [--quiet]";
+
+[[noreturn]] void usage(const std::string& why) {
+  throw InputError("folio-pack", 0, why + "; " + kUsage);
+}
+
+Options parseArgs(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--gray") { o.gray = true; continue; }
+    if (a == "--quiet") { o.quiet = true; continue; }
+    if (a == "--help" || a == "-h") { std::cout << kUsage << "\n"; std::exit(0); }
+    if (i + 1 >= argc) usage("missing value after " + a);
+    const std::string v = argv[++i];
+    long long n = 0;
+    double d = 0;
+    if (a == "--pdf") o.pdf = v;
+    else if (a == "--images") o.images = v;
+    else if (a == "--out") o.out = v;
+    else if (a == "--display") {
+      const std::size_t x = v.find('x');
+      long long w = 0, h = 0;
+      if (x == std::string::npos || !ini::parseInt(v.substr(0, x), w) ||
+          !ini::parseInt(v.substr(x + 1), h) || w < 64 || h < 64 || w > 16384 || h > 16384) {
+        usage("--display needs WxH in pixels, 64..16384 each, got '" + v + "'");
+      }
+      o.display_w = int(w), o.display_h = int(h);
+    } else if (a == "--dpi") {
+      if (!ini::parseInt(v, n) || n < 20 || n > 1200) usage("--dpi needs 20..1200, got '" + v + "'");
+      o.dpi = int(n);
+    } else if (a == "--height-mm") {
+      if (!ini::parseDouble(v, d) || d < 20 || d > 1000) usage("--height-mm needs 20..1000, got '" + v + "'");
+      o.height_mm = d;
+    } else if (a == "--paper") {
+      if (v != "copy" && v != "book" && v != "art" && v != "seed") usage("--paper needs copy, book, art or seed");
+      o.paper = v;
+    } else if (a == "--cover") {
+      if (v != "none" && v != "soft" && v != "hard") usage("--cover needs none, soft or hard");
+      o.cover = v;
+    } else {
+      usage("unknown option " + a);
+    }
+  }
+  if (o.pdf.empty() == o.images.empty()) usage("give one of --pdf or --images");
+  if (o.display_w == 0) usage("--display WxH is required");
+  if (o.out.empty()) usage("--out DIR is required");
+  while (o.out.size() > 1 && o.out.back() == '/') o.out.pop_back();
+  return o;
+}
+
+// Progress on stdout: one line per step when it is not a terminal (logs), else rewritten in place.
+class Progress {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDOUT_FILENO)) {}
+  void report(const std::string& what, int done, int total) {
+    if (quiet_) return;
+    // In a log, every page of a short book and every tenth of a long one.
+    if (!tty_ && done != total && total > 20 && done % std::max(1, total / 10) != 0) return;
+    std::cout << (tty_ ? "\r" : "") << "folio-pack: " << what << " " << done << "/" << total
+              << (tty_ && done != total ? "" : "\n") << std::flush;
+  }
+
+ private:
+  bool quiet_, tty_;
+};
+
+// Removes the partial output folder unless the work got to the end.
+class PartialFolder {
+ public:
+  explicit PartialFolder(std::string path) : path_(std::move(path)) {}
+  ~PartialFolder() {
+    if (!done_) {
+      std::error_code ec;
+      fs::remove_all(path_, ec);
+    }
+  }
+  PartialFolder(const PartialFolder&) = delete;
+  PartialFolder& operator=(const PartialFolder&) = delete;
+  const std::string& path() const { return path_; }
+  void keep() { done_ = true; }
+
+ private:
+  std::string path_;
+  bool done_ = false;
+};
+
+// Natural order: digit runs compare as numbers, so page2 < page10.
+bool naturalLess(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      std::string na = a.substr(i, ie - i), nb = b.substr(j, je - j);
+      na.erase(0, std::min(na.find_first_not_of('0'), na.size()));
+      nb.erase(0, std::min(nb.find_first_not_of('0'), nb.size()));
+      if (na.size() != nb.size()) return na.size() < nb.size();
+      if (na != nb) return na < nb;
+      i = ie, j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i, ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+std::vector<std::string> imageFiles(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, 0, "no such folder of images");
+  std::vector<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if ((ext == ".png" || ext == ".jpg" || ext == ".jpeg") && e.is_regular_file(ec)) {
+      names.push_back(e.path().filename().string());
+    }
+  }
+  if (ec) throw InputError(dir, 0, "cannot list the folder: " + ec.message());
+  if (names.empty()) throw InputError(dir, 0, "no PNG or JPEG images in the folder");
+  std::sort(names.begin(), names.end(), naturalLess);
+  for (std::string& n : names) n = dir + "/" + n;
+  return names;
+}
+
+struct PdfInfo {
+  int pages = 0;
+  double width_pt = 0, height_pt = 0;  // first page
+};
+
+[[noreturn]] void popplerFailed(const std::string& pdf, const std::string& tool, const ChildResult& r) {
+  if (!r.started) throw InputError(tool, 0, "cannot run it; install poppler-utils");
+  const std::string why = mainErrorLine(r.err);
+  throw InputError(pdf, 0, "poppler cannot read this PDF (" + tool + " exit " +
+                               std::to_string(r.exit_code) + (why.empty() ? "" : ": " + why) + ")");
+}
+
+PdfInfo pdfInfo(const std::string& pdf, const std::string& scratch) {
+  const ChildResult r = runChild({"pdfinfo", pdf}, scratch);
+  if (!r.started || r.exit_code != 0) popplerFailed(pdf, "pdfinfo", r);
+  PdfInfo info;
+  std::istringstream in(r.out);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("Pages:", 0) == 0) {
+      info.pages = std::atoi(line.c_str() + 6);
+    } else if (line.rfind("Page size:", 0) == 0) {
+      std::sscanf(line.c_str() + 10, "%lf x %lf", &info.width_pt, &info.height_pt);
+    }
+  }
+  if (info.pages <= 0) throw InputError(pdf, 0, "the PDF has no pages");
+  return info;
+}
+
+// Renders every page to PNG in raw_dir with pdftoppm, reporting pages as they appear.
+std::vector<std::string> renderPdf(const std::string& pdf, const PdfInfo& info, int dpi, bool gray,
+                                   const std::string& raw_dir, const std::string& scratch, Progress& progress) {
+  fs::create_directories(raw_dir);
+  std::vector<std::string> argv = {"pdftoppm", "-r", std::to_string(dpi), "-png"};
+  if (gray) argv.push_back("-gray");
+  argv.push_back(pdf);
+  argv.push_back(raw_dir + "/p");
+  auto count = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (auto it = fs::directory_iterator(raw_dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) ++n;
+    return n;
+  };
+  int shown = 0;
+  const ChildResult r = runChild(argv, scratch, [&] {
+    const int n = count();
+    if (n > shown) progress.report("rendered page", shown = n, info.pages);
+  });
+  if (!r.started || r.exit_code != 0) popplerFailed(pdf, "pdftoppm", r);
+  std::vector<std::string> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(raw_dir)) files.push_back(e.path().string());
+  std::sort(files.begin(), files.end(), naturalLess);
+  if (int(files.size()) != info.pages) {
+    throw InputError(pdf, 0, "pdftoppm rendered " + std::to_string(files.size()) + " of " +
+                                 std::to_string(info.pages) + " pages: " + mainErrorLine(r.err));
+  }
+  if (shown < info.pages) progress.report("rendered page", info.pages, info.pages);
+  return files;
+}
+
+// Flattens alpha onto white and optionally drops colour: page images are opaque paper.
+Image paperColours(const Image& in, bool gray) {
+  const int out_c = (gray || in.channels == 1) ? 1 : 3;
+  if (in.channels == out_c) return in;
+  Image out{in.width, in.height, out_c, std::vector<std::uint8_t>(std::size_t(in.width) * in.height * out_c)};
+  for (std::size_t p = 0; p < std::size_t(in.width) * in.height; ++p) {
+    const std::uint8_t* s = &in.pixels[p * in.channels];
+    double rgb[3] = {double(s[0]), double(s[in.channels >= 3 ? 1 : 0]), double(s[in.channels >= 3 ? 2 : 0])};
+    if (in.channels == 4) {
+      for (double& v : rgb) v = v * s[3] / 255.0 + 255.0 * (1.0 - s[3] / 255.0);
+    }
+    if (out_c == 1) {
+      out.pixels[p] = std::uint8_t(std::lround(0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]));
+    } else {
+      for (int c = 0; c < 3; ++c) out.pixels[p * 3 + c] = std::uint8_t(std::lround(rgb[c]));
+    }
+  }
+  return out;
+}
+
+// Scales to fit w x h keeping the aspect, centred on white.
+Image fitPage(const Image& in, int w, int h) {
+  const double scale = std::min(double(w) / in.width, double(h) / in.height);
+  const int sw = std::clamp(int(std::lround(in.width * scale)), 1, w);
+  const int sh = std::clamp(int(std::lround(in.height * scale)), 1, h);
+  const Image scaled = resized(in, sw, sh);
+  if (sw == w && sh == h) return scaled;
+  Image page{w, h, in.channels, std::vector<std::uint8_t>(std::size_t(w) * h * in.channels, 255)};
+  const int ox = (w - sw) / 2, oy = (h - sh) / 2;
+  for (int y = 0; y < sh; ++y) {
+    std::copy_n(&scaled.pixels[std::size_t(y) * sw * in.channels], std::size_t(sw) * in.channels,
+                &page.pixels[(std::size_t(y + oy) * w + ox) * in.channels]);
+  }
+  return page;
+}
+
+std::string fixed(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
+
+int run(int argc, char** argv) {
+  const Options o = parseArgs(argc, argv);
+  std::error_code ec;
+  if (fs::exists(o.out, ec)) throw InputError(o.out, 0, "already exists; folio-pack writes a new book folder");
+  const fs::path parent = fs::path(o.out).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec)) throw InputError(parent.string(), 0, "no such folder to write the book into");
+  if (!o.pdf.empty() && !fs::is_regular_file(o.pdf, ec)) throw InputError(o.pdf, 0, "no such PDF file");
+
+  PartialFolder partial(o.out + ".partial-" + std::to_string(getpid()));
+  fs::create_directories(partial.path() + "/pages");
+  Progress progress(o.quiet);
+
+  // Source pages, and the scale that turns their pixels into millimetres (PDF only).
+  std::vector<std::string> sources;
+  double mm_per_px = 0;
+  if (!o.pdf.empty()) {
+    const PdfInfo info = pdfInfo(o.pdf, partial.path());
+    int dpi = o.dpi;
+    if (dpi == 0 && info.width_pt > 0 && info.height_pt > 0) {
+      // 1.5 x the display's resolution, so the area filter has samples to average.
+      const double need = std::max(o.display_w / 2.0 / info.width_pt, o.display_h / info.height_pt);
+      dpi = std::clamp(int(std::ceil(72.0 * 1.5 * need)), 20, 1200);
+    }
+    if (dpi == 0) dpi = 150;
+    sources = renderPdf(o.pdf, info, dpi, o.gray, partial.path() + "/raw", partial.path(), progress);
+    mm_per_px = 25.4 / dpi;
+  } else {
+    sources = imageFiles(o.images);
+  }
+  const int n = int(sources.size());
+  if (n > 10000) throw InputError(o.pdf.empty() ? o.images : o.pdf, 0, std::to_string(n) + " pages; a book has at most 10000");
+
+  // The book's page: the first page's aspect, as large as fits half the display.
+  const ImageInfo first = probeImage(sources[0]);
+  const double aspect = double(first.width) / first.height;
+  if (aspect < 1.0 / 3.0 || aspect > 1.0 / 0.3) {
+    throw InputError(sources[0], 0, "page aspect width/height " + fixed(aspect) + " is outside what a book page can be (0.33..3.3)");
+  }
+  const double box_w = o.display_w / 2.0, box_h = o.display_h;
+  int page_w = 0, page_h = 0;
+  if (box_w / box_h < aspect) {
+    page_w = int(box_w);
+    page_h = std::max(1, int(std::lround(page_w / aspect)));
+  } else {
+    page_h = int(box_h);
+    page_w = std::max(1, int(std::lround(page_h * aspect)));
+  }
+  double height_mm = o.height_mm;
+  if (height_mm == 0) height_mm = mm_per_px > 0 ? first.height * mm_per_px : 210.0;
+  double width_mm = height_mm * page_w / page_h;
+  // Keep both within the book file's 20..1000 mm, at the same aspect.
+  const double fix = std::max({1.0, 20.0 / width_mm, 20.0 / height_mm}) * std::min({1.0, 1000.0 / width_mm, 1000.0 / height_mm});
+  width_mm *= fix, height_mm *= fix;
+
+  const std::string pattern = n > 999 ? "pages/%04d.png" : "pages/%03d.png";
+  for (int i = 0; i < n; ++i) {
+    const Image page = fitPage(paperColours(loadImage(sources[std::size_t(i)]), o.gray), page_w, page_h);
+    writePng(partial.path() + "/" + book::formatPagePath(pattern, i + 1), page);
+    if (!o.pdf.empty()) fs::remove(sources[std::size_t(i)], ec);
+    progress.report("wrote page", i + 1, n);
+  }
+  fs::remove_all(partial.path() + "/raw", ec);
+
+  const int leaves = (n + 1) / 2;
+  std::ostringstream ini;
+  ini << "# Made by folio-pack from " << (o.pdf.empty() ? o.images : o.pdf) << " for a " << o.display_w
+      << "x" << o.display_h << " display. Format: src/book/book_file.h.\n\n"
+      << "[book]\nleaves = " << leaves << "\nwidth_mm = " << fixed(width_mm) << "\nheight_mm = " << fixed(height_mm)
+      << "\npaper = " << o.paper << "\n\n[cover]\ntype = " << o.cover << "\n\n[pages]\npattern = " << pattern
+      << "  # " << page_w << "x" << page_h << " px\ncount = " << n << "\n";
+  if (n % 2) ini << "fill = blank          # an odd page count: the last verso is blank\n";
+  {
+    std::ofstream f(partial.path() + "/book.ini");
+    f << ini.str();
+    if (!f.flush()) throw InputError(partial.path() + "/book.ini", 0, "cannot write");
+  }
+  // The folder must load as the reader will load it before it gets its name.
+  const book::BookFolder check = book::loadBookFolder(partial.path());
+  if (!check.warnings.empty()) throw std::runtime_error("folio-pack wrote a book with problems: " + check.warnings[0]);
+
+  fs::rename(partial.path(), o.out, ec);
+  if (ec) throw InputError(o.out, 0, "cannot rename the finished folder to it: " + ec.message());
+  partial.keep();
+  std::cout << "folio-pack: " << o.out << ": pages " << n << ", leaves " << leaves << ", " << page_w << "x" << page_h
+            << " px, " << fixed(width_mm) << " x " << fixed(height_mm) << " mm\n";
+  return 0;
+}
+
+}  // namespace
+}  // namespace folio::pack
+
+int main(int argc, char** argv) {
+  try {
+    return folio::pack::run(argc, argv);
+  } catch (const folio::InputError& e) {
+    std::cout << std::flush;
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "folio-pack: " << e.what() << "\n";
+    return 1;
+  }
+}

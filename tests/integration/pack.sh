@@ -1,0 +1,172 @@
+#!/usr/bin/env bash
+# folio-pack end to end: a hand-written PDF and a folder of PNG/JPEG images become book folders
+# that load (folio-sim reads their book.ini, [pages] included); bad input exits 2 with one line
+# naming the culprit and leaves no folder, finished or partial, behind.
+source "$(dirname "$0")/common.bash"
+w=${FOLIO_WORK_DIR:-$(mktemp -d)}
+cd "$w" && rm -rf ./*
+if [ -z "${FOLIO_PACK:-}" ]; then echo "no FOLIO_PACK (folio-pack not built)"; exit 77; fi
+command -v pdftoppm >/dev/null && command -v pdfinfo >/dev/null || { echo "poppler-utils missing"; exit 77; }
+pack() { ${FOLIO_EMULATOR:-} "$FOLIO_PACK" "$@"; }
+
+# A valid PDF 1.4 with three 200 x 300 pt pages, a byte-exact xref table. Page 1 has a black
+# rectangle at x 50..150, y 50..200 (PDF units, y up); page 3 one at x 120..180, y 20..60.
+make_pdf() {  # make_pdf FILE
+  local objs=() out=$1
+  objs+=("<< /Type /Catalog /Pages 2 0 R >>")
+  objs+=("<< /Type /Pages /Kids [3 0 R 5 0 R 7 0 R] /Count 3 >>")
+  local contents=("0 0 0 rg 50 50 100 150 re f" "" "0 0 0 rg 120 20 60 40 re f")
+  local p
+  for p in 0 1 2; do
+    local c=${contents[$p]}
+    objs+=("<< /Type /Page /Parent 2 0 R /MediaBox [0 0 200 300] /Contents $((4 + 2 * p)) 0 R /Resources << >> >>")
+    objs+=("<< /Length ${#c} >>
+stream
+$c
+endstream")
+  done
+  local body="%PDF-1.4
+" offsets=() i
+  for i in "${!objs[@]}"; do
+    offsets+=("$(printf '%s' "$body" | wc -c)")
+    body+="$((i + 1)) 0 obj
+${objs[$i]}
+endobj
+"
+  done
+  local xref; xref=$(printf '%s' "$body" | wc -c)
+  body+="xref
+0 $((${#objs[@]} + 1))
+0000000000 65535 f 
+"
+  for i in "${offsets[@]}"; do body+="$(printf '%010d' "$i") 00000 n 
+"; done
+  body+="trailer
+<< /Size $((${#objs[@]} + 1)) /Root 1 0 R >>
+startxref
+$xref
+%%EOF
+"
+  printf '%s' "$body" > "$out"
+}
+
+# pixel FILE X Y: channel 0 of an 8-bit PNG at (X, Y), decoded with Python's zlib (no imaging
+# library needed); empty when python3 is missing, and the pixel checks are skipped.
+pixel() {
+  command -v python3 >/dev/null || return 0
+  python3 - "$@" <<'PY'
+import struct, sys, zlib
+path, px, py = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+data = open(path, 'rb').read()
+pos, idat, w = 8, b'', 0
+while pos < len(data):
+    n, kind = struct.unpack('>I4s', data[pos:pos + 8])
+    chunk = data[pos + 8:pos + 8 + n]
+    if kind == b'IHDR':
+        w, h, depth, ctype = struct.unpack('>IIBB', chunk[:10])
+        ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
+    elif kind == b'IDAT':
+        idat += chunk
+    pos += 12 + n
+raw, stride, prev, rows = zlib.decompress(idat), w * ch, bytearray(w * ch), []
+for y in range(py + 1):
+    f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+    for i in range(stride):
+        a = line[i - ch] if i >= ch else 0
+        b, c = prev[i], prev[i - ch] if i >= ch else 0
+        pred = [0, a, b, (a + b) // 2, a if abs(b - c) <= abs(a - c) and abs(b - c) <= abs(a + b - 2 * c) else 0][f]
+        if f == 4:
+            p = a + b - c
+            pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+            pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+        line[i] = (line[i] + pred) & 255
+    rows.append(line)
+    prev = line
+print(rows[py][px * ch])
+PY
+}
+dark() {  # dark DESCRIPTION FILE X Y
+  local v; v=$(pixel "$2" "$3" "$4")
+  [ -z "$v" ] && { echo "skip $1 (no python3)"; return; }
+  check "$1: pixel ($3, $4) = $v is ink" "$v < 60"
+}
+light() {
+  local v; v=$(pixel "$2" "$3" "$4")
+  [ -z "$v" ] && { echo "skip $1 (no python3)"; return; }
+  check "$1: pixel ($3, $4) = $v is paper" "$v > 200"
+}
+ini() { sed -n "s/^$2 *= *\([^ #]*\).*/\1/p" "$1"; }
+loads() {  # the book file parses and its scene simulates one frame
+  if sim --scene "$1/book.ini" --frames 1 >/dev/null 2>sim.err; then echo "ok   $1 loads in folio-sim"
+  else echo "FAIL $1 does not load: $(cat sim.err)"; fails=$((fails + 1)); fi
+}
+
+# --- a PDF: 3 pages for an 800x600 display: each page fits 400x600, the PDF's own aspect.
+make_pdf doc.pdf
+pdfinfo doc.pdf 2>&1 | grep -q "^Pages: *3" || { echo "FAIL the test PDF is not a valid 3-page PDF"; exit 1; }
+out=$(pack --pdf doc.pdf --display 800x600 --out pdfbook --gray 2>pack.err); rc=$?
+echo "$out" | tail -n 1
+check "pdf: exit $rc" "$rc == 0"
+check "pdf: progress reported" "$(echo "$out" | grep -c 'folio-pack: wrote page') >= 1"
+check "pdf: leaves = $(ini pdfbook/book.ini leaves)" "$(ini pdfbook/book.ini leaves) == 2"
+check "pdf: count = 3 with fill = blank" "$(ini pdfbook/book.ini count) == 3 && \"$(ini pdfbook/book.ini fill)\" == \"blank\""
+check "pdf: width_mm $(ini pdfbook/book.ini width_mm) = 200 pt" "$(ini pdfbook/book.ini width_mm) > 70.4 && $(ini pdfbook/book.ini width_mm) < 70.8"
+check "pdf: three page images" "$(ls pdfbook/pages | wc -l) == 3"
+check "pdf: no temporary files left" "$(ls -a | grep -c partial) == 0 && $(ls pdfbook | wc -l) == 2"
+size=$(od -An -tu1 -j16 -N8 pdfbook/pages/001.png | awk '{print $3*256+$4 "x" $7*256+$8}')
+check "pdf: page image is $size, expected 400x600" "\"$size\" == \"400x600\""
+# Page 1's rectangle: x 50..150 pt -> 100..300 px, y 50..200 pt up -> 200..500 px down.
+dark "pdf page 1 inside the rectangle" pdfbook/pages/001.png 200 350
+light "pdf page 1 left of it" pdfbook/pages/001.png 60 350
+light "pdf page 1 below it" pdfbook/pages/001.png 200 540
+light "pdf page 2 is blank" pdfbook/pages/002.png 200 350
+dark "pdf page 3 its own rectangle" pdfbook/pages/003.png 300 520
+loads pdfbook
+
+# --- a folder of images, in natural order (page2 before page10), PNG and JPEG mixed, for a
+# display whose half is wider than the pages: they fit its height.
+mkdir imgs
+pdftoppm -r 36 -png doc.pdf raw    # 100x150 px each
+mv raw-1.png imgs/page1.png; pdftoppm -r 36 -jpeg -f 2 -l 2 doc.pdf imgs/j; mv imgs/j-2.jpg imgs/page2.jpg
+mv raw-3.png imgs/page10.png; rm -f raw-*.png
+echo "not an image" > imgs/notes.txt   # other files are ignored
+out=$(pack --images imgs --display 1000x300 --out imgbook --height-mm 150 2>pack.err); rc=$?
+echo "$out" | tail -n 1
+check "images: exit $rc ($(cat pack.err))" "$rc == 0"
+check "images: leaves 2, count 3" "$(ini imgbook/book.ini leaves) == 2 && $(ini imgbook/book.ini count) == 3"
+check "images: height_mm 150, width_mm 100" "$(ini imgbook/book.ini height_mm) == 150 && $(ini imgbook/book.ini width_mm) == 100"
+size=$(od -An -tu1 -j16 -N8 imgbook/pages/003.png | awk '{print $3*256+$4 "x" $7*256+$8}')
+check "images: page image is $size, expected 200x300" "\"$size\" == \"200x300\""
+dark "images: page1.png first" imgbook/pages/001.png 100 175
+light "images: page2.jpg second (blank)" imgbook/pages/002.png 100 175
+dark "images: page10.png third" imgbook/pages/003.png 150 260
+loads imgbook
+
+# --- bad input: exit 2, one line on stderr naming the thing, no folder left behind.
+expect_fail() {  # expect_fail DESCRIPTION PATTERN OUT ARGS...
+  local what=$1 pattern=$2 dir=$3; shift 3
+  local err rc existed=0
+  [ -e "$dir" ] && existed=1
+  err=$(pack "$@" --out "$dir" 2>&1 >/dev/null); rc=$?
+  if [ "$rc" -eq 2 ] && [ "$(printf '%s\n' "$err" | grep -c .)" -eq 1 ] && printf '%s' "$err" | grep -Eq -- "$pattern"; then
+    echo "ok   $what: $err"
+  else
+    echo "FAIL $what: exit $rc, stderr: $err"; fails=$((fails + 1))
+  fi
+  if { [ "$existed" -eq 0 ] && [ -e "$dir" ]; } || ls -d "$dir".partial-* >/dev/null 2>&1; then
+    echo "FAIL $what: left $(ls -d "$dir"* | tr '\n' ' ')"; fails=$((fails + 1))
+  fi
+}
+head -c 300 doc.pdf > cut.pdf
+printf 'garbage, not a PDF\n' > garbage.pdf
+mkdir empty badimgs; cp imgs/page1.png badimgs/a.png; head -c 120 imgs/page10.png > badimgs/b.png
+expect_fail "corrupt PDF" "garbage.pdf: poppler cannot read this PDF" x1 --pdf garbage.pdf --display 800x600
+expect_fail "truncated PDF" "cut.pdf: poppler cannot read this PDF" x2 --pdf cut.pdf --display 800x600
+expect_fail "missing PDF" "nothere.pdf: no such PDF file" x3 --pdf nothere.pdf --display 800x600
+expect_fail "empty folder" "empty: no PNG or JPEG images" x4 --images empty --display 800x600
+expect_fail "truncated image" "badimgs/b.png: .*PNG" x5 --images badimgs --display 800x600
+expect_fail "existing output" "pdfbook: already exists" pdfbook --pdf doc.pdf --display 800x600
+[ -f pdfbook/book.ini ] || { echo "FAIL an existing book was touched"; fails=$((fails + 1)); }
+expect_fail "bad --display" "--display needs WxH" x6 --pdf doc.pdf --display 800
+expect_fail "both sources" "one of --pdf or --images" x7 --pdf doc.pdf --images imgs --display 800x600
+finish
