@@ -57,6 +57,10 @@ endfunction()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_book_file.cpp)
   folio_fuzz_target(fuzz_book_file fuzz_book_file.cpp folio_book)
 endif()
+# fuzz_image decodes bytes as PNG/JPEG through folio_image (libpng, libjpeg-turbo).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_image.cpp AND TARGET folio_image)
+  folio_fuzz_target(fuzz_image fuzz_image.cpp folio_image)
+endif()
 # fuzz_gesture exercises only the gesture-script parser. folio_input also pulls in folio_sim, and
 # building the simulation's template instantiations once more with clang + ASan costs more CPU than
 # the whole host build (~580 of ~2050 CPU s of scripts/test.sh, measured). So link the parser's own
