@@ -99,6 +99,10 @@ std::vector<Block> parseMarkup(const std::string& text, const std::string& sourc
         auto [name, after] = split(rest);
         auto [f, caption] = split(after);
         b = {Block::Figure, std::string(caption), std::string(name), number(f, ln), ln};
+        if (!isFigure(b.name)) {
+          throw InputError(source, ln, "unknown figure " + ini::quote(name) +
+                                           "; expected dog, dog:T (T in 0..1), elastica, turn, eink or book");
+        }
       } else if (cmd == "@center") {
         auto [f, t] = split(rest);
         b = {Block::Center, std::string(t), {}, number(f, ln), ln};

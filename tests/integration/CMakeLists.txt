@@ -5,6 +5,7 @@
 # with these environment variables:
 #   FOLIO_SIM         absolute path of the built folio-sim
 #   FOLIO_PACK        absolute path of the built folio-pack (when it is built)
+#   FOLIO_TYPESET     absolute path of the built folio-typeset (host builds with FreeType)
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
 #   FOLIO_BINARY_DIR  the build tree
 #   FOLIO_WORK_DIR    the scratch directory (= working directory)
@@ -46,6 +47,9 @@ function(folio_integration_test name script)
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
   if(TARGET folio-pack)
     list(APPEND env "FOLIO_PACK=$<TARGET_FILE:folio-pack>")
+  endif()
+  if(TARGET folio-typeset)
+    list(APPEND env "FOLIO_TYPESET=$<TARGET_FILE:folio-typeset>")
   endif()
   if(FOLIO_EMULATOR_CMD)
     list(APPEND env LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true)

@@ -257,6 +257,11 @@ bool drawFigure(Canvas& c, const std::string& spec, Box box) {
   return true;
 }
 
+bool isFigure(const std::string& spec) {
+  Canvas probe(1, 1);
+  return drawFigure(probe, spec, {0, 0, 1, 1});
+}
+
 void drawFlipCorner(Canvas& c, Box b, double t) {
   const double cx = b.x + b.w / 2, base = b.y + b.h * 0.8, half = b.w * 0.45;
   c.fillRect(cx - half, base, cx + half, base + b.h * 0.08, 0.7);

@@ -16,6 +16,8 @@ struct Box {
 // view of one page turning over the binding), eink (16 grays, a ramp, the ramp dithered to
 // black and white), book (an open book seen from above the reader's eyes).
 bool drawFigure(Canvas& c, const std::string& spec, Box box);
+// Whether drawFigure knows spec (checked when the markup is read, before any page is drawn).
+bool isFigure(const std::string& spec);
 
 // The flip-book corner: a small page turned by fraction t in 0..1 of the way over.
 void drawFlipCorner(Canvas& c, Box box, double t);

@@ -170,3 +170,27 @@ TEST_F(BookFolderTest, FolderErrorsNameTheFolder) {
 
 }  // namespace
 }  // namespace folio::book
+
+namespace folio::book {
+namespace {
+
+// The committed sample book is a complete book folder: every page image present, readable and
+// of the page's aspect (scripts/make-sample-book.sh regenerates it).
+TEST(SampleBookFolder, EveryPageImageIsThere) {
+  const BookFolder b = loadBookFolder(FOLIO_SOURCE_DIR "/assets/sample");
+  ASSERT_TRUE(b.scene.book.has_value());
+  EXPECT_EQ(b.pages.size(), std::size_t(2 * b.scene.book->leaves));
+  EXPECT_TRUE(b.warnings.empty()) << b.warnings.front();
+  for (const PageImage& p : b.pages) {
+    EXPECT_EQ(p.state, PageImage::State::Ok) << p.path;
+    EXPECT_EQ(p.channels, 1) << p.path;  // gray: e-ink pages
+  }
+  EXPECT_EQ(b.page_width_px, 990);
+  EXPECT_EQ(b.page_height_px, 1404);
+  // Pages differ from each other (a real book, not one image repeated): the title page and the
+  // contents page decode to different pixels.
+  EXPECT_NE(loadImage(b.pages[0].path).pixels, loadImage(b.pages[2].path).pixels);
+}
+
+}  // namespace
+}  // namespace folio::book
