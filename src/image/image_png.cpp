@@ -3,7 +3,9 @@
 // crosses our C++ frames.
 #include <png.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -21,6 +23,23 @@ png_uint_32 deliveredFormat(png_uint_32 fileFormat) {
   if (fileFormat & PNG_FORMAT_FLAG_ALPHA) return PNG_FORMAT_RGBA;
   if (fileFormat & PNG_FORMAT_FLAG_COLOR) return PNG_FORMAT_RGB;
   return PNG_FORMAT_GRAY;
+}
+
+// libpng's simplified API takes a 16-bit file without gAMA, sRGB or iCCP to be linear light and
+// brightens it on the way to 8-bit sRGB. Most 16-bit files without those chunks (scanners, raw
+// exports) hold gamma-encoded values like any other PNG, so such files are read as they are and
+// narrowed here. Walks the chunks before the first IDAT.
+bool sixteenBitWithoutGamma(const std::vector<std::uint8_t>& b) {
+  if (b.size() < 33 || b[24] != 16) return false;  // IHDR bit depth
+  for (std::size_t pos = 8; pos + 8 <= b.size();) {
+    const std::uint32_t len = std::uint32_t(b[pos]) << 24 | std::uint32_t(b[pos + 1]) << 16 |
+                              std::uint32_t(b[pos + 2]) << 8 | b[pos + 3];
+    const std::string type(reinterpret_cast<const char*>(&b[pos + 4]), 4);
+    if (type == "gAMA" || type == "sRGB" || type == "iCCP") return false;
+    if (type == "IDAT") return true;
+    pos += 12 + std::size_t(len);
+  }
+  return true;
 }
 
 [[noreturn]] void fail(const std::string& path, png_image& img, const char* what) {
@@ -49,20 +68,36 @@ Image loadPng(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   if (!png_image_begin_read_from_memory(&img, bytes.data(), bytes.size())) {
     fail(path, img, "bad PNG header");
   }
-  img.format = deliveredFormat(img.format);
+  const bool narrow = sixteenBitWithoutGamma(bytes);
+  img.format = deliveredFormat(img.format) | (narrow ? PNG_FORMAT_FLAG_LINEAR : 0);
   Image out;
   out.channels = int(PNG_IMAGE_PIXEL_CHANNELS(img.format));
+  std::vector<std::uint16_t> wide;
   try {
     checkSize(path, img.width, img.height, out.channels);
     out.width = int(img.width);
     out.height = int(img.height);
-    out.pixels.resize(PNG_IMAGE_SIZE(img));
+    out.pixels.resize(std::size_t(out.width) * out.height * out.channels);
+    if (narrow) wide.resize(out.pixels.size());
   } catch (...) {
     png_image_free(&img);
     throw;
   }
-  if (!png_image_finish_read(&img, nullptr, out.pixels.data(), 0, nullptr)) {
+  void* buffer = narrow ? static_cast<void*>(wide.data()) : static_cast<void*>(out.pixels.data());
+  if (!png_image_finish_read(&img, nullptr, buffer, 0, nullptr)) {
     fail(path, img, "corrupt or truncated PNG");
+  }
+  if (narrow) {
+    // The 16-bit "linear" layout has premultiplied alpha; undo it while narrowing to 8 bits.
+    const int c = out.channels;
+    for (std::size_t p = 0; p < wide.size(); p += std::size_t(c)) {
+      const std::uint32_t a = c == 4 ? wide[p + 3] : 65535;
+      for (int k = 0; k < c; ++k) {
+        std::uint32_t v = wide[p + std::size_t(k)];
+        if (k < 3 && c == 4) v = a ? std::min<std::uint32_t>(65535, (v * 65535 + a / 2) / a) : 0;
+        out.pixels[p + std::size_t(k)] = std::uint8_t((v * 255 + 32767) / 65535);
+      }
+    }
   }
   return out;
 }

@@ -110,6 +110,70 @@ void putBe32(char* p, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) p[i] = char(v >> (24 - 8 * i));
 }
 
+// A PNG built by hand (a stored, uncompressed zlib stream), for formats writePng never makes.
+std::vector<char> handMadePng(int w, int h, int depth, int color_type, const std::vector<std::uint8_t>& rows,
+                              const std::string& extra_chunk_type = "", const std::vector<std::uint8_t>& extra = {}) {
+  std::vector<char> out = {char(0x89), 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  auto chunk = [&](const std::string& type, const std::vector<std::uint8_t>& data) {
+    char len[4];
+    putBe32(len, std::uint32_t(data.size()));
+    out.insert(out.end(), len, len + 4);
+    std::vector<char> body(type.begin(), type.end());
+    body.insert(body.end(), data.begin(), data.end());
+    out.insert(out.end(), body.begin(), body.end());
+    char crc[4];
+    putBe32(crc, crc32(body.data(), body.size()));
+    out.insert(out.end(), crc, crc + 4);
+  };
+  std::vector<std::uint8_t> ihdr(13, 0);
+  char tmp[4];
+  putBe32(tmp, std::uint32_t(w));
+  std::copy(tmp, tmp + 4, ihdr.begin());
+  putBe32(tmp, std::uint32_t(h));
+  std::copy(tmp, tmp + 4, ihdr.begin() + 4);
+  ihdr[8] = std::uint8_t(depth);
+  ihdr[9] = std::uint8_t(color_type);
+  chunk("IHDR", ihdr);
+  if (!extra_chunk_type.empty()) chunk(extra_chunk_type, extra);
+  // zlib: header, one stored block (rows < 64 KiB here), Adler-32 of the data.
+  std::vector<std::uint8_t> z = {0x78, 0x01, 0x01, std::uint8_t(rows.size() & 0xff), std::uint8_t(rows.size() >> 8),
+                                 std::uint8_t(~rows.size() & 0xff), std::uint8_t((~rows.size() >> 8) & 0xff)};
+  z.insert(z.end(), rows.begin(), rows.end());
+  std::uint32_t a = 1, b = 0;
+  for (std::uint8_t v : rows) a = (a + v) % 65521, b = (b + a) % 65521;
+  for (int i = 0; i < 4; ++i) z.push_back(std::uint8_t(((b << 16) | a) >> (24 - 8 * i)));
+  chunk("IDAT", z);
+  chunk("IEND", {});
+  return out;
+}
+
+TEST_F(ImageFiles, SixteenBitPngsKeepTheirLevelsWithOrWithoutGammaChunks) {
+  // One row, filter 0: gray 0, 32768, 49152, 65535 (big-endian 16-bit).
+  const std::vector<std::uint8_t> gray = {0, 0x00, 0x00, 0x80, 0x00, 0xc0, 0x00, 0xff, 0xff};
+  for (const std::string& extra : {std::string(), std::string("sRGB")}) {
+    SCOPED_TRACE(extra.empty() ? "no gamma chunk" : extra);
+    const std::string p = path("g16" + extra + ".png");
+    writeBytes(p, handMadePng(4, 1, 16, 0, gray, extra, extra.empty() ? std::vector<std::uint8_t>{} : std::vector<std::uint8_t>{0}));
+    const Image img = loadImage(p);
+    ASSERT_EQ(img.channels, 1);
+    ASSERT_EQ(img.pixels.size(), 4u);
+    EXPECT_EQ(img.pixels[0], 0);
+    EXPECT_NEAR(img.pixels[1], 32768 * 255.0 / 65535, 1.0);
+    EXPECT_NEAR(img.pixels[2], 49152 * 255.0 / 65535, 1.0);
+    EXPECT_EQ(img.pixels[3], 255);
+  }
+  // RGBA 16-bit, half transparent: colour is not premultiplied on the way out.
+  const std::vector<std::uint8_t> rgba = {0, 0xff, 0xff, 0x80, 0x00, 0x00, 0x00, 0x80, 0x00};
+  const std::string p = path("rgba16.png");
+  writeBytes(p, handMadePng(1, 1, 16, 6, rgba));
+  const Image img = loadImage(p);
+  ASSERT_EQ(img.channels, 4);
+  EXPECT_NEAR(img.pixels[0], 255, 1.0);
+  EXPECT_NEAR(img.pixels[1], 128, 1.0);
+  EXPECT_EQ(img.pixels[2], 0);
+  EXPECT_NEAR(img.pixels[3], 128, 1.0);
+}
+
 TEST_F(ImageFiles, PngRoundTripsEveryChannelCount) {
   for (int c : {1, 3, 4}) {
     const Image img = pattern(37, 23, c);
