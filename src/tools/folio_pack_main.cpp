@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +27,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -41,6 +43,13 @@ namespace folio::pack {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Ctrl-C or SIGTERM: stop at the next page (or stop pdftoppm), so the partial folder is removed.
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void onStopSignal(int) { g_interrupted = 1; }
+void stopIfInterrupted() {
+  if (g_interrupted) throw std::runtime_error("interrupted; no book folder written");
+}
 
 struct Options {
   std::string pdf, images, out;
@@ -227,7 +236,9 @@ std::vector<std::string> renderPdf(const std::string& pdf, const PdfInfo& info, 
   const ChildResult r = runChild(argv, scratch, [&] {
     const int n = count();
     if (n > shown) progress.report("rendered page", shown = n, info.pages);
+    return !g_interrupted;
   });
+  stopIfInterrupted();
   if (!r.started || r.exit_code != 0) popplerFailed(pdf, "pdftoppm", r);
   std::vector<std::string> files;
   for (const fs::directory_entry& e : fs::directory_iterator(raw_dir)) files.push_back(e.path().string());
@@ -290,6 +301,8 @@ int run(int argc, char** argv) {
   if (!parent.empty() && !fs::is_directory(parent, ec)) throw InputError(parent.string(), 0, "no such folder to write the book into");
   if (!o.pdf.empty() && !fs::is_regular_file(o.pdf, ec)) throw InputError(o.pdf, 0, "no such PDF file");
 
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
   PartialFolder partial(o.out + ".partial-" + std::to_string(getpid()));
   fs::create_directories(partial.path() + "/pages");
   Progress progress(o.quiet);
@@ -338,6 +351,7 @@ int run(int argc, char** argv) {
 
   const std::string pattern = n > 999 ? "pages/%04d.png" : "pages/%03d.png";
   for (int i = 0; i < n; ++i) {
+    stopIfInterrupted();
     const Image page = fitPage(paperColours(loadImage(sources[std::size_t(i)]), o.gray), page_w, page_h);
     writePng(partial.path() + "/" + book::formatPagePath(pattern, i + 1), page);
     if (!o.pdf.empty()) fs::remove(sources[std::size_t(i)], ec);
@@ -362,6 +376,7 @@ int run(int argc, char** argv) {
   const book::BookFolder check = book::loadBookFolder(partial.path());
   if (!check.warnings.empty()) throw std::runtime_error("folio-pack wrote a book with problems: " + check.warnings[0]);
 
+  stopIfInterrupted();
   fs::rename(partial.path(), o.out, ec);
   if (ec) throw InputError(o.out, 0, "cannot rename the finished folder to it: " + ec.message());
   partial.keep();

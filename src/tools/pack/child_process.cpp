@@ -1,6 +1,7 @@
 #include "tools/pack/child_process.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,7 +28,7 @@ std::string slurp(const std::string& path) {
 }  // namespace
 
 ChildResult runChild(const std::vector<std::string>& argv, const std::string& scratch_dir,
-                     const std::function<void()>& on_wait) {
+                     const std::function<bool()>& on_wait) {
   ChildResult r;
   const std::string out_path = scratch_dir + "/child.stdout", err_path = scratch_dir + "/child.stderr";
   posix_spawn_file_actions_t actions;
@@ -49,7 +50,10 @@ ChildResult runChild(const std::vector<std::string>& argv, const std::string& sc
     const pid_t w = waitpid(pid, &status, WNOHANG);
     if (w == pid) break;
     if (w < 0 && errno != EINTR) break;
-    if (on_wait) on_wait();
+    if (on_wait && !on_wait() && !r.stopped) {
+      kill(pid, SIGTERM);
+      r.stopped = true;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms));
     sleep_ms = std::min(200, sleep_ms * 2);
   }
