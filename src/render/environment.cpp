@@ -65,25 +65,26 @@ Environment makeEnvironment(float roughness) {
   // Specular prefilter: Phong exponent equivalent to GGX alpha = roughness^2.
   const float a = env.roughness * env.roughness;
   const float exponent = std::max(1.0f, 2.0f / (a * a) - 2.0f);
-  std::vector<Eigen::Vector3f> filtered(Environment::kSpecWidth * Environment::kSpecHeight);
+  constexpr int kF = Environment::kSpecFace;
+  std::vector<Eigen::Vector3f> filtered(6 * kF * kF);
   float peak = 1e-6f;
-  for (int j = 0; j < Environment::kSpecHeight; ++j)
-    for (int i = 0; i < Environment::kSpecWidth; ++i) {
-      const Eigen::Vector3f r = direction((float(i) + 0.5f) / Environment::kSpecWidth,
-                                          (float(j) + 0.5f) / Environment::kSpecHeight);
-      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-      float wsum = 0.0f;
-      for (int k = 0; k < kW * kH; ++k) {
-        const float c = r.dot(dirs[k]);
-        if (c <= 0.0f) continue;
-        const float w = std::pow(c, exponent) * weight[k];
-        sum += radiance[k] * w;
-        wsum += w;
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < kF; ++j)
+      for (int i = 0; i < kF; ++i) {
+        const Eigen::Vector3f r = cubeDirection(f, i, j, kF);
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+        float wsum = 0.0f;
+        for (int k = 0; k < kW * kH; ++k) {
+          const float c = r.dot(dirs[k]);
+          if (c <= 0.0f) continue;
+          const float w = std::pow(c, exponent) * weight[k];
+          sum += radiance[k] * w;
+          wsum += w;
+        }
+        const Eigen::Vector3f v = wsum > 0.0f ? Eigen::Vector3f(sum / wsum) : Eigen::Vector3f::Zero();
+        filtered[std::size_t((f * kF + j) * kF + i)] = v;
+        peak = std::max(peak, v.maxCoeff());
       }
-      const Eigen::Vector3f f = wsum > 0.0f ? Eigen::Vector3f(sum / wsum) : Eigen::Vector3f::Zero();
-      filtered[j * Environment::kSpecWidth + i] = f;
-      peak = std::max(peak, f.maxCoeff());
-    }
   env.spec_scale = peak;
   env.spec_rgba.resize(filtered.size() * 4);
   for (std::size_t k = 0; k < filtered.size(); ++k) {
@@ -93,6 +94,22 @@ Environment makeEnvironment(float roughness) {
     env.spec_rgba[k * 4 + 3] = 255;
   }
   return env;
+}
+
+Eigen::Vector3f cubeDirection(int face, int i, int j, int size) {
+  // Texel centre in [-1, 1]^2 of the face; the GL cube map face table (s, t, major axis).
+  const float s = 2.0f * (float(i) + 0.5f) / float(size) - 1.0f;
+  const float t = 2.0f * (float(j) + 0.5f) / float(size) - 1.0f;
+  Eigen::Vector3f d;
+  switch (face) {
+    case 0: d = {1.0f, -t, -s}; break;
+    case 1: d = {-1.0f, -t, s}; break;
+    case 2: d = {s, 1.0f, t}; break;
+    case 3: d = {s, -1.0f, -t}; break;
+    case 4: d = {s, -t, 1.0f}; break;
+    default: d = {-s, -t, -1.0f}; break;
+  }
+  return d.normalized();
 }
 
 Eigen::Vector3f shIrradiance(const Environment& env, const Eigen::Vector3f& n) {

@@ -23,14 +23,14 @@ const Eigen::Vector3f kPaper(0.88f, 0.87f, 0.83f);
 const Eigen::Vector3f kEdges(0.80f, 0.78f, 0.72f);
 const Eigen::Vector3f kBoard(0.22f, 0.06f, 0.05f);
 
-float materialOf(Part p) {
+int materialOf(Part p) {
   switch (p) {
-    case Part::PageFront: case Part::PageBack: case Part::LeftTop: case Part::RightTop: return 0.0f;
-    case Part::PageRim: case Part::LeftEdges: case Part::RightEdges: return 1.0f;
-    case Part::Boards: return 2.0f;
-    case Part::LeftBottom: case Part::RightBottom: return 3.0f;
+    case Part::PageFront: case Part::PageBack: return shaders::kMaterialTranslucentPage;
+    case Part::LeftTop: case Part::RightTop: return shaders::kMaterialPage;
+    case Part::PageRim: case Part::LeftEdges: case Part::RightEdges: return shaders::kMaterialStripes;
+    case Part::Boards: case Part::LeftBottom: case Part::RightBottom: return shaders::kMaterialPlain;
   }
-  return 3.0f;
+  return shaders::kMaterialPlain;
 }
 
 GLuint texture2d(GLint filter, GLint wrap) {
@@ -100,26 +100,24 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
       options_.pages, TextureCacheOptions{std::max(4, options_.cache_slots), page_tex_w_, page_tex_h_},
       options_.warn);
 
-  // Programs.
-  scene_prog_ = buildProgram("scene", shaders::kSceneVertex, shaders::kSceneFragment,
-                             shaders::kMeshAttributes);
+  // Programs: the scene shader once per material (shaders.h), the shadow and the last passes.
+  for (int m = 0; m < shaders::kSceneMaterials; ++m) {
+    const std::string fs = "#version 100\n#define MATERIAL " + std::to_string(m) + "\n" + shaders::kSceneFragment;
+    const std::string name = "scene, material " + std::to_string(m);
+    const GLuint p = buildProgram(name.c_str(), shaders::kSceneVertex, fs.c_str(), shaders::kMeshAttributes);
+    scene_prog_[m] = p;
+    auto u = [p](const char* n) { return glGetUniformLocation(p, n); };
+    su_[m] = {u("u_view_proj"),     u("u_light_view_proj"), u("u_albedo"),      u("u_other"),
+              u("u_shadow"),        u("u_env_spec"),        u("u_tint"),        u("u_transmit"),
+              u("u_diffuse"),       u("u_eye"),             u("u_light_pos"),   u("u_light_intensity"),
+              u("u_sh"),            u("u_env_scale"),       u("u_roughness"),   u("u_f0"),
+              u("u_shadow_on"),     u("u_shadow_packed"),   u("u_shadow_texel"), u("u_shadow_bias"),
+              u("u_exposure"),      u("u_block_top")};
+  }
   shadow_prog_ = buildProgram("shadow", shaders::kShadowVertex, shaders::kShadowFragment,
                               shaders::kMeshAttributes);
   copy_prog_ = buildProgram("copy", shaders::kPostVertex, shaders::kCopyFragment,
                             shaders::kPostAttributes);
-  const GLuint p = scene_prog_;
-  su_ = {glGetUniformLocation(p, "u_view_proj"),     glGetUniformLocation(p, "u_light_view_proj"),
-         glGetUniformLocation(p, "u_albedo"),        glGetUniformLocation(p, "u_other"),
-         glGetUniformLocation(p, "u_shadow"),        glGetUniformLocation(p, "u_env_spec"),
-         glGetUniformLocation(p, "u_material"),      glGetUniformLocation(p, "u_tint"),
-         glGetUniformLocation(p, "u_transmit"),      glGetUniformLocation(p, "u_diffuse"),
-         glGetUniformLocation(p, "u_eye"),
-         glGetUniformLocation(p, "u_light_pos"),     glGetUniformLocation(p, "u_light_intensity"),
-         glGetUniformLocation(p, "u_sh"),            glGetUniformLocation(p, "u_env_scale"),
-         glGetUniformLocation(p, "u_roughness"),     glGetUniformLocation(p, "u_f0"),
-         glGetUniformLocation(p, "u_shadow_on"),     glGetUniformLocation(p, "u_shadow_packed"),
-         glGetUniformLocation(p, "u_shadow_texel"),  glGetUniformLocation(p, "u_shadow_bias"),
-         glGetUniformLocation(p, "u_exposure"),      glGetUniformLocation(p, "u_block_top")};
   shadow_vp_ = glGetUniformLocation(shadow_prog_, "u_light_view_proj");
   shadow_packed_u_ = glGetUniformLocation(shadow_prog_, "u_packed");
   copy_scene_ = glGetUniformLocation(copy_prog_, "u_scene");
@@ -140,10 +138,16 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
 
   // Environment light (start-up, CPU) and its prefiltered map.
   env_ = makeEnvironment(options_.roughness);
-  env_tex_ = texture2d(GL_LINEAR, GL_REPEAT);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, Environment::kSpecWidth, Environment::kSpecHeight, 0,
-               GL_RGBA, GL_UNSIGNED_BYTE, env_.spec_rgba.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glGenTextures(1, &env_tex_);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, env_tex_);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  constexpr int kFace = Environment::kSpecFace;
+  for (int f = 0; f < 6; ++f)
+    glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGBA, kFace, kFace, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, env_.spec_rgba.data() + std::size_t(f) * kFace * kFace * 4);
 
   // Geometry: the index buffer never changes; the vertex buffer is sized once and refilled
   // where the mesh changed.
@@ -195,7 +199,9 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
 Renderer::~Renderer() {
   const GLuint buffers[] = {vbo_, ibo_, post_vbo_};
   glDeleteBuffers(3, buffers);
-  for (GLuint prog : {scene_prog_, shadow_prog_, copy_prog_, eink_prog_})
+  for (GLuint prog : scene_prog_)
+    if (prog) glDeleteProgram(prog);
+  for (GLuint prog : {shadow_prog_, copy_prog_, eink_prog_})
     if (prog) glDeleteProgram(prog);
   const GLuint textures[] = {env_tex_, dither_tex_, shadow_tex_, off_color_};
   glDeleteTextures(4, textures);
@@ -256,7 +262,7 @@ void Renderer::buildShadowMap() {
 
 long long Renderer::textureBytes() const {
   const long long s = std::max(64, options_.shadow_size);
-  long long bytes = cache_->bytes() + Environment::kSpecWidth * Environment::kSpecHeight * 4;
+  long long bytes = cache_->bytes() + 6LL * Environment::kSpecFace * Environment::kSpecFace * 4;
   bytes += packed_ ? s * s * (4 + 2) : s * s * 4;
   if (dither_tex_) bytes += 64;
   if (offscreen_) bytes += (long long)options_.width * options_.height * (4 + 2);
@@ -379,50 +385,62 @@ void Renderer::drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls) {
   shadow_stale_ = false;
 }
 
-void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls) {
-  glUseProgram(scene_prog_);
-  glUniformMatrix4fv(su_.view_proj, 1, GL_FALSE, camera.viewProjection().data());
-  glUniformMatrix4fv(su_.light_view_proj, 1, GL_FALSE, light_view_proj_.data());
-  glUniform1i(su_.albedo, 0);
-  glUniform1i(su_.other, 1);
-  glUniform1i(su_.shadow, 2);
-  glUniform1i(su_.env_spec, 3);
-  glUniform3fv(su_.eye, 1, camera.eye().data());
-  glUniform3fv(su_.light_pos, 1, light_pos_.data());
+void Renderer::setFrameUniforms(int m, const view::Camera& camera) {
+  const SceneUniforms& u = su_[m];
+  glUniformMatrix4fv(u.view_proj, 1, GL_FALSE, camera.viewProjection().data());
+  glUniformMatrix4fv(u.light_view_proj, 1, GL_FALSE, light_view_proj_.data());
+  glUniform1i(u.albedo, 0);
+  glUniform1i(u.other, 1);
+  glUniform1i(u.shadow, 2);
+  glUniform1i(u.env_spec, 3);
+  glUniform3fv(u.eye, 1, camera.eye().data());
+  glUniform3fv(u.light_pos, 1, light_pos_.data());
   const float d2 = (light_pos_ - Eigen::Vector3f(0.0f, 0.0f, 0.5f * float(options_.page_height)))
                        .squaredNorm();
   const Eigen::Vector3f intensity = Eigen::Vector3f(1.0f, 0.97f, 0.92f) * options_.light_irradiance * d2;
-  glUniform3fv(su_.light_intensity, 1, intensity.data());
-  glUniform3fv(su_.sh, 9, env_.irradiance_sh[0].data());
-  glUniform1f(su_.env_scale, env_.spec_scale);
-  glUniform1f(su_.roughness, env_.roughness);
-  glUniform1f(su_.f0, 0.04f);
-  glUniform1f(su_.shadow_on, options_.shadows ? 1.0f : 0.0f);
-  glUniform1f(su_.shadow_packed, packed_ ? 1.0f : 0.0f);
-  glUniform1f(su_.shadow_texel, 1.0f / float(std::max(64, options_.shadow_size)));
-  glUniform1f(su_.shadow_bias, shadow_bias_);
-  glUniform1f(su_.exposure, options_.exposure);
-  glUniform2f(su_.block_top, block_top_.x(), block_top_.y());
+  glUniform3fv(u.light_intensity, 1, intensity.data());
+  glUniform3fv(u.sh, 9, env_.irradiance_sh[0].data());
+  glUniform1f(u.env_scale, env_.spec_scale);
+  glUniform1f(u.roughness, env_.roughness);
+  glUniform1f(u.f0, 0.04f);
+  glUniform1f(u.shadow_on, options_.shadows ? 1.0f : 0.0f);
+  glUniform1f(u.shadow_packed, packed_ ? 1.0f : 0.0f);
+  glUniform1f(u.shadow_texel, 1.0f / float(std::max(64, options_.shadow_size)));
+  glUniform1f(u.shadow_bias, shadow_bias_);
+  glUniform1f(u.exposure, options_.exposure);
+  glUniform2f(u.block_top, block_top_.x(), block_top_.y());
+}
+
+void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls) {
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_2D, shadow_tex_);
   glActiveTexture(GL_TEXTURE3);
-  glBindTexture(GL_TEXTURE_2D, env_tex_);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, env_tex_);
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
   bindMeshAttributes(false);
 
+  bool set[shaders::kSceneMaterials] = {};
+  int current = -1;
   const int front_page = mesh.range(Part::PageFront).page, back_page = mesh.range(Part::PageBack).page;
   for (const mesh::DrawRange& r : mesh.ranges()) {
     if (r.index_count <= 0) continue;
-    const float material = materialOf(r.part);
-    const bool active_side = r.part == Part::PageFront || r.part == Part::PageBack;
-    const Eigen::Vector3f& tint = material == 1.0f ? kEdges : material == 2.0f ? kBoard : kPaper;
-    glUniform1f(su_.material, material);
-    glUniform3fv(su_.tint, 1, tint.data());
-    const bool block_top = r.part == Part::LeftTop || r.part == Part::RightTop;
-    glUniform1f(su_.transmit, active_side ? transmit_ : 0.0f);
-    glUniform1f(su_.diffuse, active_side ? 1.0f - transmit_ : block_top ? block_diffuse_ : 1.0f);
-    if (material == 0.0f) {
+    const int m = materialOf(r.part);
+    if (m != current) {
+      glUseProgram(scene_prog_[m]);
+      if (!set[m]) setFrameUniforms(m, camera);
+      set[m] = true;
+      current = m;
+    }
+    const SceneUniforms& u = su_[m];
+    const bool active_side = m == shaders::kMaterialTranslucentPage;
+    const Eigen::Vector3f& tint = m == shaders::kMaterialStripes ? kEdges
+                                  : r.part == Part::Boards       ? kBoard
+                                                                 : kPaper;
+    glUniform3fv(u.tint, 1, tint.data());
+    glUniform1f(u.transmit, active_side ? transmit_ : 0.0f);
+    glUniform1f(u.diffuse, active_side ? 1.0f - transmit_ : m == shaders::kMaterialPage ? block_diffuse_ : 1.0f);
+    if (m <= shaders::kMaterialPage) {
       const int other = r.part == Part::PageFront ? back_page : r.part == Part::PageBack ? front_page : r.page;
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_2D, cache_->texture(r.page));

@@ -95,21 +95,22 @@ class Renderer {
 
  private:
   struct SceneUniforms {
-    GLint view_proj, light_view_proj, albedo, other, shadow, env_spec, material, tint, transmit,
+    GLint view_proj, light_view_proj, albedo, other, shadow, env_spec, tint, transmit,
         diffuse, eye, light_pos, light_intensity, sh, env_scale, roughness, f0, shadow_on, shadow_packed,
         shadow_texel, shadow_bias, exposure, block_top;
   };
   void buildShadowMap();
   void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
   void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls);
+  void setFrameUniforms(int material, const view::Camera& camera);
   void pagesInView(const mesh::BookMesh& mesh, int visible[4], int ahead[4]) const;
 
   RendererOptions options_;
   std::unique_ptr<TextureCache> cache_;
   Environment env_;
   GLuint vbo_ = 0, ibo_ = 0, post_vbo_ = 0;
-  GLuint scene_prog_ = 0, shadow_prog_ = 0, copy_prog_ = 0, eink_prog_ = 0;
-  SceneUniforms su_{};
+  GLuint scene_prog_[4] = {}, shadow_prog_ = 0, copy_prog_ = 0, eink_prog_ = 0;
+  SceneUniforms su_[4]{};
   GLint shadow_vp_ = -1, shadow_packed_u_ = -1;
   GLint copy_scene_ = -1, copy_size_ = -1, eink_scene_ = -1, eink_size_ = -1, eink_dither_ = -1,
         eink_levels_ = -1;

@@ -37,7 +37,10 @@ void main() {
 }
 )";
 
-const char* const kSceneFragment = R"(#version 100
+// Compiled four times with MATERIAL defined (shaders.h: kMaterial*), so no program branches on
+// the material per fragment (llvmpipe runs both sides of a branch) and only the active page
+// samples two images.
+const char* const kSceneFragment = R"(
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 precision highp float;
 #else
@@ -51,8 +54,7 @@ varying vec4 v_light_clip;
 uniform sampler2D u_albedo;     // this side's page image (sRGB)
 uniform sampler2D u_other;      // the other side of the same leaf (seen through it)
 uniform sampler2D u_shadow;     // depth texture, or RGBA-packed depth
-uniform sampler2D u_env_spec;   // prefiltered environment, lat-long, radiance / u_env_scale
-uniform float u_material;       // 0 page image, 1 leaf-edge stripes, 2 board, 3 plain paper
+uniform samplerCube u_env_spec; // prefiltered environment, radiance / u_env_scale
 uniform vec3 u_tint;            // linear albedo of the paper or board
 uniform float u_transmit;       // e^{-alpha t} on the active page, 0 on opaque parts
 uniform float u_diffuse;        // weight of the diffuse reflection after (1 - F), see renderer.cpp
@@ -72,11 +74,13 @@ uniform vec2 u_block_top;       // height of the left (x < 0) and right block's 
 
 const float PI = 3.14159265;
 
-vec3 toLinear(vec3 c) { return pow(c, vec3(2.2)); }
+// sRGB <-> linear without pow (llvmpipe evaluates pow as exp2(log2), per channel): a cubic
+// fit of the decoding curve and a three-square-root fit of the encoding, both within 0.5/255 of
+// the exact sRGB transfer functions over [0, 1].
+vec3 toLinear(vec3 c) { return c * (c * (c * 0.305306011 + 0.682171111) + 0.012522878); }
 vec3 toSrgb(vec3 c) {
-  vec3 lo = c * 12.92;
-  vec3 hi = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
-  return mix(lo, hi, step(vec3(0.0031308), c));
+  vec3 s1 = sqrt(c), s2 = sqrt(s1), s3 = sqrt(s2);
+  return max(0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3, 0.0);
 }
 
 vec3 irradiance(vec3 n) {
@@ -88,13 +92,10 @@ vec3 irradiance(vec3 n) {
   return max(e, vec3(0.0));
 }
 
-vec3 envSpecular(vec3 r) {
-  float u = atan(r.z, r.x) / (2.0 * PI) + 0.5;
-  float v = acos(clamp(r.y, -1.0, 1.0)) / PI;
-  return texture2D(u_env_spec, vec2(u, v)).rgb * u_env_scale;
-}
+vec3 envSpecular(vec3 r) { return textureCube(u_env_spec, r).rgb * u_env_scale; }
 
-float fresnel(float c) { return u_f0 + (1.0 - u_f0) * pow(1.0 - clamp(c, 0.0, 1.0), 5.0); }
+float pow5(float x) { float x2 = x * x; return x2 * x2 * x; }
+float fresnel(float c) { return u_f0 + (1.0 - u_f0) * pow5(1.0 - clamp(c, 0.0, 1.0)); }
 
 float ggx(float nh, float a) {
   float a2 = a * a;
@@ -132,16 +133,18 @@ void main() {
   vec3 n = normalize(v_normal);
   if (dot(n, v) < 0.0) n = -n;   // a side seen from behind (thin rims, grazing views)
   vec3 albedo = u_tint;
-  vec3 other = u_tint;
-  if (u_material < 0.5) {
-    albedo *= toLinear(texture2D(u_albedo, v_uv).rgb);
-    // The other side's image at the same point of the leaf: mirrored across the page (see the
-    // mesh's uv convention: u runs binding -> fore-edge on one side, the reverse on the other).
-    other *= toLinear(texture2D(u_other, vec2(1.0 - v_uv.x, v_uv.y)).rgb);
-  } else if (u_material < 1.5) {
-    float f = fract(v_uv.y);
-    albedo *= 0.93 + 0.07 * smoothstep(0.0, 0.35, f) * smoothstep(1.0, 0.65, f);
-  }
+#if MATERIAL <= 1
+  albedo *= toLinear(texture2D(u_albedo, v_uv).rgb);
+#endif
+#if MATERIAL == 0
+  // The other side's image at the same point of the leaf: mirrored across the page (see the
+  // mesh's uv convention: u runs binding -> fore-edge on one side, the reverse on the other).
+  vec3 other = u_tint * toLinear(texture2D(u_other, vec2(1.0 - v_uv.x, v_uv.y)).rgb);
+#endif
+#if MATERIAL == 2
+  float f = fract(v_uv.y);
+  albedo *= 0.93 + 0.07 * smoothstep(0.0, 0.35, f) * smoothstep(1.0, 0.65, f);
+#endif
 
   vec3 lvec = u_light_pos - v_world;
   float dist2 = dot(lvec, lvec);
@@ -164,22 +167,22 @@ void main() {
   // Close to a block the other side faces the block's top leaf, not the room: what reaches it
   // is then the light this leaf let through, reflected by the leaf below (the blocks' one-bounce
   // model), blended over the first 2 cm above the block.
-  vec3 e_front = irradiance(n) + e_light * max(nl, 0.0);
-  float open_back = 1.0;
-  if (u_transmit > 0.0) {
+  vec3 e_front_diffuse = irradiance(n);
+#if MATERIAL == 0
+  {
+    vec3 e_front = e_front_diffuse + e_light * max(nl, 0.0);
     float top = v_world.x < 0.0 ? u_block_top.x : u_block_top.y;
-    open_back = smoothstep(0.002, 0.02, v_world.y - top);
-    float nl_back = -nl;
-    if (nl_back > 0.0) {
-      float kt = (1.0 - fresnel(nl_back)) * u_transmit;
-      color += kt * albedo * other / PI * e_light * nl_back * open_back;
-    }
+    float open_back = smoothstep(0.002, 0.02, v_world.y - top);
+    float nl_back = max(-nl, 0.0);
+    float kt = (1.0 - fresnel(nl_back)) * u_transmit;
+    color += kt * albedo * other / PI * e_light * nl_back * open_back;
     vec3 e_back = mix(u_transmit * u_tint * e_front, irradiance(-n), open_back);
     color += u_transmit * (1.0 - u_f0) * albedo * other / PI * e_back;
   }
+#endif
   // Environment: diffuse from the SH irradiance, specular from the prefiltered map.
-  float f_env = u_f0 + (max(1.0 - u_roughness, u_f0) - u_f0) * pow(1.0 - nv, 5.0);
-  color += (1.0 - f_env) * u_diffuse * albedo / PI * irradiance(n);
+  float f_env = u_f0 + (max(1.0 - u_roughness, u_f0) - u_f0) * pow5(1.0 - nv);
+  color += (1.0 - f_env) * u_diffuse * albedo / PI * e_front_diffuse;
   color += f_env * envSpecular(reflect(-v, n));
 
   gl_FragColor = vec4(toSrgb(clamp(color * u_exposure, 0.0, 1.0)), 1.0);

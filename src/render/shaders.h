@@ -6,7 +6,11 @@ namespace folio::render::shaders {
 extern const char* const kMeshAttributes[];
 
 extern const char* const kSceneVertex;    // world -> clip, light clip, normal, uv
-extern const char* const kSceneFragment;  // Eq. 15-17 + environment + shadow + sRGB out
+// Eq. 15-17 + environment + shadow + sRGB out. Without its #version line: the renderer puts
+// "#version 100" and "#define MATERIAL k" in front, k one of:
+enum SceneMaterial { kMaterialTranslucentPage = 0, kMaterialPage = 1, kMaterialStripes = 2, kMaterialPlain = 3 };
+inline constexpr int kSceneMaterials = 4;
+extern const char* const kSceneFragment;
 extern const char* const kShadowVertex;
 extern const char* const kShadowFragment;  // FOLIO_PACKED_DEPTH: RGBA-packed depth, else nothing
 
