@@ -1,25 +1,30 @@
 #!/usr/bin/env bash
-# The main job: build folio on the host and run the sample scene (one page turn, settled), printing
-# the result as JSON. Placeholder until the sample lands; its owner may extend it.
+# The main job: build folio on the host and render the bundled page-turn tour of the sample book
+# (assets/sample, gesture assets/sample/tour.gesture: a turn forward, a peek, a turn back) headless
+# through sim -> mesh -> render -> display, to PNG frames and a contact sheet under
+# build/host/sample-frames/. Extra arguments go to folio (e.g. --size 1404x1872 --eink gray16).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-scene=assets/sample/book.ini
-gesture=assets/sample/turn.gesture
-for f in "$scene" "$gesture"; do
+book=assets/sample
+gesture=assets/sample/tour.gesture
+for f in "$book/book.ini" "$gesture"; do
   if [ ! -f "$f" ]; then
-    echo "run-sample: missing $f (the sample scene is not in this checkout yet)" >&2
+    echo "run-sample: missing $f (the sample book is not in this checkout)" >&2
     exit 1
   fi
 done
 
 bash scripts/install-deps.sh host
 cmake --preset host </dev/null
-cmake --build --preset host -j2 --target folio-sim </dev/null
+cmake --build --preset host -j2 --target folio </dev/null
 
-sim=build/host/folio-sim
-if [ ! -x "$sim" ]; then
-  echo "run-sample: $sim was not built" >&2
+folio=build/host/folio
+if [ ! -x "$folio" ]; then
+  echo "run-sample: $folio was not built" >&2
   exit 1
 fi
-exec "$sim" --scene "$scene" --gesture "$gesture" --settle --json </dev/null
+out=build/host/sample-frames
+rm -rf "$out"
+exec "$folio" --book "$book" --headless --gesture "$gesture" --frames-out "$out" --size 936x702 \
+  --contact-sheet "$out/contact-sheet.png" "$@" </dev/null

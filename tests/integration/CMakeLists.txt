@@ -4,6 +4,7 @@
 # `bash <script>` in a scratch directory <build>/tests/integration/work/<stem> (created, not emptied)
 # with these environment variables:
 #   FOLIO_SIM         absolute path of the built folio-sim
+#   FOLIO             absolute path of the built folio (the reader; headless + KMS)
 #   FOLIO_PACK        absolute path of the built folio-pack (when it is built)
 #   FOLIO_TYPESET     absolute path of the built folio-typeset (host builds with FreeType)
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
@@ -45,6 +46,9 @@ function(folio_integration_test name script)
     "FOLIO_BINARY_DIR=${PROJECT_BINARY_DIR}"
     "FOLIO_WORK_DIR=${work}"
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
+  if(TARGET folio)
+    list(APPEND env "FOLIO=$<TARGET_FILE:folio>")
+  endif()
   if(TARGET folio-pack)
     list(APPEND env "FOLIO_PACK=$<TARGET_FILE:folio-pack>")
   endif()

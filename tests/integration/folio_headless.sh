@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# folio --headless: the page-turn tour of the sample book renders to PNG frames and a contact sheet;
+# bad input exits 2 with one line naming the thing; a missing page image warns once and runs on.
+source "$(dirname "$0")/common.bash"
+[ -n "${FOLIO:-}" ] || { echo "skip: folio is not built"; exit 77; }
+w=${FOLIO_WORK_DIR:-$(mktemp -d)}
+src=$FOLIO_SOURCE_DIR
+run() { ${FOLIO_EMULATOR:-} "$FOLIO" "$@"; }
+
+rm -rf "$w/frames" "$w/sheet.png"
+out=$(run --book "$src/assets/sample" --headless --gesture "$src/assets/sample/tour.gesture" \
+  --frames-out "$w/frames" --size 320x240 --contact-sheet "$w/sheet.png" 2>"$w/err"); rc=$?
+echo "$out"
+frames=$(ls "$w/frames" 2>/dev/null | grep -c '^frame_.*\.png$')
+check "tour exits 0" "$rc == 0"
+check "tour wrote its frames ($frames)" "$frames > 300"
+check "tour settled" "$(printf '%s' "$out" | grep -c 'settled yes') == 1"
+check "contact sheet written" "$( [ -s "$w/sheet.png" ] && echo 1 || echo 0) == 1"
+check "no warnings for the sample" "$(grep -c . "$w/err") == 0"
+
+expect_error() {  # expect_error DESCRIPTION PATTERN ARGS...
+  local what=$1 pattern=$2; shift 2
+  local err rc
+  err=$(run "$@" 2>&1 >/dev/null); rc=$?
+  if [ "$rc" -eq 2 ] && printf '%s' "$err" | head -n 1 | grep -Eq -- "$pattern" && \
+     [ "$(printf '%s\n' "$err" | grep -c .)" -le 2 ]; then
+    echo "ok   $what: $(printf '%s' "$err" | head -n 1)"
+  else
+    echo "FAIL $what: exit $rc, stderr: $err"; fails=$((fails + 1))
+  fi
+}
+g=$src/assets/sample/turn.gesture
+expect_error "no such book" "no-such-book" --book "$w/no-such-book" --headless --gesture "$g" --frames-out "$w/x"
+expect_error "missing gesture" "nope.gesture" --book "$src/assets/sample" --headless --gesture "$w/nope.gesture" --frames-out "$w/x"
+expect_error "bad size" "--size" --book "$src/assets/sample" --headless --gesture "$g" --frames-out "$w/x" --size 12x
+expect_error "bad camera" "--camera" --book "$src/assets/sample" --camera top
+expect_error "headless without frames" "--frames-out" --book "$src/assets/sample" --headless --gesture "$g"
+
+# No display: EGL without a vendor library (headless) and no DRM card (KMS, none on this machine).
+err=$(__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json run --book "$src/assets/sample" --headless \
+  --gesture "$g" --frames-out "$w/x" 2>&1 >/dev/null); rc=$?
+check "no EGL display: exit 2 ($(printf '%s' "$err" | tail -n 1))" "$rc == 2"
+if [ ! -d /dev/dri ]; then
+  expect_error "no DRM card" "DRM|KMS" --book "$src/assets/sample"
+fi
+
+# A page image gone: one warning naming it, the run goes on.
+rm -rf "$w/book" && cp -r "$src/assets/sample" "$w/book" && rm "$w/book/pages/025.png"
+printf '0 down 0 0.85 0.5\n300 up 0 0.85 0.5\n' > "$w/press.gesture"
+run --book "$w/book" --headless --gesture "$w/press.gesture" --frames-out "$w/frames2" --size 160x120 \
+  >/dev/null 2>"$w/err2"; rc=$?
+check "missing page: runs on" "$rc == 0"
+check "missing page: one warning naming 025.png" "$(grep -c '025.png' "$w/err2") == 1"
+finish
