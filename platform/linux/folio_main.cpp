@@ -8,8 +8,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "book/book_folder.h"
@@ -186,10 +188,20 @@ int run(const Options& o) {
   if (headless) std::filesystem::create_directories(o.frames_out);
   const double dt = folder.scene.sim.dt;
   const double last_input_ms = events.empty() ? 0.0 : events.back().t_ms;
-  const long max_frames = long(std::ceil(o.max_seconds / dt));
+  // Headless (and a device replaying a script) stop when all is at rest after the last input; a
+  // device without a script runs until SIGTERM/SIGINT.
+  const bool until_stopped = !headless && events.empty();
+  const long max_frames = until_stopped ? std::numeric_limits<long>::max() : long(std::ceil(o.max_seconds / dt));
+  // Per-frame statistics, reserved up front (a device running until stopped keeps none).
+  const bool keep_stats = !until_stopped;
   std::vector<double> render_ms, step_ms;
   std::vector<int> draw_calls;
   std::vector<long long> eink_area;
+  if (keep_stats) {
+    for (auto* v : {&render_ms, &step_ms}) v->reserve(std::size_t(max_frames));
+    draw_calls.reserve(std::size_t(max_frames));
+    eink_area.reserve(std::size_t(max_frames));
+  }
   std::vector<folio::Image> thumbs;
   long frames = 0, drawn = 0;
   std::size_t next_event = 0;
@@ -204,7 +216,8 @@ int run(const Options& o) {
     const auto t0 = std::chrono::steady_clock::now();
     const folio::sim::StepInfo info = sim->step();
     const bool changed = mesh.update(*sim);
-    step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (keep_stats)
+      step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (changed) renderer.upload(mesh);
     const folio::Rect damage = first ? folio::Rect{0, 0, w, h} : renderer.damage(mesh, camera);
 
@@ -217,7 +230,7 @@ int run(const Options& o) {
       region = u.region;
       output = u.levels == folio::eink::Levels::kMono ? folio::render::Output::Mono
                                                       : folio::render::Output::Gray16;
-      eink_area.push_back(u.draw ? u.region.area() : 0);
+      if (keep_stats) eink_area.push_back(u.draw ? u.region.area() : 0);
     } else {
       draw = first || !damage.empty();
       region = damage;
@@ -227,8 +240,10 @@ int run(const Options& o) {
       const auto r0 = std::chrono::steady_clock::now();
       const folio::render::FrameStats st = renderer.draw(mesh, camera, &region, output);
       glFinish();
-      render_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count());
-      draw_calls.push_back(st.draw_calls);
+      if (keep_stats) {
+        render_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count());
+        draw_calls.push_back(st.draw_calls);
+      }
       if (!display->present(&region)) {
         std::cerr << "folio: the display failed to present a frame\n";
         return 2;
@@ -237,6 +252,9 @@ int run(const Options& o) {
     }
     first = false;
     ++frames;
+    // Nothing drawn on a device: no page flip paced this frame, so wait one frame's time here
+    // (there is no touch input yet to wake on; see the report of issue 4).
+    if (!headless && !draw) std::this_thread::sleep_for(std::chrono::microseconds(long(dt * 1e6)));
     if (headless) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%04ld.png", f);
