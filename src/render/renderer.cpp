@@ -420,6 +420,14 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
   bindMeshAttributes(false);
 
+  // The page in the hand wins depth ties with a block top within 0.4 mm: right after it is
+  // lifted it lies on the block, and the two meshes can cross by a fraction of a millimetre
+  // near the binding (the block top and the page are offset from different node sets). The
+  // offset is that distance in window-depth units at the book's distance.
+  const float dist = std::max(camera.zNear() * 1.01f, camera.depth({0.0f, 0.0f, 0.5f * float(options_.page_height)}));
+  const float n = camera.zNear(), f = camera.zFar();
+  const float depth_per_m = n * f / ((f - n) * dist * dist);
+  const float page_offset = 0.4e-3f * depth_per_m * float(1 << std::clamp(depth_bits_, 8, 24));
   bool set[shaders::kSceneMaterials] = {};
   int current = -1;
   const int front_page = mesh.range(Part::PageFront).page, back_page = mesh.range(Part::PageBack).page;
@@ -447,7 +455,13 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
       glActiveTexture(GL_TEXTURE1);
       glBindTexture(GL_TEXTURE_2D, cache_->texture(other));
     }
+    const bool in_hand = r.part == Part::PageFront || r.part == Part::PageBack || r.part == Part::PageRim;
+    if (in_hand) {
+      glEnable(GL_POLYGON_OFFSET_FILL);
+      glPolygonOffset(0.0f, -page_offset);
+    }
     glDrawElements(GL_TRIANGLES, r.index_count, GL_UNSIGNED_SHORT, indexOffset(r.first_index));
+    if (in_hand) glDisable(GL_POLYGON_OFFSET_FILL);
     ++draw_calls;
   }
 }
@@ -487,6 +501,7 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
 
   const bool post = offscreen_ || output != Output::Color;
   glBindFramebuffer(GL_FRAMEBUFFER, post ? off_fbo_ : GLuint(target));
+  glGetIntegerv(GL_DEPTH_BITS, &depth_bits_);
   glViewport(0, 0, options_.width, options_.height);
   glEnable(GL_SCISSOR_TEST);
   const Rect& r = stats.region;

@@ -101,6 +101,34 @@ TEST_P(BookSizes, MidTurnShowsTheSideFacingTheCamera) {
   EXPECT_EQ(checked, 2);
 }
 
+// Just after the page is taken in hand it lies on the block: all of it shows its own image, none
+// of the block's next page pokes through (the two meshes may cross by a fraction of a mm).
+TEST_P(BookSizes, PageJustLiftedCoversTheBlock) {
+  const Size sz = GetParam();
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, sz.w, sz.h);
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("lifted", kImages));
+  ASSERT_TRUE(b.sim->beginActivePage(sim::Side::Right));
+  b.hold(0.0);
+  for (int f = 0; f < 3; ++f) b.step();
+  b.draw();
+  const auto cls = test::classifyPixels(*b.mesh, b.camera, sz.w, sz.h, b.renderer->lightPosition());
+  long n = 0, own = 0;
+  for (int y = 2; y < sz.h - 2; ++y)
+    for (int x = 2; x < sz.w - 2; ++x) {
+      bool inside = true;  // interior of the page in hand (front or back, whichever is nearer)
+      for (int dy = -2; dy <= 2 && inside; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int part = cls[std::size_t(y + dy) * sz.w + x + dx].part;
+          inside = inside && (part == int(Part::PageFront) || part == int(Part::PageBack));
+        }
+      if (!inside) continue;
+      ++n;
+      own += test::closestPage(b.pixel(x, y), kImages) == 2 * kOpen;
+    }
+  ASSERT_GT(n, 1000);
+  EXPECT_GT(double(own) / double(n), 0.995) << own << " of " << n;
+}
+
 TEST_P(BookSizes, AfterATurnThePagesAdvance) {
   const Size sz = GetParam();
   FOLIO_OPEN_DISPLAY_OR_SKIP(d, sz.w, sz.h);
