@@ -63,6 +63,7 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
                                    p.state != folio::book::PageImage::State::Blank});
   o.eink = eink;
   o.shadows = !std::getenv("FOLIO_BENCH_NO_SHADOWS");
+  if (const char* s = std::getenv("FOLIO_BENCH_SHADOW_SIZE")) o.shadow_size = std::atoi(s);
   display->beginFrame();
   folio::render::Renderer renderer(o, mesh);
   folio::eink::UpdatePolicy policy({w, h});

@@ -146,6 +146,19 @@ TEST_P(BookSizes, AfterATurnThePagesAdvance) {
   EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::RightTop)), 2 * kOpen + 2);  // the next recto
 }
 
+// The reading camera (straight from above) through the same checks at rest and mid-turn.
+TEST(ReadingCamera, SilhouetteAndPages) {
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, 600, 450);
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("reading", kImages), true);
+  b.draw();
+  EXPECT_GT(silhouetteIoU(b), 0.97);
+  EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::LeftTop)), 2 * kOpen - 1);
+  EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::RightTop)), 2 * kOpen);
+  b.turn(0.3, 30);
+  b.draw();
+  EXPECT_GT(silhouetteIoU(b), 0.96);
+}
+
 INSTANTIATE_TEST_SUITE_P(Sizes, BookSizes,
                          ::testing::Values(Size{640, 480}, Size{420, 560}, Size{800, 450}));
 
