@@ -58,6 +58,9 @@ class BookSim final : public Simulation {
   double factorFlops() const override { return sys_[kWithPage].ldlt.factorFlops(); }
   std::size_t stateBytes() const override;
   void setNewtonIterations(int iterations) override { p_.newton_iterations = iterations; }
+  void setKktSolver(KktSolver* solver) override { ext_ = solver; }
+  void saveState(std::vector<double>& out) const override;
+  void loadState(const std::vector<double>& in) override;
 
   // ---- Probes for tests and reports (double precision views of the current system) ----
   // The system in use: with the active page (or the sheet), or the blocks alone.
@@ -140,6 +143,7 @@ class BookSim final : public Simulation {
   S rowValue(const V3* x, const Row& r) const;
   S meritPenalty(const V3* x, const System& sys) const;
   void collide();
+  bool solveOutside(System& sys, StepInfo& info);
   void keepGrabTargetsOutOfBlocks();
   S blockT(Side side) const { return S(side == Side::Left ? left_ : right_) * thick_; }
   S bindingQ() const;
@@ -178,6 +182,9 @@ class BookSim final : public Simulation {
   System sys_[2];
   std::vector<S> dx_;                 // solution scratch
   std::vector<S> lambda_;             // multipliers of the last solve (warm start)
+  KktSolver* ext_ = nullptr;          // an outside solver (reports), see setKktSolver
+  std::vector<solver::KktEntry> ext_entries_;
+  std::vector<double> ext_rhs_;
 };
 
 }  // namespace folio::sim

@@ -1,6 +1,7 @@
 #pragma once
 // Implementation of BookSim (included by book_sim.h; instantiated in book_sim_*.cpp).
 #include <limits>
+#include <stdexcept>
 
 namespace folio::sim {
 
@@ -692,15 +693,20 @@ StepInfo BookSim<S, QX, QY>::step() {
     for (int i = 0; i < np; ++i) sys.rhs[i] = -sys.grad[i];
     for (int r = 0; r < nr; ++r) sys.rhs[np + r] = -sys.cval[r];
     const auto t1 = clock::now();
-    const bool ok = sys.ldlt.factor();
-    const auto t2 = clock::now();
-    sys.ldlt.solve(sys.rhs.data());
-    const auto t3 = clock::now();
     info.t_assembly += detail::seconds(t0, t1);
-    info.t_factor += detail::seconds(t1, t2);
-    info.t_solve += detail::seconds(t2, t3);
-    info.inertia_corrections += sys.ldlt.stats().inertia_corrections;
-    info.kkt_residual = sys.ldlt.stats().relative_residual;
+    bool ok = false;
+    if (ext_ == nullptr) {
+      ok = sys.ldlt.factor();
+      const auto t2 = clock::now();
+      sys.ldlt.solve(sys.rhs.data());
+      info.t_factor += detail::seconds(t1, t2);
+      info.t_solve += detail::seconds(t2, clock::now());
+      info.inertia_corrections += sys.ldlt.stats().inertia_corrections;
+      info.kkt_residual = sys.ldlt.stats().relative_residual;
+    } else {
+      ok = solveOutside(sys, info);
+    }
+    const auto t3 = clock::now();
     ++info.newton_iterations;
     bool finite = ok;
     for (int i = 0; i < np + nr && finite; ++i) finite = std::isfinite(sys.rhs[i]);
@@ -793,6 +799,80 @@ StepInfo BookSim<S, QX, QY>::step() {
   }
   info.at_rest = resting_;
   return info;
+}
+
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::solveOutside(System& sys, StepInfo& info) {
+  const int n = sys.ldlt.size();
+  ext_entries_.clear();
+  sys.ldlt.exportLower(ext_entries_);
+  ext_rhs_.assign(sys.rhs.begin(), sys.rhs.begin() + n);
+  double tf = 0, ts = 0, res = 1;
+  const bool ok = ext_->solve(sys.with_page ? kWithPage : kBlocksOnly, n, sys.nprimal,
+                              ext_entries_, ext_rhs_, tf, ts, res);
+  for (int i = 0; i < n; ++i) sys.rhs[i] = S(ext_rhs_[i]);
+  info.t_factor += tf;
+  info.t_solve += ts;
+  info.kkt_residual = res;
+  return ok;
+}
+
+// State layout: a header of counts that must match, then the per-node arrays, then the rest.
+template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::saveState(std::vector<double>& out) const {
+  out.clear();
+  out.push_back(double(QX));
+  out.push_back(double(QY));
+  out.push_back(double(nm_));
+  out.push_back(double(nc_));
+  out.push_back(double(lambda_.size()));
+  for (const auto* a : {&x_, &xprev_, &vel_})
+    for (const V3& v : *a)
+      for (int c = 0; c < 3; ++c) out.push_back(double(v[c]));
+  for (S l : lambda_) out.push_back(double(l));
+  for (S m : mass_) out.push_back(double(m));
+  for (S w : stencil_scale_) out.push_back(double(w));
+  for (S w : glue_w_) out.push_back(double(w));
+  out.push_back(double(pos_w_));
+  for (int v : {left_, right_, held_, int(page_active_), int(resting_), rest_frames_,
+                release_frames_, still_frames_})
+    out.push_back(double(v));
+  for (int g = 0; g < kMaxGrabs; ++g) {
+    out.push_back(double(grabs_[g].node));
+    for (int c = 0; c < 3; ++c) out.push_back(grabs_[g].target[c]);
+    for (int c = 0; c < 3; ++c) out.push_back(double(grab_target_[g][c]));
+  }
+}
+
+template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::loadState(const std::vector<double>& in) {
+  const std::size_t need =
+      5 + 3 * 3 * std::size_t(kMaxNodes) + lambda_.size() + kMaxNodes + 3 + 2 + 1 + 8 + 7 * kMaxGrabs;
+  if (in.size() != need || in[0] != QX || in[1] != QY || in[2] != nm_ || in[3] != nc_ ||
+      in[4] != double(lambda_.size()))
+    throw std::invalid_argument("BookSim::loadState: the state is of another scene or grid");
+  std::size_t k = 5;
+  for (auto* a : {&x_, &xprev_, &vel_})
+    for (V3& v : *a)
+      for (int c = 0; c < 3; ++c) v[c] = S(in[k++]);
+  for (S& l : lambda_) l = S(in[k++]);
+  for (S& m : mass_) m = S(in[k++]);
+  for (S& w : stencil_scale_) w = S(in[k++]);
+  for (S& w : glue_w_) w = S(in[k++]);
+  pos_w_ = S(in[k++]);
+  left_ = int(in[k++]);
+  right_ = int(in[k++]);
+  held_ = int(in[k++]);
+  page_active_ = in[k++] != 0;
+  resting_ = in[k++] != 0;
+  rest_frames_ = int(in[k++]);
+  release_frames_ = int(in[k++]);
+  still_frames_ = int(in[k++]);
+  for (int g = 0; g < kMaxGrabs; ++g) {
+    grabs_[g].node = int(in[k++]);
+    for (int c = 0; c < 3; ++c) grabs_[g].target[c] = in[k++];
+    for (int c = 0; c < 3; ++c) grab_target_[g][c] = S(in[k++]);
+  }
 }
 
 template <class S, int QX, int QY>

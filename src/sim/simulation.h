@@ -3,9 +3,11 @@
 // precision (the implementations are compile-time sized templates, see book_sim.h).
 #include <Eigen/Core>
 #include <memory>
+#include <vector>
 
 #include "book/book_spec.h"
 #include "sim/params.h"
+#include "solver/kkt_pattern.h"
 
 namespace folio::sim {
 
@@ -40,6 +42,20 @@ struct FrameMetrics {
 struct Grab {
   int node = -1;               // page node index i * (grid_y + 1) + j; -1 = none
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
+};
+
+// An outside linear solver, for reports that compare solvers on the simulation's own systems
+// (it may allocate: never the device path). Each Newton iteration hands it the assembled KKT
+// matrix A (lower triangle, original indices, explicit zeros of the pattern included) and the rhs.
+class KktSolver {
+ public:
+  virtual ~KktSolver() = default;
+  // system: 0 = the blocks alone, 1 = with the active page (each keeps its pattern for the life
+  // of the simulation, so a solver may analyze it once). Solves A x = b in place in `rhs`; returns
+  // false when it could not. t_factor / t_solve: its own wall times (s); residual: relative.
+  virtual bool solve(int system, int n, int num_primal, const std::vector<solver::KktEntry>& lower,
+                     std::vector<double>& rhs, double& t_factor, double& t_solve,
+                     double& residual) = 0;
 };
 
 class Simulation {
@@ -84,6 +100,16 @@ class Simulation {
   virtual std::size_t stateBytes() const = 0;
   // Runs the step with more Newton iterations and a tolerance (for references and reports).
   virtual void setNewtonIterations(int iterations) = 0;
+  // nullptr (the default): the built-in skyline LDL^T. Otherwise every Newton system goes to
+  // `solver` (not owned; must outlive its use).
+  virtual void setKktSolver(KktSolver* solver) = 0;
+
+  // The dynamic state (nodes, velocities, multipliers, block sizes, grabs, rest and merge
+  // counters) as numbers, so a step can be restarted from it on another simulation of the same
+  // scene and grid, of any precision or Newton setting. Reports use it to compare one step with a
+  // converged one. loadState throws std::invalid_argument on a state of another layout.
+  virtual void saveState(std::vector<double>& out) const = 0;
+  virtual void loadState(const std::vector<double>& in) = 0;
 };
 
 // Builds the simulation for a validated scene. Throws folio::InputError naming spec.source when

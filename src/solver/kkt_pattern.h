@@ -14,6 +14,12 @@ struct KktPattern {
   std::vector<std::pair<int, int>> entries;
 };
 
+// One value of an assembled KKT matrix, lower triangle (row >= col), original indices.
+struct KktEntry {
+  int row, col;
+  double value;
+};
+
 // Bandwidth-reducing symmetric ordering: reverse Cuthill-McKee on the primal graph (two primal
 // unknowns are adjacent when they share an entry or a constraint row), then every constraint row
 // placed right after the last primal unknown it touches, so its pivot is a true Schur complement

@@ -323,6 +323,17 @@ void SkylineLdlt<Scalar>::add(int i, int j, Scalar v) {
 }
 
 template <class Scalar>
+void SkylineLdlt<Scalar>::exportLower(std::vector<KktEntry>& out) const {
+  for (int r = 0; r < n_; ++r)
+    for (int c = block_first_[r / kB]; c <= r; ++c) {
+      const std::int64_t at = offset(r, c);
+      if (!in_pattern_[at]) continue;
+      const int i = iperm_[r], j = iperm_[c];
+      out.push_back({std::max(i, j), std::min(i, j), double(values_[at])});
+    }
+}
+
+template <class Scalar>
 bool SkylineLdlt<Scalar>::equilibrate() {
   // Symmetric Ruiz: scale_r <- scale_r / sqrt(max_c |S A S|_rc), rounded to a power of two so that
   // S A S is exact. Returns false if A holds an inf or NaN (found by the first sweep). Zero rows (a

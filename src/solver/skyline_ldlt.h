@@ -65,6 +65,12 @@ class SkylineLdlt {
   // returns x = 0 (relative_residual 1, or 0 for b = 0).
   void solve(Scalar* b, double target_residual = 1e-6, int max_refinement = 2);
 
+  // The assembled matrix A (as added, before equilibration and regularization) as its lower
+  // triangle in original indices, row >= col, one entry per pattern position (explicit zeros
+  // included), row-major by permuted row. For reports that hand the same matrix to other solvers;
+  // appends to `out` (allocates).
+  void exportLower(std::vector<KktEntry>& out) const;
+
   // y = A x (unregularized, unshifted), double accumulation; for residuals and tests.
   void multiply(const Scalar* x, double* y) const;
 

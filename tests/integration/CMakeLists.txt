@@ -4,6 +4,7 @@
 # `bash <script>` in a scratch directory <build>/tests/integration/work/<stem> (created, not emptied)
 # with these environment variables:
 #   FOLIO_SIM         absolute path of the built folio-sim
+#   FOLIO_BENCH, FOLIO_PACK, FOLIO_READER   folio-bench, folio-pack and folio, when the build has them
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
 #   FOLIO_BINARY_DIR  the build tree
 #   FOLIO_WORK_DIR    the scratch directory (= working directory)
@@ -43,6 +44,14 @@ function(folio_integration_test name script)
     "FOLIO_BINARY_DIR=${PROJECT_BINARY_DIR}"
     "FOLIO_WORK_DIR=${work}"
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
+  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO_READER)
+    string(REPLACE ":" ";" pair ${pair})
+    list(GET pair 0 tool)
+    list(GET pair 1 var)
+    if(TARGET ${tool})
+      list(APPEND env "${var}=$<TARGET_FILE:${tool}>")
+    endif()
+  endforeach()
   if(FOLIO_EMULATOR_CMD)
     list(APPEND env LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true)
   endif()
