@@ -14,6 +14,9 @@ endfunction()
 folio_library(folio_core core)
 folio_library(folio_solver solver)
 target_link_libraries(folio_solver PUBLIC folio_core)
+# The factorization kernel is multiply-adds: let the compiler fuse them (ISO C++ mode turns
+# contraction off), so -march=native on x86 and every aarch64 build use FMA instructions.
+target_compile_options(folio_solver PRIVATE -ffp-contract=fast)
 folio_library(folio_book book)
 target_link_libraries(folio_book PUBLIC folio_core)
 folio_library(folio_sim sim)

@@ -99,9 +99,17 @@ struct Config {
   bool hard_cover = false;
   bool is_default = false;
   bool reference = false;    // the reference trajectory; not a point of the plot
+  int max_frames = 0;        // > 0: only the first max_frames display frames (costly runs)
 };
 
+// "Converged": up to 30 Newton iterations; the simulation stops earlier once a Newton step moves
+// no node by more than 0.1 um (on the benchmark it mostly does not, see the report).
 constexpr int kConverged = 30;
+// The step-error probe: the same step redone in double with this many iterations.
+constexpr int kProbeIterations = 10;
+// The reference trajectory and the 22x16 configurations cover the first frames only (a 22x16
+// double step costs ~50 x the default's).
+constexpr int kReferenceFrames = 300;
 
 std::string newtonName(int n) { return n >= kConverged ? "conv" : std::to_string(n); }
 std::string dtName(double dt) {
@@ -140,8 +148,8 @@ std::vector<Config> configurations(bool tiny) {
     c = def, c.is_default = false, c.qx = 8, c.qy = 6;
     add(c);
     Config ref;
-    ref.qx = 8, ref.qy = 6, ref.precision = Precision::Double, ref.newton = kConverged;
-    ref.constraint_hessian = true, ref.dt = kFrame / 2, ref.reference = true;
+    ref.qx = 8, ref.qy = 6, ref.precision = Precision::Double, ref.newton = 4;
+    ref.dt = kFrame / 2, ref.reference = true;
     ref.name = "reference " + describe(ref);
     v.push_back(ref);
     return v;
@@ -153,6 +161,7 @@ std::vector<Config> configurations(bool tiny) {
       if (g[0] == 11 && p == Precision::Float) continue;  // the default
       Config c;
       c.qx = g[0], c.qy = g[1], c.precision = p;
+      if (g[0] >= 22) c.max_frames = kReferenceFrames;
       add(c);
     }
   for (int n : {2, 3, kConverged}) {
@@ -186,8 +195,8 @@ std::vector<Config> configurations(bool tiny) {
     add(c);
   }
   Config ref;
-  ref.qx = 22, ref.qy = 16, ref.precision = Precision::Double, ref.newton = kConverged;
-  ref.constraint_hessian = true, ref.dt = kFrame / 4, ref.reference = true;
+  ref.qx = 22, ref.qy = 16, ref.precision = Precision::Double, ref.newton = 4;
+  ref.dt = kFrame / 4, ref.reference = true, ref.max_frames = kReferenceFrames;
   ref.name = "reference " + describe(ref);
   v.push_back(ref);
   return v;
@@ -295,7 +304,7 @@ void setUp(Run& r, const Bench& b) {
   }
   if (!r.c.reference && b.step_error_every > 0) {
     Config pc = r.c;
-    pc.precision = Precision::Double, pc.newton = kConverged, pc.constraint_hessian = true;
+    pc.precision = Precision::Double, pc.newton = kProbeIterations;
     pc.solver = SolverKind::Skyline;
     r.probe = folio::sim::createSimulation(sceneFor(b.scene_text, b.scene_source, pc));
   }
@@ -310,6 +319,7 @@ void setUp(Run& r, const Bench& b) {
 
 // Advances r to the end of display frame f; samples there when a step ends on it.
 void advance(Run& r, const Bench& b, int f) {
+  if (r.c.max_frames > 0 && f >= r.c.max_frames) return;
   const double end = double(f + 1) * kFrame / r.c.dt;  // in steps
   const long target = long(std::floor(end + 1e-6));
   while (r.steps < target) {
@@ -317,7 +327,9 @@ void advance(Run& r, const Bench& b, int f) {
     const long a0 = g_folio_allocations.load(std::memory_order_relaxed);
     while (r.next_event < b.events.size() && b.events[r.next_event].t_ms <= t_ms)
       r.driver->apply(b.events[r.next_event++]);
-    const bool probe_now = r.probe && b.step_error_every > 0 && r.steps % b.step_error_every == 0;
+    // Probes are costly on fine grids: fewer of them there.
+    const long every = long(b.step_error_every) * (r.c.qx >= 22 ? 10 : r.c.qx >= 16 ? 4 : 1);
+    const bool probe_now = r.probe && b.step_error_every > 0 && r.steps % every == 0;
     if (probe_now) {
       const long s0 = g_folio_allocations.load(std::memory_order_relaxed);
       r.sim->saveState(r.state);
@@ -562,7 +574,7 @@ std::string num(double v, int digits = 4) {
 struct Options {
   std::string out = "report";
   std::string scene, gesture, turn;
-  bool tiny = false;
+  bool tiny = false, solvers_only = false;
   int frames = 0;
   int reps = 15;
 };
@@ -574,10 +586,11 @@ struct Options {
 
 const char* kUsage =
     "usage: folio-bench [--out DIR] [--scene FILE] [--gesture FILE] [--turn FILE] [--frames N]\n"
-    "                   [--reps N] [--tiny]\n"
+    "                   [--reps N] [--tiny] [--solvers-only]\n"
     "  Replays the benchmark gesture on every configuration, interleaved, and writes DIR/\n"
     "  (default report/): configs.csv, solvers.csv, boundary.csv, scene_costs.csv, bench.md,\n"
     "  error-vs-time.svg. --tiny: a few small configurations and frames (the test suite's run).\n"
+    "  --solvers-only: only the solver timings on captured systems (solvers.csv, bench.md).\n"
     "  Defaults: --scene tests/data/bench_book.ini --gesture tests/data/bench.gesture\n"
     "            --turn assets/sample/turn.gesture (the stability boundary's gesture), 750 frames.\n";
 
@@ -604,6 +617,7 @@ Options parseArgs(int argc, char** argv) {
     else if (a == "--frames") o.frames = integer(1, 100000);
     else if (a == "--reps") o.reps = integer(1, 1000);
     else if (a == "--tiny") o.tiny = true;
+    else if (a == "--solvers-only") o.solvers_only = true;
     else if (a == "--help" || a == "-h") {
       std::cout << kUsage;
       std::exit(0);
@@ -641,8 +655,9 @@ int run(const Options& o) {
 
   // 1. Every configuration, interleaved frame by frame.
   std::vector<Config> configs = configurations(o.tiny);
-  std::vector<Run> runs(configs.size());
-  for (std::size_t k = 0; k < configs.size(); ++k) {
+  if (o.solvers_only) configs.resize(1);  // the default: only its systems are needed
+  std::vector<Run> runs(o.solvers_only ? 0 : configs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
     runs[k].c = configs[k];
     setUp(runs[k], b);
   }
@@ -660,6 +675,7 @@ int run(const Options& o) {
     if (r.c.reference) ref = &r;
   for (Run& r : runs)
     if (!r.c.reference) compareWithReference(r, *ref);
+  if (o.solvers_only) std::fprintf(stderr, "folio-bench: solvers only\n");
 
   // 2. The solvers on systems captured from the default configuration.
   std::fprintf(stderr, "folio-bench: capturing KKT systems of the default configuration\n");
@@ -683,6 +699,48 @@ int run(const Options& o) {
   const double peak_gflops = std::max(peak.gflops, peak_after.gflops);
 
   // 3. Stability boundary.
+  const auto solverRow = [&](const std::string& n) -> const SolverRow* {
+    for (const auto& s : solvers)
+      if (s.name == n) return &s;
+    return nullptr;
+  };
+  const SolverRow* sky = solverRow("skyline-float");
+  const SolverRow* lu = solverRow("sparselu");
+  const SolverRow* sl = solverRow("simplicial-ldlt-float");
+  const auto solversMd = [&](std::ostream& md) {
+    md << "## Solvers on the same KKT systems\n\n"
+       << capture.systems.size() << " systems captured from the default configuration's run (n = "
+       << (capture.systems.empty() ? 0 : capture.systems.front().n) << " with the page), each solver timed "
+       << (o.tiny ? 2 : o.reps) << " times per system, interleaved (dense: 3 times). Residual: relative, "
+          "against the unregularized matrix, double.\n\n"
+       << "| solver | factor ms | solve ms | factor + solve ms | max residual | failures | factor GFLOP/s |\n"
+       << "|---|---|---|---|---|---|---|\n";
+    for (const auto& s : solvers)
+      md << "| " << s.name << " | " << num(s.factor_ms, 3) << " | " << num(s.solve_ms, 3) << " | " << num(s.total_ms, 3)
+         << " | " << num(s.residual_max, 2) << " | " << s.failures << " | " << (s.gflops > 0 ? num(s.gflops, 3) : "") << " |\n";
+    md << "\nSingle-core float FMA peak (" << peak.unit << "), measured before and after the solver timings: "
+       << num(peak.gflops, 3) << " / " << num(peak_after.gflops, 3) << " GFLOP/s.\n\n";
+  };
+  const auto solverRatiosMd = [&](std::ostream& md) {
+    if (sky && lu) md << "| SparseLU<double> (symbolic reuse) / skyline float, factor + solve | " << num(lu->total_ms / sky->total_ms, 3) << "x | goal >= 10x |\n";
+    if (sky && sl) md << "| SimplicialLDLT<float> / skyline float, factor + solve | " << num(sl->total_ms / sky->total_ms, 3) << "x | goal >= 2x |\n";
+    if (sky && peak_gflops > 0) md << "| skyline float factorization rate / FMA peak | " << num(100.0 * sky->gflops / peak_gflops, 3) << " % | goal >= 25 % |\n";
+  };
+  {
+    std::ofstream csv(o.out + "/solvers.csv");
+    csv << "solver,systems_timed,failures,factor_ms,solve_ms,factor_solve_ms,residual_max,factor_gflops\n";
+    for (const auto& s : solvers)
+      csv << s.name << ',' << s.systems << ',' << s.failures << ',' << num(s.factor_ms) << ',' << num(s.solve_ms)
+          << ',' << num(s.total_ms) << ',' << num(s.residual_max) << ',' << num(s.gflops) << "\n";
+  }
+  if (o.solvers_only) {
+    std::ofstream md(o.out + "/bench.md");
+    solversMd(md);
+    md << "| ratio | measured | goal |\n|---|---|---|\n";
+    solverRatiosMd(md);
+    return md ? 0 : 1;
+  }
+
   std::fprintf(stderr, "folio-bench: stability boundary\n");
   folio::book::SceneSpec base = sceneFor(b.scene_text, b.scene_source, dc);
   const auto boundary = boundarySweep(base, turn, b.aspect, o.tiny);
@@ -713,13 +771,6 @@ int run(const Options& o) {
           << r.sim->leftLeaves() << "\n";
     }
     if (!csv) throw std::runtime_error(o.out + "/configs.csv: cannot write");
-  }
-  {
-    std::ofstream csv(o.out + "/solvers.csv");
-    csv << "solver,systems_timed,failures,factor_ms,solve_ms,factor_solve_ms,residual_max,factor_gflops\n";
-    for (const auto& s : solvers)
-      csv << s.name << ',' << s.systems << ',' << s.failures << ',' << num(s.factor_ms) << ',' << num(s.solve_ms)
-          << ',' << num(s.total_ms) << ',' << num(s.residual_max) << ',' << num(s.gflops) << "\n";
   }
   {
     std::ofstream csv(o.out + "/boundary.csv");
@@ -760,8 +811,30 @@ int run(const Options& o) {
 
   // ---- markdown
   std::ofstream md(o.out + "/bench.md");
+  md << "## Definitions\n\n"
+     << "- **ms / frame**: median wall time of the solved steps (`Simulation::step`, steps at rest left out) "
+        "times the steps per 1/60 s of motion (2 at dt 1/120, 0.5 at dt 1/30): the cost of one 60 Hz frame. "
+        "Parts (assembly, factorization, solve, line search, collisions) are medians of the step's own timers.\n"
+     << "- **KKT residual** (a, solver): ||b - A x|| / ||b|| of each Newton system, against the unregularized "
+        "matrix, double.\n"
+     << "- **step error** (b): every " << b.step_error_every << "th step (x4 on 16x12, x10 on 22x16) with an "
+        "active page, the state before the step is loaded into a double simulation of the same grid and dt that "
+        "redoes the step with " << kProbeIterations << " Newton iterations; RMS distance (mm) over the page nodes "
+        "between the two results.\n"
+     << "- **trajectory RMS** (c): the page surface sampled at " << kSampleU << " x " << kSampleV
+        << " fixed (u, v) points (bilinear in the grid) at every 1/60 s, RMS distance (mm) from the reference run "
+        "(" << ref->c.name << ") over the frames where both have the same active leaf; frames where one has an "
+        "active page and the other not (or another leaf) are counted, not measured. The reference covers the first "
+     << (ref->c.max_frames > 0 ? ref->c.max_frames : b.frames) << " frames, so (c) does too.\n"
+     << "- **physical** (d): stretch max mean = mean over frames with a page of the largest |l/l0 - 1| of its "
+        "edges; stretch RMSE = mean over those frames of the RMS of l/l0 - 1; DOG residual = largest angle "
+        "difference at a vertex (rad). Clamped-sheet tip errors against the heavy elastica are in the suite "
+        "table below.\n"
+     << "- **allocs / step**: malloc/calloc/realloc calls (link-time wrap, operator new included) inside the "
+        "gesture driver and `step()` per solved step.\n\n";
   md << "## Configurations (" << b.frames << " frames of the benchmark sequence, interleaved)\n\n"
-     << "Reference trajectory: " << ref->c.name << ". Time per frame = median step time x steps per 1/60 s.\n\n"
+     << "22x16 configurations run the first " << kReferenceFrames << " frames only (their cost). "
+        "Default: 11x8, float, one Newton step, no constraint Hessian, dt 1/60, skyline LDL^T.\n\n"
      << "| configuration | ms / frame | step p99 | assembly | factor | solve | line search | collisions "
         "| KKT residual (median) | step error mm (median / max) | trajectory RMS mm | stretch max mean "
         "| stretch RMSE | DOG residual max | allocs / step |\n"
@@ -789,26 +862,7 @@ int run(const Options& o) {
       if (!r.c.reference && pred(r.c)) return &r;
     return nullptr;
   };
-  auto solverRow = [&](const std::string& n) -> const SolverRow* {
-    for (const auto& s : solvers)
-      if (s.name == n) return &s;
-    return nullptr;
-  };
-  const SolverRow* sky = solverRow("skyline-float");
-  const SolverRow* lu = solverRow("sparselu");
-  const SolverRow* sl = solverRow("simplicial-ldlt-float");
-  md << "## Solvers on the same KKT systems\n\n"
-     << capture.systems.size() << " systems captured from the default configuration's run (n = "
-     << (capture.systems.empty() ? 0 : capture.systems.front().n) << " with the page), each solver timed "
-     << (o.tiny ? 2 : o.reps) << " times per system, interleaved (dense: 3 times). Residual: relative, "
-        "against the unregularized matrix, double.\n\n"
-     << "| solver | factor ms | solve ms | factor + solve ms | max residual | failures | factor GFLOP/s |\n"
-     << "|---|---|---|---|---|---|---|\n";
-  for (const auto& s : solvers)
-    md << "| " << s.name << " | " << num(s.factor_ms, 3) << " | " << num(s.solve_ms, 3) << " | " << num(s.total_ms, 3)
-       << " | " << num(s.residual_max, 2) << " | " << s.failures << " | " << (s.gflops > 0 ? num(s.gflops, 3) : "") << " |\n";
-  md << "\nSingle-core float FMA peak (" << peak.unit << "), measured before and after the solver timings: "
-     << num(peak.gflops, 3) << " / " << num(peak_after.gflops, 3) << " GFLOP/s.\n\n";
+  solversMd(md);
 
   // ---- ratios and goals
   const Run* dbl = find([](const Config& c) { return c.qx == 11 && c.precision == Precision::Double && c.newton == 1 && !c.constraint_hessian && c.solver == SolverKind::Skyline && !c.hard_cover && c.dt == kFrame; });
@@ -816,12 +870,10 @@ int run(const Options& o) {
   const Run* ch = find([](const Config& c) { return c.qx == 11 && c.precision == Precision::Float && c.newton == 1 && c.constraint_hessian; });
   const double def_ms = median(def.step_ms);
   md << "## Ratios\n\n| ratio | measured | seed / goal |\n|---|---|---|\n";
-  if (sky && lu) md << "| SparseLU<double> (symbolic reuse) / skyline float, factor + solve | " << num(lu->total_ms / sky->total_ms, 3) << "x | goal >= 10x |\n";
-  if (sky && sl) md << "| SimplicialLDLT<float> / skyline float, factor + solve | " << num(sl->total_ms / sky->total_ms, 3) << "x | goal >= 2x |\n";
+  solverRatiosMd(md);
   if (dbl) md << "| step, float / double (11x8) | " << num(def_ms / median(dbl->step_ms), 3) << " |  |\n";
   if (n2) md << "| step, 1 vs 2 Newton steps | " << num(100.0 * (def_ms / median(n2->step_ms) - 1.0), 3) << " % | seed -45 % |\n";
   if (ch) md << "| step, constraint Hessian off vs on | " << num(100.0 * (def_ms / median(ch->step_ms) - 1.0), 3) << " % | seed -7 % |\n";
-  if (sky && peak_gflops > 0) md << "| skyline float factorization rate / FMA peak | " << num(100.0 * sky->gflops / peak_gflops, 3) << " % | goal >= 25 % |\n";
   md << "| default step median | " << num(def_ms, 3) << " ms | goal <= 0.5 ms |\n"
      << "| heap allocations per solved step (default) | " << num(def.alloc_steps ? double(def.allocations) / double(def.alloc_steps) : 0.0, 3) << " | goal 0 |\n\n";
 
