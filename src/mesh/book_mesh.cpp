@@ -457,15 +457,19 @@ void BookMesh::writeBoards(const sim::Simulation& sim) {
   const float z0 = -over, z1 = float(p.height) + over;
   const int b1 = bindingNode(midline_, sim::Side::Left), b2 = bindingNode(midline_, sim::Side::Right);
   const V2 e1 = sim.midlineNode(b1).head<2>().cast<float>(), e2 = sim.midlineNode(b2).head<2>().cast<float>();
-  // The simulation's board is the segment binding node -> cover node, `h` either side (blocks
-  // rest h above it); the spine strip lies under the binding edge.
-  V2 seg[3][2] = {{e1, sim.coverNode(0).head<2>().cast<float>()},
-                  {e2, sim.coverNode(1).head<2>().cast<float>()},
-                  {e1, e2}};
-  {
-    const V2 d = e2 - e1;
+  // The simulation's board runs from the binding node (where the block rests on it) to the
+  // cover node (its middle, lying on the table); the mesh's board hangs below the binding node
+  // by half its thickness at that end, so its top carries the block and it meets the spine
+  // strip under the binding edge.
+  const V2 c0 = sim.coverNode(0).head<2>().cast<float>(), c1 = sim.coverNode(1).head<2>().cast<float>();
+  auto blockSide = [&](const V2& from, const V2& to, float mirror) {  // normal towards the leaves
+    const V2 d = to - from;
     const float len = d.norm();
-    const V2 up = len > 0.0f ? V2(leftOf(d / len)) : V2(0.0f, 1.0f);
+    return len > 0.0f ? V2(mirror * leftOf(d / len)) : V2(0.0f, 1.0f);
+  };
+  V2 seg[3][2] = {{e1 - h * blockSide(e1, c0, -1.0f), c0}, {e2 - h * blockSide(e2, c1, 1.0f), c1}, {e1, e2}};
+  {
+    const V2 up = blockSide(e1, e2, 1.0f);
     seg[2][0] -= h * up;
     seg[2][1] -= h * up;
   }
