@@ -76,6 +76,12 @@ struct Tris {
   }
 };
 
+bool midlineFinite(const sim::Simulation& sim) {
+  for (int k = 0; k < sim.midlineCount(); ++k)
+    if (!sim.midlineNode(k).allFinite()) return false;
+  return true;
+}
+
 // Block profile sizes: bottom = the chain's nodes, top = spine point, arc, one per outer node.
 int bottomCount(int chain) { return chain; }
 int topCount(int chain) { return 1 + BookMesh::kBindingArc + (chain - 1); }
@@ -256,6 +262,7 @@ void BookMesh::buildIndices() {
 
 void BookMesh::writePage(const sim::Simulation& sim) {
   GroupInfo& g = groups_[kPage];
+  const bool was = g.visible;
   g.visible = sim.hasActivePage() || sim.midlineCount() == 0;
   if (!g.visible) return;
   const sim::SimParams& p = sim.params();
@@ -263,8 +270,17 @@ void BookMesh::writePage(const sim::Simulation& sim) {
   const int leaves = std::max(sim.activeLeaves(), 1);
   const float half = 0.5f * float(leaves) * float(p.leaf_thickness);
   const float width = float(p.width);
+  bool finite = true;
   for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j) nodes_[std::size_t(i * ny + j)] = sim.pageNode(i, j).cast<float>();
+    for (int j = 0; j < ny; ++j) {
+      const Eigen::Vector3d x = sim.pageNode(i, j);
+      finite = finite && x.allFinite();
+      nodes_[std::size_t(i * ny + j)] = x.cast<float>();
+    }
+  if (!finite) {  // a failed step: keep showing the last good frame (if there is one)
+    g.visible = was;
+    return;
+  }
   auto node = [&](int i, int j) -> const V3& { return nodes_[std::size_t(i * ny + j)]; };
   // Vertex normals from central differences (one-sided at the border); dv x du faces up on
   // the right block (du = +X, dv = +Z).
@@ -331,8 +347,13 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
   GroupInfo& g = groups_[s == 0 ? kLeft : kRight];
   const int chain = chain_[s];
   const int leaves = s == 0 ? sim.leftLeaves() : sim.rightLeaves();
+  const bool was = g.visible;
   g.visible = chain >= 2 && leaves > 0;
   if (chain < 2) return;
+  if (!midlineFinite(sim)) {  // a failed step: keep the last good frame
+    g.visible = was && g.visible;
+    return;
+  }
   const sim::SimParams& p = sim.params();
   const float W = float(p.width), H = float(p.height), T = float(sim.blockThickness(side));
   const int b1 = bindingNode(midline_, sim::Side::Left), b2 = bindingNode(midline_, sim::Side::Right);
@@ -450,8 +471,13 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
 
 void BookMesh::writeBoards(const sim::Simulation& sim) {
   GroupInfo& g = groups_[kBoards];
+  const bool was = g.visible;
   g.visible = cover_ == 2 && midline_ >= 4;
   if (!g.visible) return;
+  if (!midlineFinite(sim) || !sim.coverNode(0).allFinite() || !sim.coverNode(1).allFinite()) {
+    g.visible = was;
+    return;
+  }
   const sim::SimParams& p = sim.params();
   const float h = 0.5f * float(p.cover_thickness), over = float(p.cover_overhang);
   const float z0 = -over, z1 = float(p.height) + over;

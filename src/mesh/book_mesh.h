@@ -104,6 +104,7 @@ class BookMesh {
 
   // Rebuilds the vertices from the simulation's current nodes. Returns true when anything the
   // renderer shows changed (vertex data or ranges); false for a book at rest. Allocates nothing.
+  // Non-finite nodes (a failed step) leave that part as it was last drawn.
   bool update(const sim::Simulation& sim);
 
   const Vertex* vertices() const { return vertices_.data(); }
