@@ -82,6 +82,11 @@ bool midlineFinite(const sim::Simulation& sim) {
   return true;
 }
 
+bool softCover(const sim::Simulation& sim) {
+  return sim.coverCount() == 0 && sim.midlineCount() >= 4 && sim.params().cover == book::CoverType::Soft &&
+         sim.params().cover_thickness > 0.0;
+}
+
 // Block profile sizes: bottom = the chain's nodes, top = spine point, arc, one per outer node.
 int bottomCount(int chain) { return chain; }
 int topCount(int chain) { return 1 + BookMesh::kBindingArc + (chain - 1); }
@@ -90,7 +95,48 @@ int blockVertices(int chain) {
   const int nt = topCount(chain), nb = bottomCount(chain);
   return 2 * nt + 2 * nb + 8 + 2 * (nb + nt);
 }
-constexpr int kBoxVertices = 24;
+// A prism over an XY ring of 2n points (a lower chain of n, then an upper chain of n walked
+// back), extruded along Z: 2n side quads of four vertices, then the two caps of 2n. A box is n = 2.
+int prismVertices(int n) { return 6 * 2 * n; }
+
+// Indices of such a prism at vertex v; the ring runs counter-clockwise seen from +Z (clockwise
+// with t.flip). Caps: the strip between the chains, lower k / upper k = ring k / 2n-1-k.
+void prismIndices(Tris& t, int v, int n) {
+  const int r = 2 * n;
+  for (int k = 0; k < r; ++k) t.side(v + 4 * k, v + 4 * k + 1, v + 4 * k + 2, v + 4 * k + 3);
+  const int c0 = v + 4 * r, c1 = c0 + r;
+  for (int k = 0; k + 1 < n; ++k) {
+    const int a = k, b = k + 1, c = r - 2 - k, d = r - 1 - k;
+    t.tri(c1 + a, c1 + b, c1 + c);  // z1 cap, outward +Z: ring order
+    t.tri(c1 + a, c1 + c, c1 + d);
+    t.tri(c0 + a, c0 + c, c0 + b);  // z0 cap, outward -Z: reversed
+    t.tri(c0 + a, c0 + d, c0 + c);
+  }
+}
+
+// Vertices of that prism: flat side normals (outward: right of the ring's direction, mirrored
+// for a clockwise ring), uv in metres for a tiled material.
+Vertex* writePrism(Vertex* v, const V2* ring, int n, float z0, float z1, float mirror) {
+  const int r = 2 * n;
+  float walked = 0.0f;
+  for (int k = 0; k < r; ++k) {
+    const V2 a = ring[k], b = ring[(k + 1) % r];
+    const V2 e = b - a;
+    const float el = e.norm();
+    const V3 nrm = flat(el > 0.0f ? V2(-mirror * leftOf(e / el)) : V2(0.0f, -1.0f));
+    put(v[4 * k + 0], at(a, z0), nrm, walked, z0);
+    put(v[4 * k + 1], at(a, z1), nrm, walked, z1);
+    put(v[4 * k + 2], at(b, z0), nrm, walked + el, z0);
+    put(v[4 * k + 3], at(b, z1), nrm, walked + el, z1);
+    walked += el;
+  }
+  v += 4 * r;
+  for (int k = 0; k < r; ++k) {
+    put(v[k], at(ring[k], z0), V3(0.0f, 0.0f, -1.0f), ring[k][0], ring[k][1]);
+    put(v[r + k], at(ring[k], z1), V3(0.0f, 0.0f, 1.0f), ring[k][0], ring[k][1]);
+  }
+  return v + 2 * r;
+}
 
 }  // namespace
 
@@ -104,7 +150,10 @@ BookMesh::BookMesh(const sim::Simulation& sim)
   groups_[kPage].vertex_count = 2 * nx * ny + 4 * ny + 4 * nx;
   groups_[kLeft].vertex_count = blockVertices(chain_[0]);
   groups_[kRight].vertex_count = blockVertices(chain_[1]);
-  groups_[kBoards].vertex_count = cover_ == 2 ? 3 * kBoxVertices : 0;
+  soft_cover_ = softCover(sim) && chain_[0] >= 2 && chain_[1] >= 2;
+  groups_[kBoards].vertex_count = cover_ == 2 ? 3 * prismVertices(2)
+                                  : soft_cover_ ? prismVertices(chain_[0]) + prismVertices(chain_[1]) + prismVertices(2)
+                                                : 0;
   int first = 0;
   for (auto& g : groups_) {
     g.first_vertex = first;
@@ -242,19 +291,21 @@ void BookMesh::buildIndices() {
     t.flip = false;
   }
 
-  // Boards: boxes whose XY ring (4 corners) runs counter-clockwise seen from +Z; four sides of
-  // four vertices (lo p, hi p, lo q, hi q) then the two caps of four.
+  // Boards: a hard cover's two boards and spine strip (boxes); a soft cover's two strips under
+  // the blocks (clockwise on the left, the mirror image) and its spine strip.
   begin(Part::Boards);
+  int v = groups_[kBoards].first_vertex;
   if (cover_ == 2)
-    for (int b = 0; b < 3; ++b) {
-      const int v = groups_[kBoards].first_vertex + b * kBoxVertices;
-      for (int k = 0; k < 4; ++k) t.side(v + 4 * k, v + 4 * k + 1, v + 4 * k + 2, v + 4 * k + 3);
-      const int c0 = v + 16, c1 = v + 20;
-      t.tri(c0, c0 + 2, c0 + 1);  // z0 cap, outward -Z
-      t.tri(c0, c0 + 3, c0 + 2);
-      t.tri(c1, c1 + 1, c1 + 2);  // z1 cap, outward +Z
-      t.tri(c1, c1 + 2, c1 + 3);
-    }
+    for (int b = 0; b < 3; ++b, v += prismVertices(2)) prismIndices(t, v, 2);
+  if (soft_cover_) {
+    t.flip = true;
+    prismIndices(t, v, chain_[0]);
+    v += prismVertices(chain_[0]);
+    t.flip = false;
+    prismIndices(t, v, chain_[1]);
+    v += prismVertices(chain_[1]);
+    prismIndices(t, v, 2);
+  }
   end(Part::Boards);
 }
 
@@ -472,57 +523,63 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
 void BookMesh::writeBoards(const sim::Simulation& sim) {
   GroupInfo& g = groups_[kBoards];
   const bool was = g.visible;
-  g.visible = cover_ == 2 && midline_ >= 4;
+  g.visible = (cover_ == 2 && midline_ >= 4) || soft_cover_;
   if (!g.visible) return;
-  if (!midlineFinite(sim) || !sim.coverNode(0).allFinite() || !sim.coverNode(1).allFinite()) {
+  if (!midlineFinite(sim) || (cover_ == 2 && (!sim.coverNode(0).allFinite() || !sim.coverNode(1).allFinite()))) {
     g.visible = was;
     return;
   }
   const sim::SimParams& p = sim.params();
-  const float h = 0.5f * float(p.cover_thickness), over = float(p.cover_overhang);
-  const float z0 = -over, z1 = float(p.height) + over;
+  const float h = 0.5f * float(p.cover_thickness);
   const int b1 = bindingNode(midline_, sim::Side::Left), b2 = bindingNode(midline_, sim::Side::Right);
   const V2 e1 = sim.midlineNode(b1).head<2>().cast<float>(), e2 = sim.midlineNode(b2).head<2>().cast<float>();
-  // The simulation's board runs from the binding node (where the block rests on it) to the
-  // cover node (its middle, lying on the table); the mesh's board hangs below the binding node
-  // by half its thickness at that end, so its top carries the block and it meets the spine
-  // strip under the binding edge.
-  const V2 c0 = sim.coverNode(0).head<2>().cast<float>(), c1 = sim.coverNode(1).head<2>().cast<float>();
   auto blockSide = [&](const V2& from, const V2& to, float mirror) {  // normal towards the leaves
     const V2 d = to - from;
     const float len = d.norm();
     return len > 0.0f ? V2(mirror * leftOf(d / len)) : V2(0.0f, 1.0f);
   };
-  V2 seg[3][2] = {{e1 - h * blockSide(e1, c0, -1.0f), c0}, {e2 - h * blockSide(e2, c1, 1.0f), c1}, {e1, e2}};
-  {
-    const V2 up = blockSide(e1, e2, 1.0f);
-    seg[2][0] -= h * up;
-    seg[2][1] -= h * up;
-  }
+  // A box of thickness 2h round the segment a -> b, counter-clockwise from +Z.
+  auto box = [&](Vertex* v, const V2& a, const V2& b, float z0, float z1) {
+    const V2 l = blockSide(a, b, 1.0f);
+    const V2 ring[4] = {a - h * l, b - h * l, b + h * l, a + h * l};
+    return writePrism(v, ring, 2, z0, z1, 1.0f);
+  };
   Vertex* v = vertices_.data() + g.first_vertex;
-  for (auto& sg : seg) {
-    const V2 d = sg[1] - sg[0];
-    const float len = d.norm();
-    const V2 dir = len > 0.0f ? V2(d / len) : V2(1.0f, 0.0f);
-    const V2 l = leftOf(dir);
-    // Counter-clockwise from +Z: along the right side, across, back along the left side.
-    const V2 ring[4] = {sg[0] - h * l, sg[1] - h * l, sg[1] + h * l, sg[0] + h * l};
-    for (int k = 0; k < 4; ++k) {
-      const V2 a = ring[k], b = ring[(k + 1) % 4];
-      const V2 e = b - a;
-      const float el = e.norm();
-      const V3 n = flat(el > 0.0f ? V2(-leftOf(e / el)) : V2(0.0f, -1.0f));
-      const float u0 = 0.0f, u1 = el;
-      put(v[4 * k + 0], at(a, z0), n, u0, z0);
-      put(v[4 * k + 1], at(a, z1), n, u0, z1);
-      put(v[4 * k + 2], at(b, z0), n, u1, z0);
-      put(v[4 * k + 3], at(b, z1), n, u1, z1);
+  // Both kinds of cover: the spine strip lies under the binding edge.
+  const V2 up = blockSide(e1, e2, 1.0f);
+  if (cover_ == 2) {
+    // The simulation's board runs from the binding node (where the block rests on it) to the
+    // cover node (its middle, lying on the table); the mesh's board hangs below the binding
+    // node by half its thickness at that end, so its top carries the block and it meets the
+    // spine strip. Boards reach cover_overhang past the leaves at head and tail.
+    const float over = float(p.cover_overhang), z0 = -over, z1 = float(p.height) + over;
+    const V2 c0 = sim.coverNode(0).head<2>().cast<float>(), c1 = sim.coverNode(1).head<2>().cast<float>();
+    v = box(v, e1 - h * blockSide(e1, c0, -1.0f), c0, z0, z1);
+    v = box(v, e2 - h * blockSide(e2, c1, 1.0f), c1, z0, z1);
+    box(v, e1 - h * up, e2 - h * up, z0, z1);
+  } else {
+    // A soft cover: a card under each block, flush with its leaves (the block's bottom leaf,
+    // length-adapted, is the card's top), and the spine strip.
+    const float H = float(p.height);
+    for (int s = 0; s < 2; ++s) {
+      const int n = chain_[s];
+      const float mirror = s == 0 ? -1.0f : 1.0f;
+      V2* upper = profile_top_.data();  // scratch
+      V2* ring = profile_bottom_.data();
+      for (int k = 0; k < n; ++k) upper[k] = sim.midlineNode(s == 0 ? b1 - k : b2 + k).head<2>().cast<float>();
+      auto normalAt = [&](int k) {  // chain normal towards the leaves, averaged at inner nodes
+        const int a = std::min(std::max(k - 1, 0), n - 2), b = std::min(k, n - 2);
+        const V2 na = blockSide(upper[a], upper[a + 1], mirror), nb = blockSide(upper[b], upper[b + 1], mirror);
+        const V2 m = na + nb;
+        return m.squaredNorm() > 0.0f ? V2(m.normalized()) : na;
+      };
+      for (int k = 0; k < n; ++k) ring[k] = upper[k] - 2.0f * h * normalAt(k);
+      adaptLength(upper, n, float(p.width));
+      adaptLength(ring, n, float(p.width));
+      for (int k = 0; k < n; ++k) ring[n + k] = upper[n - 1 - k];
+      v = writePrism(v, ring, n, 0.0f, H, mirror);
     }
-    for (int k = 0; k < 4; ++k) {
-      put(v[16 + k], at(ring[k], z0), V3(0.0f, 0.0f, -1.0f), ring[k][0], ring[k][1]);
-      put(v[20 + k], at(ring[k], z1), V3(0.0f, 0.0f, 1.0f), ring[k][0], ring[k][1]);
-    }
-    v += kBoxVertices;
+    box(v, e1 - h * up, e2 - h * up, 0.0f, H);
   }
   g.box.setEmpty();
   const Vertex* w = vertices_.data() + g.first_vertex;

@@ -14,7 +14,9 @@
 //    real book. The profile is extruded along Z over [0, H] and closed at both ends.
 //  - Hard cover: the two boards (centre line binding node -> cover node, thickness
 //    cover_thickness, reaching cover_overhang past the leaves at head and tail) and a spine strip
-//    under the binding edge, each a closed box.
+//    under the binding edge, each a closed box. A soft cover (the simulation has no nodes for
+//    it; the blocks rest cover_thickness above the table) is a card of that thickness under
+//    each block, flush with its bottom leaf, and the spine strip; it is drawn as Boards too.
 //
 // World frame as in view/camera.h (X across, Y up, Z along the binding, pages span Z in [0, H],
 // Z = 0 is the head of the page, nearer the top of the screen).
@@ -71,7 +73,8 @@ enum class Part : std::uint8_t {
   RightTop,    // right block's top leaf
   RightEdges,
   RightBottom,
-  Boards,      // hard cover: two boards and the spine strip (empty without a hard cover)
+  Boards,      // hard cover: two boards and the spine strip; soft cover: the card under each
+               // block and the spine strip (empty without a cover)
 };
 inline constexpr int kPartCount = 10;
 
@@ -146,6 +149,7 @@ class BookMesh {
   // Sizes (fixed at construction).
   int qx_ = 0, qy_ = 0, midline_ = 0, cover_ = 0;
   int chain_[2] = {0, 0};  // midline nodes of each block's chain, binding node first
+  bool soft_cover_ = false;
 
   std::vector<Vertex> vertices_, previous_;  // now, and as last reported in changedSpans()
   std::vector<Vertex> shown_;                 // as last counted in changedBox()

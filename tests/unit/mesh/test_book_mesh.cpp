@@ -144,7 +144,32 @@ TEST_F(SampleBook, BlocksAreClosedAndOutward) {
   // Absent parts: no active page.
   EXPECT_EQ(m.range(Part::PageFront).index_count, 0);
   EXPECT_EQ(m.range(Part::PageRim).index_count, 0);
-  EXPECT_EQ(m.range(Part::Boards).index_count, 0);  // soft cover
+  // The sample book's soft cover is drawn too (see SoftCoverLiesUnderTheBlocks).
+  EXPECT_GT(m.range(Part::Boards).index_count, 0);
+}
+
+TEST_F(SampleBook, SoftCoverLiesUnderTheBlocks) {
+  ASSERT_EQ(p.cover, book::CoverType::Soft);
+  BookMesh m(*s);
+  const auto cover = test::trianglesOf(m, {Part::Boards});
+  // Prisms over rings of 2n points have 8n - 4 triangles: left and right cards, spine strip.
+  const int nl = s->midlineCount() / 2, nr = s->midlineCount() - s->midlineCount() / 2;
+  ASSERT_EQ(int(cover.size()), (8 * nl - 4) + (8 * nr - 4) + 12);
+  const std::size_t cut[4] = {0, std::size_t(8 * nl - 4), std::size_t(8 * nl - 4 + 8 * nr - 4), cover.size()};
+  for (int b = 0; b < 3; ++b) {
+    SCOPED_TRACE(b);
+    const std::vector<test::Tri> piece(cover.begin() + cut[b], cover.begin() + cut[b + 1]);
+    EXPECT_EQ(test::closedSurfaceProblem(m, piece), "");
+    EXPECT_EQ(test::facesNotOutward(m, piece, 0.1 * p.cover_thickness), 0);
+    EXPECT_EQ(test::normalsAgainstFaces(m, piece), 0);
+    const Eigen::AlignedBox3d bb = test::boxOf(m, piece);
+    EXPECT_NEAR(bb.min()[1], 0.0, 0.05 * p.cover_thickness);  // on the table
+    EXPECT_NEAR(bb.min()[2], 0.0, 1e-7);                      // flush with the leaves
+    EXPECT_NEAR(bb.max()[2], p.height, 1e-6);
+    if (b < 2) {  // a card as large as a leaf
+      EXPECT_NEAR(test::signedVolume(m, piece) / (p.cover_thickness * p.width * p.height), 1.0, 0.05);
+    }
+  }
 }
 
 TEST_F(SampleBook, BlockEndsAreShearedWithEqualTopAndBottom) {
