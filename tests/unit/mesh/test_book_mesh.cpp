@@ -116,7 +116,7 @@ double measuredThickness(const BookMesh& m, Side side) {
   return d.empty() ? 0.0 : d[d.size() / 2];
 }
 
-class SampleBook : public ::testing::Test {
+class MeshSampleBook : public ::testing::Test {
  protected:
   void SetUp() override {
     p = test::sampleBook();
@@ -127,7 +127,7 @@ class SampleBook : public ::testing::Test {
   std::unique_ptr<sim::Simulation> s;
 };
 
-TEST_F(SampleBook, BlocksAreClosedAndOutward) {
+TEST_F(MeshSampleBook, BlocksAreClosedAndOutward) {
   BookMesh m(*s);
   for (Side side : {Side::Left, Side::Right}) {
     SCOPED_TRACE(side == Side::Left ? "left" : "right");
@@ -148,7 +148,7 @@ TEST_F(SampleBook, BlocksAreClosedAndOutward) {
   EXPECT_GT(m.range(Part::Boards).index_count, 0);
 }
 
-TEST_F(SampleBook, SoftCoverLiesUnderTheBlocks) {
+TEST_F(MeshSampleBook, SoftCoverLiesUnderTheBlocks) {
   ASSERT_EQ(p.cover, book::CoverType::Soft);
   BookMesh m(*s);
   const auto cover = test::trianglesOf(m, {Part::Boards});
@@ -172,7 +172,7 @@ TEST_F(SampleBook, SoftCoverLiesUnderTheBlocks) {
   }
 }
 
-TEST_F(SampleBook, BlockEndsAreShearedWithEqualTopAndBottom) {
+TEST_F(MeshSampleBook, BlockEndsAreShearedWithEqualTopAndBottom) {
   BookMesh m(*s);
   for (Side side : {Side::Left, Side::Right}) {
     SCOPED_TRACE(side == Side::Left ? "left" : "right");
@@ -200,7 +200,7 @@ TEST_F(SampleBook, BlockEndsAreShearedWithEqualTopAndBottom) {
   }
 }
 
-TEST_F(SampleBook, ThicknessFollowsTheLeafCount) {
+TEST_F(MeshSampleBook, ThicknessFollowsTheLeafCount) {
   BookMesh m(*s);
   const double tl = measuredThickness(m, Side::Left), tr = measuredThickness(m, Side::Right);
   EXPECT_NEAR(tl / (s->leftLeaves() * p.leaf_thickness), 1.0, 0.01);
@@ -246,7 +246,7 @@ double uvTrend(const BookMesh& m, Part part, int c, int axis) {
   return sux / n - (su / n) * (sx / n);
 }
 
-TEST_F(SampleBook, TexturesCoverPagesAndStripeEdgesPerLeaf) {
+TEST_F(MeshSampleBook, TexturesCoverPagesAndStripeEdgesPerLeaf) {
   ASSERT_TRUE(s->beginActivePage(Side::Right));
   s->step();
   BookMesh m(*s);
@@ -294,7 +294,7 @@ TEST_F(SampleBook, TexturesCoverPagesAndStripeEdgesPerLeaf) {
   for (int k = 0; k < m.indexCount(); ++k) ASSERT_LT(int(m.indices()[k]), m.vertexCount());
 }
 
-TEST_F(SampleBook, MidTurnPageIsClosedThinAndDamaged) {
+TEST_F(MeshSampleBook, MidTurnPageIsClosedThinAndDamaged) {
   BookMesh m(*s);
   ASSERT_TRUE(s->beginActivePage(Side::Right));
   const int node = p.grid_x * (p.grid_y + 1) + p.grid_y / 2;
@@ -348,7 +348,7 @@ TEST_F(SampleBook, MidTurnPageIsClosedThinAndDamaged) {
   EXPECT_TRUE(page_span);
 }
 
-TEST_F(SampleBook, NothingChangesAtRest) {
+TEST_F(MeshSampleBook, NothingChangesAtRest) {
   BookMesh m(*s);
   EXPECT_FALSE(m.changedSpans().empty());  // the first upload
   m.update(*s);
@@ -366,7 +366,7 @@ TEST_F(SampleBook, NothingChangesAtRest) {
   EXPECT_GT(m.range(Part::PageFront).index_count, 0);
 }
 
-TEST_F(SampleBook, VanishingPageDamagesWhereItWas) {
+TEST_F(MeshSampleBook, VanishingPageDamagesWhereItWas) {
   BookMesh m(*s);
   ASSERT_TRUE(s->beginActivePage(Side::Right));
   s->step();
@@ -384,7 +384,7 @@ TEST_F(SampleBook, VanishingPageDamagesWhereItWas) {
   EXPECT_TRUE(m.changedBox().cast<double>().contains(page.max()));
 }
 
-TEST(HardCover, BoardsAreClosedBoxesPastTheLeaves) {
+TEST(MeshHardCover, BoardsAreClosedBoxesPastTheLeaves) {
   const sim::SimParams p = test::sceneFromText(
       "[book]\nleaves = 120\nwidth_mm = 148\nheight_mm = 210\n[cover]\ntype = hard\n[sim]\ngrid = 8x6\n");
   auto s = sim::createSimulation(p);
@@ -414,7 +414,7 @@ TEST(HardCover, BoardsAreClosedBoxesPastTheLeaves) {
   EXPECT_TRUE(m.bookBox().contains(test::boxOf(m, boards).min().cast<float>()));
 }
 
-TEST(Sheet, PageAloneWithoutBlocks) {
+TEST(MeshSheet, PageAloneWithoutBlocks) {
   const sim::SimParams p = test::sceneFromText(
       "[sheet]\nwidth_mm = 150\nheight_mm = 100\nclamp = x0\nclamp_angle_deg = 10\n[sim]\ngrid = 8x6\n");
   auto s = sim::createSimulation(p);
@@ -428,7 +428,7 @@ TEST(Sheet, PageAloneWithoutBlocks) {
   EXPECT_GT(test::signedVolume(m, page), 0.0);
 }
 
-TEST(Sizes, EveryBuiltInGridFitsUint16) {
+TEST(MeshSizes, EveryBuiltInGridFitsUint16) {
   for (const char* grid : {"5x4", "8x6", "11x8", "16x12", "22x16"}) {
     SCOPED_TRACE(grid);
     const sim::SimParams p = test::sceneFromText(std::string("[book]\nleaves = 50\n[cover]\ntype = hard\n[sim]\ngrid = ") +

@@ -23,7 +23,7 @@ std::vector<test::Tri> pageSolid(const BookMesh& m) {
   return test::trianglesOf(m, {Part::PageFront, Part::PageBack, Part::PageRim});
 }
 
-TEST(EdgeCases, EmptyLeftBlockThenFirstLeafTurned) {
+TEST(MeshEdgeCases, EmptyLeftBlockThenFirstLeafTurned) {
   const sim::SimParams p = test::sceneFromText("[book]\nleaves = 40\nopen_at_leaf = 0\n[sim]\ngrid = 8x6\n");
   auto s = sim::createSimulation(p);
   BookMesh m(*s);
@@ -57,7 +57,7 @@ TEST(EdgeCases, EmptyLeftBlockThenFirstLeafTurned) {
   EXPECT_NEAR(test::signedVolume(m, left) / (p.leaf_thickness * p.width * p.height), 1.0, 0.1);
 }
 
-TEST(EdgeCases, SeveralLeavesHeldMakeAThickPage) {
+TEST(MeshEdgeCases, SeveralLeavesHeldMakeAThickPage) {
   const sim::SimParams p = test::sampleBook();
   auto s = sim::createSimulation(p);
   const int L = s->leftLeaves();
@@ -113,7 +113,7 @@ class FaultySim final : public sim::Simulation {
   sim::Simulation& s_;
 };
 
-TEST(EdgeCases, NonFiniteNodesKeepTheLastGoodFrame) {
+TEST(MeshEdgeCases, NonFiniteNodesKeepTheLastGoodFrame) {
   const sim::SimParams p = test::sceneFromText("[book]\nleaves = 100\n[cover]\ntype = hard\n[sim]\ngrid = 8x6\n");
   auto real = sim::createSimulation(p);
   FaultySim s(*real);
