@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 namespace folio::mesh {
 namespace {
@@ -17,7 +18,7 @@ int chainLength(int midline, sim::Side side) {
   return side == sim::Side::Left ? bindingNode(midline, side) + 1 : midline - bindingNode(midline, side);
 }
 
-// Left of d (the outward side of a counter-clockwise ring's reversed direction, see below).
+// d turned 90 degrees counter-clockwise (seen from +Z).
 V2 leftOf(const V2& d) { return V2(-d[1], d[0]); }
 
 void put(Vertex& v, const V3& p, const V3& n, float u, float t) {
@@ -34,24 +35,16 @@ void put(Vertex& v, const V3& p, const V3& n, float u, float t) {
 V3 at(const V2& p, float z) { return V3(p[0], p[1], z); }
 V3 flat(const V2& n) { return V3(n[0], n[1], 0.0f); }
 
-// Moves the last point of a polyline along its last segment so the polyline is `length` long
-// (seed Sec. 3.5, segment length adaptation). The last segment keeps at least a quarter of its
-// length so a polyline much longer than the page cannot fold back on itself.
-void adaptLength(V2* pts, int count, float length) {
-  if (count < 2) return;
-  float sum = 0;
-  for (int k = 0; k + 1 < count; ++k) sum += (pts[k + 1] - pts[k]).norm();
-  const V2 last = pts[count - 1] - pts[count - 2];
-  const float seg = last.norm();
-  if (seg <= 0.0f) return;
-  const float delta = std::max(length - sum, -0.75f * seg);
-  pts[count - 1] += (delta / seg) * last;
-}
-void adaptLength3(V3* pts, int count, int stride, float length) {
+// Moves the last point of a polyline (every `stride`-th element of pts) along its last segment
+// so the polyline is `length` long (seed Sec. 3.5, segment length adaptation). The last segment
+// keeps at least a quarter of its length so a polyline much longer than the page cannot fold
+// back on itself.
+template <class V>
+void adaptLength(V* pts, int count, float length, int stride = 1) {
   if (count < 2) return;
   float sum = 0;
   for (int k = 0; k + 1 < count; ++k) sum += (pts[(k + 1) * stride] - pts[k * stride]).norm();
-  const V3 last = pts[(count - 1) * stride] - pts[(count - 2) * stride];
+  const V last = pts[(count - 1) * stride] - pts[(count - 2) * stride];
   const float seg = last.norm();
   if (seg <= 0.0f) return;
   const float delta = std::max(length - sum, -0.75f * seg);
@@ -159,6 +152,8 @@ BookMesh::BookMesh(const sim::Simulation& sim)
     g.first_vertex = first;
     first += g.vertex_count;
   }
+  // uint16 indices: the largest built-in grid (22x16) with 63 midline nodes needs under 2,000.
+  if (first > 65536) throw std::length_error("BookMesh: more vertices than 16-bit indices can address");
   vertices_.assign(std::size_t(first), Vertex{});
   moved_.assign(std::size_t(first), 0);
 
@@ -348,8 +343,8 @@ void BookMesh::writePage(const sim::Simulation& sim) {
     }
   // Each row from the binding to the fore-edge is as long as the page, on both sheets.
   for (int j = 0; j < ny; ++j) {
-    adaptLength3(&top_[std::size_t(j)], nx, ny, width);
-    adaptLength3(&bottom_[std::size_t(j)], nx, ny, width);
+    adaptLength(&top_[std::size_t(j)], nx, width, ny);
+    adaptLength(&bottom_[std::size_t(j)], nx, width, ny);
   }
   Vertex* v = vertices_.data() + g.first_vertex;
   for (int i = 0; i < nx; ++i)
