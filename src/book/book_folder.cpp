@@ -2,12 +2,14 @@
 #include "book/book_folder.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <system_error>
 
 #include "book/book_file.h"
 #include "core/error.h"
+#include "core/ini.h"
 #include "image/image.h"
 
 namespace folio::book {
@@ -80,12 +82,14 @@ BookFolder loadBookFolder(const std::string& dir_or_file) {
     if (reference == nullptr) {
       const double aspect = double(info.width) / info.height;
       if (std::abs(aspect / page_aspect - 1.0) > kAspectTolerance) {
+        char ratio[2][16];
+        std::snprintf(ratio[0], sizeof ratio[0], "%.3f", aspect);
+        std::snprintf(ratio[1], sizeof ratio[1], "%.3f", page_aspect);
         throw InputError(page.path, 0,
                          "page image is " + sizeText(info.width, info.height) + " (aspect " +
-                             std::to_string(aspect).substr(0, 5) + "), but the book's pages are " +
-                             std::to_string(part.width_mm).substr(0, 5) + "x" +
-                             std::to_string(part.height_mm).substr(0, 5) + " mm (aspect " +
-                             std::to_string(page_aspect).substr(0, 5) + ")");
+                             ratio[0] + "), but the book's pages are " + ini::number(part.width_mm) +
+                             " x " + ini::number(part.height_mm) + " mm (aspect " + ratio[1] +
+                             "); they may differ by " + ini::number(kAspectTolerance * 100) + " %");
       }
       reference = &page;
       book.page_width_px = info.width;

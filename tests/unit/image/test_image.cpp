@@ -198,7 +198,9 @@ TEST_F(ImageFiles, JpegLoadsCloseToWhatWasWritten) {
     for (int y = 0; y < 24; ++y)
       for (int x = 0; x < 40; ++x)
         for (int ch = 0; ch < c; ++ch) img.pixels[(std::size_t(y) * 40 + x) * c + ch] = std::uint8_t(40 + 4 * x + ch * 20);
-    const std::string p = path("g" + std::to_string(c) + ".jpg");
+    std::string name = "g";  // built up, not "g" + std::string&&: GCC 12 bug 105329 (-Wrestrict)
+    name += std::to_string(c) + ".jpg";
+    const std::string p = path(name);
     writeJpeg(p, img, 95);
     const ImageInfo info = probeImage(p);
     EXPECT_EQ(info.width, 40);
