@@ -31,6 +31,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     check(s.paper.thickness_um >= 20.0 && s.paper.thickness_um <= 5000.0);
     check(s.sim.dt >= 0.0005 && s.sim.dt <= 0.2);
     check(s.sim.midline_nodes >= 5 && s.sim.midline_nodes <= 63);
+    if (s.pages) {
+      check(s.book.has_value());
+      check(s.pages->count >= 1 && s.pages->count <= 2 * s.book->leaves);
+      check(s.pages->fill_blank || s.pages->count == 2 * s.book->leaves);
+      // Every accepted pattern formats to a relative name without '%' conversions left.
+      const std::string name = folio::book::formatPagePath(s.pages->pattern, s.pages->first);
+      check(!name.empty() && name.front() != '/');
+    }
   } catch (const folio::InputError& e) {
     check(std::string_view(e.what()).starts_with("fuzz.ini:"));
   }
