@@ -5,6 +5,7 @@
 # with these environment variables:
 #   FOLIO_SIM         absolute path of the built folio-sim
 #   FOLIO_BENCH, FOLIO_PACK, FOLIO_READER   folio-bench, folio-pack and folio, when the build has them
+#   FOLIO_TYPESET     folio-typeset (host builds with FreeType)
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
 #   FOLIO_BINARY_DIR  the build tree
 #   FOLIO_WORK_DIR    the scratch directory (= working directory)
@@ -44,7 +45,7 @@ function(folio_integration_test name script)
     "FOLIO_BINARY_DIR=${PROJECT_BINARY_DIR}"
     "FOLIO_WORK_DIR=${work}"
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
-  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO_READER)
+  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO_READER folio-typeset:FOLIO_TYPESET)
     string(REPLACE ":" ";" pair ${pair})
     list(GET pair 0 tool)
     list(GET pair 1 var)
