@@ -808,6 +808,33 @@ int run(const Options& o) {
                                "RMS page distance from the reference (mm)", pts);
   const std::vector<int> front = folio::bench::paretoFront(pts);
   const bool default_on_front = std::find(front.begin(), front.end(), 0) != front.end();
+  // The metric's resolution, from this run: float and double runs of the same configuration
+  // share the model and differ only by rounding (and the solver's regularization), so the
+  // spread of their trajectory errors is what (c) cannot tell apart.
+  double resolution = 0;
+  std::string resolution_pair;
+  for (const Run& a : runs)
+    for (const Run& d : runs) {
+      if (a.c.reference || d.c.reference || a.c.precision != Precision::Float ||
+          d.c.precision != Precision::Double)
+        continue;
+      Config x = a.c;
+      x.precision = Precision::Double;
+      if (describe(x) != describe(d.c) || a.c.max_frames != d.c.max_frames) continue;
+      const double diff = std::abs(a.traj_rms_mm - d.traj_rms_mm);
+      if (std::isfinite(diff) && diff > resolution) {
+        resolution = diff;
+        resolution_pair = a.c.name + " / " + d.c.name;
+      }
+    }
+  // Who beats the default: faster and less wrong (raw), and by more than the resolution.
+  std::vector<std::string> beats_raw, beats_resolved;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const auto &p = pts[i], &d0 = pts[0];
+    if (!(p.x > 0 && p.y > 0 && std::isfinite(p.y)) || p.x > d0.x || p.y > d0.y) continue;
+    beats_raw.push_back(p.label + " (" + num(p.x, 3) + " ms, " + num(p.y, 3) + " mm)");
+    if (p.y < d0.y - resolution) beats_resolved.push_back(p.label);
+  }
 
   // ---- markdown
   std::ofstream md(o.out + "/bench.md");
@@ -852,9 +879,20 @@ int run(const Options& o) {
        << num(r.page_frames ? r.stretch_rms_sum / double(r.page_frames) : 0.0, 3) << " | " << num(r.dog_max, 2)
        << " | " << num(r.alloc_steps ? double(r.allocations) / double(r.alloc_steps) : 0.0, 3) << " |\n";
   }
-  md << "\nThe default configuration is " << (default_on_front ? "**on**" : "**not on**")
-     << " the Pareto front of trajectory error against time. Front (fastest first):";
+  md << "\nThe default configuration (" << num(pts[0].x, 3) << " ms, " << num(pts[0].y, 3) << " mm) is "
+     << (default_on_front ? "**on**" : "**not on**")
+     << " the raw Pareto front of trajectory error against time. Raw front (fastest first):";
   for (int i : front) md << (i == front.front() ? " " : ", ") << pts[std::size_t(i)].label;
+  md << ".";
+  if (!beats_raw.empty()) {
+    md << " Faster and at most as wrong:";
+    for (const auto& b_ : beats_raw) md << (b_ == beats_raw.front() ? " " : "; ") << b_;
+    md << ".";
+  }
+  md << " Resolution of the trajectory error in this run (largest float-vs-double spread of one "
+        "configuration, " << resolution_pair << "): " << num(resolution, 3) << " mm. Configurations that beat the "
+        "default by more than that: " << (beats_resolved.empty() ? std::string("none") : "") ;
+  for (const auto& b_ : beats_resolved) md << (b_ == beats_resolved.front() ? "" : ", ") << b_;
   md << ".\n\n![error against time](error-vs-time.svg)\n\n";
 
   auto find = [&](auto pred) -> const Run* {
