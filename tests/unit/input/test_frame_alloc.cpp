@@ -47,6 +47,7 @@ TEST(FrameLoop, ThousandFramesAllocateNothing) {
     offset = events.back().t_ms + 4000;  // time to fall, merge and rest
   }
   const double dt_ms = sim->params().dt * 1e3;
+  const int left_before = sim->leftLeaves();
   std::size_t next = 0;
   int solved = 0, with_page = 0;
   g_allocations = 0;
@@ -63,7 +64,7 @@ TEST(FrameLoop, ThousandFramesAllocateNothing) {
   EXPECT_EQ(next, events.size());
   EXPECT_GT(with_page, 150);
   EXPECT_GT(solved, 200);
-  EXPECT_EQ(sim->leftLeaves(), 100);  // +1 forward, -1 reverse, 0 peek
+  EXPECT_EQ(sim->leftLeaves(), left_before);  // +1 forward, -1 reverse, 0 peek
 }
 
 }  // namespace

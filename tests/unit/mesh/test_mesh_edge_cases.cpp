@@ -107,6 +107,9 @@ class FaultySim final : public sim::Simulation {
   double factorFlops() const override { return s_.factorFlops(); }
   std::size_t stateBytes() const override { return s_.stateBytes(); }
   void setNewtonIterations(int k) override { s_.setNewtonIterations(k); }
+  void setKktSolver(sim::KktSolver* k) override { s_.setKktSolver(k); }
+  void saveState(std::vector<double>& out) const override { s_.saveState(out); }
+  void loadState(const std::vector<double>& in) override { s_.loadState(in); }
 
  private:
   static Eigen::Vector3d nan() { return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()); }
