@@ -54,7 +54,7 @@ TEST(StopSignal, MainLoopStopsAndTheDisplayIsRestored) {
 }
 
 TEST(StopSignalDeathTest, SecondSignalKills) {
-  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  GTEST_FLAG_SET(death_test_style, "fast");  // fork only: "threadsafe" re-executes the binary (no exec under qemu-user)
   EXPECT_EXIT(
       {
         platform::installStopSignalHandlers();
