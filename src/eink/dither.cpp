@@ -1,6 +1,8 @@
 // Ordered dithering with an 8x8 Bayer matrix, to 2 or 16 gray levels. The GLSL snippet and the CPU
-// reference compute the same thing: k = floor(gray * n + t) with n = levels - 1 and the threshold t
-// read from an 8-bit texture (so both see exactly the thresholds (4 i + 2) / 255).
+// reference compute the same thing: k = floor(gray * n + t) with n = levels - 1 and the threshold
+// t = (byte - 0.5) / 255, byte = 4 i + 2 read from an 8-bit texture. The half-byte offset keeps
+// gray * n + t away from integers for every 8-bit gray (b n + byte - 0.5 is never a multiple of 255),
+// so float rounding on the GPU and the CPU cannot pick different levels.
 #include <algorithm>
 #include <cmath>
 
@@ -51,7 +53,7 @@ std::uint8_t ditherPixel(float gray, int x, int y, Levels levels) {
   const float n = static_cast<float>(static_cast<int>(levels) - 1);
   const float g = std::isnan(gray) ? 0.0f : std::clamp(gray, 0.0f, 1.0f);
   const int tx = ((x % 8) + 8) % 8, ty = ((y % 8) + 8) % 8;
-  const float t = static_cast<float>(ditherThresholdTexture()[ty * 8 + tx]) / 255.0f;
+  const float t = (static_cast<float>(ditherThresholdTexture()[ty * 8 + tx]) - 0.5f) / 255.0f;
   const float k = std::clamp(std::floor(g * n + t), 0.0f, n);
   return static_cast<std::uint8_t>(std::lround(k * 255.0f / n));
 }
@@ -65,19 +67,21 @@ void ditherImage(const std::uint8_t* in, int width, int height, int stride, Leve
 }
 
 const char* ditherGlsl() {
-  // mediump (fp16) cannot tell thresholds 1/64 apart near gray * 15 ~ 15: highp where there is one.
+  // highp where there is one: in fp16 (mediump on Mali, and in Mesa) gray * 15 is off by up to 0.004,
+  // which moves a few pixels of a tile across a threshold. Callers pass a highp gray to match the CPU
+  // reference exactly; a mediump gray gives the same pattern but for such ties.
   return R"glsl(
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 #define FOLIO_DITHER_P highp
 #else
 #define FOLIO_DITHER_P mediump
 #endif
-uniform sampler2D u_folio_dither;
+uniform FOLIO_DITHER_P sampler2D u_folio_dither;
 uniform FOLIO_DITHER_P float u_folio_levels;
 float folio_luma(vec3 srgb) { return dot(srgb, vec3(0.2126, 0.7152, 0.0722)); }
 float folio_dither(FOLIO_DITHER_P float gray, FOLIO_DITHER_P vec2 pixel) {
   FOLIO_DITHER_P float n = u_folio_levels - 1.0;
-  FOLIO_DITHER_P float t = texture2D(u_folio_dither, pixel * 0.125).r;
+  FOLIO_DITHER_P float t = texture2D(u_folio_dither, pixel * 0.125).r - 0.5 / 255.0;
   return clamp(floor(clamp(gray, 0.0, 1.0) * n + t), 0.0, n) / n;
 }
 )glsl";

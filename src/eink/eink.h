@@ -103,7 +103,8 @@ class UpdatePolicy {
 const std::array<std::uint8_t, 64>& bayer8x8();
 
 // The threshold texture for the GLSL snippet: 8x8 GL_LUMINANCE bytes, row-major, row 0 = pixel rows
-// 0, 8, 16, ... from the top. byte = 4 * index + 2, i.e. thresholds (4i + 2) / 255 in (0, 1).
+// 0, 8, 16, ... from the top. byte = 4 * index + 2; the snippet uses thresholds (byte - 0.5) / 255,
+// in (0, 1), never making gray * (levels - 1) + threshold an integer for an 8-bit gray.
 // Upload with GL_NEAREST filtering and GL_REPEAT wrapping (8 is a power of two: fine in ES 2.0).
 const std::array<std::uint8_t, 64>& ditherThresholdTexture();
 
@@ -116,12 +117,13 @@ void ditherImage(const std::uint8_t* in, int width, int height, int stride, Leve
                  std::uint8_t* out, int out_stride);
 
 // GLSL ES 1.00 fragment-shader source to paste before the last pass's main(): declares
-//   uniform sampler2D u_folio_dither;   // the threshold texture above
+//   uniform sampler2D u_folio_dither;   // the threshold texture above (highp where available)
 //   uniform float u_folio_levels;       // 2.0 or 16.0
 //   float folio_luma(vec3 srgb);        // Rec. 709 weights on the encoded values
 //   float folio_dither(float gray, vec2 pixel);  // pixel = top-left-origin pixel center:
 //       vec2(gl_FragCoord.x, framebuffer_height - gl_FragCoord.y)
-// and returns the quantized gray (k / (levels - 1)); write it to all three channels.
+// and returns the quantized gray (k / (levels - 1)); write it to all three channels. With a highp
+// gray (GL_FRAGMENT_PRECISION_HIGH) the result equals ditherPixel exactly; fp16 may differ at ties.
 // No integer or bit operations; float math and one texture lookup only.
 const char* ditherGlsl();
 
