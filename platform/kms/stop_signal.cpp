@@ -2,6 +2,7 @@
 #include "kms/stop_signal.h"
 
 #include <signal.h>
+#include <unistd.h>
 
 namespace folio::platform {
 namespace {
@@ -11,7 +12,7 @@ volatile sig_atomic_t g_stop = 0;
 void onStopSignal(int sig) {
   if (g_stop) {  // asked twice: let the default action end the program
     signal(sig, SIG_DFL);
-    raise(sig);
+    kill(getpid(), sig);  // blocked until the handler returns, then the default action
     return;
   }
   g_stop = 1;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include "fake_drm.h"
 #include "kms/kms_testing.h"
@@ -54,14 +55,18 @@ TEST(StopSignal, MainLoopStopsAndTheDisplayIsRestored) {
 }
 
 TEST(StopSignalDeathTest, SecondSignalKills) {
-  GTEST_FLAG_SET(death_test_style, "fast");  // fork only: "threadsafe" re-executes the binary (no exec under qemu-user)
+#ifdef FOLIO_TEST_UNDER_QEMU_USER
+  GTEST_SKIP() << "qemu-user hangs when a forked child dies of a signal (see CMakeLists.txt)";
+#endif
+  // fork only: the "threadsafe" style re-executes the binary, which fails under qemu-user.
+  GTEST_FLAG_SET(death_test_style, "fast");
   EXPECT_EXIT(
       {
         platform::installStopSignalHandlers();
         platform::clearStopRequest();
-        raise(SIGTERM);
-        raise(SIGTERM);
-        std::exit(0);  // not reached
+        kill(getpid(), SIGTERM);  // kill(getpid()), not raise(): raise() in a child forked under
+        kill(getpid(), SIGTERM);  // qemu-user may signal the wrong thread
+        std::exit(0);             // not reached
       },
       testing::KilledBySignal(SIGTERM), "");
 }
