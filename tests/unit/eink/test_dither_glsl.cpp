@@ -86,26 +86,34 @@ TEST(DitherGlsl, SnippetMatchesTheCpuReferenceOnLlvmpipe) {
   const std::string vs = "attribute vec2 a_pos;\nvoid main() { gl_Position = vec4(a_pos, 0.0, 1.0); }\n";
   // highp gray: Mesa evaluates mediump in fp16, whose rounding of gray * 15 (up to 0.004) can cross
   // a threshold; the CPU reference is exact for exact inputs.
-  const std::string fs = std::string("precision highp float;\n") + eink::ditherGlsl() +
-                         "uniform highp sampler2D u_src;\nuniform vec2 u_size;\n"
-                         "void main() {\n"
-                         "  vec2 pixel = vec2(gl_FragCoord.x, u_size.y - gl_FragCoord.y);\n"
-                         "  float gray = texture2D(u_src, pixel / u_size).r;\n"
-                         "  gl_FragColor = vec4(vec3(folio_dither(gray, pixel)), 1.0);\n"
-                         "}\n";
-  std::string log;
-  const GLuint v = compile(GL_VERTEX_SHADER, vs, &log);
-  ASSERT_TRUE(log.empty()) << log;
-  const GLuint f = compile(GL_FRAGMENT_SHADER, fs, &log);
-  ASSERT_TRUE(log.empty()) << "the snippet does not compile as GLSL ES 1.00:\n" << log;
-  const GLuint prog = glCreateProgram();
-  glAttachShader(prog, v);
-  glAttachShader(prog, f);
-  glBindAttribLocation(prog, 0, "a_pos");
-  glLinkProgram(prog);
-  GLint linked = 0;
-  glGetProgramiv(prog, GL_LINK_STATUS, &linked);
-  ASSERT_TRUE(linked);
+  const auto program = [&](const std::string& output) {
+    const std::string fs = std::string("precision highp float;\n") + eink::ditherGlsl() +
+                           "uniform highp sampler2D u_src;\nuniform vec2 u_size;\n"
+                           "void main() {\n"
+                           "  vec2 pixel = vec2(gl_FragCoord.x, u_size.y - gl_FragCoord.y);\n"
+                           "  float gray = texture2D(u_src, pixel / u_size).r;\n"
+                           "  gl_FragColor = vec4(vec3(" + output + "), 1.0);\n"
+                           "}\n";
+    std::string log;
+    const GLuint v = compile(GL_VERTEX_SHADER, vs, &log);
+    EXPECT_TRUE(log.empty()) << log;
+    const GLuint f = compile(GL_FRAGMENT_SHADER, fs, &log);
+    EXPECT_TRUE(log.empty()) << "the snippet does not compile as GLSL ES 1.00:\n" << log;
+    const GLuint prog = glCreateProgram();
+    glAttachShader(prog, v);
+    glAttachShader(prog, f);
+    glBindAttribLocation(prog, 0, "a_pos");
+    glLinkProgram(prog);
+    GLint linked = 0;
+    glGetProgramiv(prog, GL_LINK_STATUS, &linked);
+    EXPECT_TRUE(linked);
+    glDeleteShader(v);
+    glDeleteShader(f);
+    return prog;
+  };
+  const GLuint prog = program("folio_dither(gray, pixel)");
+  const GLuint copy = program("gray");
+  ASSERT_FALSE(HasFailure());
 
   GLuint color = 0, fbo = 0;
   glGenTextures(1, &color);
@@ -120,19 +128,34 @@ TEST(DitherGlsl, SnippetMatchesTheCpuReferenceOnLlvmpipe) {
   const GLuint src_tex = texture8(w, h, src.data(), GL_CLAMP_TO_EDGE);
   glActiveTexture(GL_TEXTURE1);
   const GLuint dither_tex = texture8(8, 8, eink::ditherThresholdTexture().data(), GL_REPEAT);
-  glUseProgram(prog);
-  glUniform1i(glGetUniformLocation(prog, "u_src"), 0);
-  glUniform1i(glGetUniformLocation(prog, "u_folio_dither"), 1);
-  glUniform2f(glGetUniformLocation(prog, "u_size"), float(w), float(h));
   const GLfloat tri[] = {-1.0f, -1.0f, 3.0f, -1.0f, -1.0f, 3.0f};
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, tri);
   glViewport(0, 0, w, h);
+  const auto use = [&](GLuint p) {
+    glUseProgram(p);
+    glUniform1i(glGetUniformLocation(p, "u_src"), 0);
+    glUniform1i(glGetUniformLocation(p, "u_folio_dither"), 1);
+    glUniform2f(glGetUniformLocation(p, "u_size"), float(w), float(h));
+  };
+  std::vector<std::uint8_t> rgba(w * h * 4);
 
+  // First the GL implementation itself: a plain copy of the gradient must come back unchanged
+  // (otherwise a dither mismatch would say more about the rasterizer than about the snippet).
+  use(copy);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  int copy_errors = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) copy_errors += rgba[((h - 1 - y) * w + x) * 4] != src[y * w + x];
+  if (copy_errors)
+    GTEST_SKIP() << "this GLES2 implementation (" << glGetString(GL_RENDERER) << ") does not copy a texture "
+                 << "exactly (" << copy_errors << " of " << w * h << " pixels differ)";
+
+  use(prog);
   for (eink::Levels levels : {eink::Levels::kGray16, eink::Levels::kMono}) {
     glUniform1f(glGetUniformLocation(prog, "u_folio_levels"), float(static_cast<int>(levels)));
     glDrawArrays(GL_TRIANGLES, 0, 3);
-    std::vector<std::uint8_t> rgba(w * h * 4);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
     ASSERT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
     int mismatches = 0;
@@ -151,6 +174,7 @@ TEST(DitherGlsl, SnippetMatchesTheCpuReferenceOnLlvmpipe) {
   glDeleteTextures(1, &color);
   glDeleteFramebuffers(1, &fbo);
   glDeleteProgram(prog);
+  glDeleteProgram(copy);
 }
 
 }  // namespace
