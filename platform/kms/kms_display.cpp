@@ -56,6 +56,9 @@ class KmsDisplay final : public Display {
   void beginFrame() override { surface_->beginFrame(); }
 
   bool present(const Rect* damage) override {
+    // Nothing changed on screen: no flip (a commit has no way to say "no damage": FB_DAMAGE_CLIPS
+    // unset means all). The frame store keeps what was drawn; the next flip copies all of it.
+    if (damage && damage->intersected({0, 0, width_, height_}).empty()) return true;
     std::string error;
     if (showFrame(damage, &error)) return true;
     if (error != last_error_) std::fprintf(stderr, "folio: display: %s\n", error.c_str());

@@ -37,7 +37,8 @@ class KmsError : public std::runtime_error {
 // content persists between frames, so a caller may redraw only the damaged rectangle (e-ink).
 // It is not framebuffer 0: passes that switch framebuffers must query GL_FRAMEBUFFER_BINDING after
 // beginFrame() and bind that one back. present(damage) copies the store to the scanout buffer,
-// commits it with FB_DAMAGE_CLIPS = damage (nullptr: the whole plane) and waits for the flip.
+// commits it with FB_DAMAGE_CLIPS = damage (nullptr: the whole plane) and waits for the flip; an
+// empty damage rectangle commits nothing (the panel keeps its content).
 std::unique_ptr<Display> openKmsDisplay(const KmsOptions& options);
 
 // Parses a mode string as in KmsOptions::mode; false on a malformed one (refresh 0 = any).

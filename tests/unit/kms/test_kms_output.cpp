@@ -150,6 +150,21 @@ TEST(KmsOutput, FlipsCycleBuffersAndFramebuffersAreMadeOnce) {
   EXPECT_EQ(rig.surface->locked, 1);
 }
 
+TEST(KmsOutput, EmptyDamageCommitsNothing) {
+  Rig rig;
+  auto display = rig.open();
+  const std::size_t commits = rig.card->commits.size();
+  const int swaps = rig.surface->swaps;
+  const Rect nothing{10, 10, 0, 5}, off_screen{5000, 0, 10, 10};
+  EXPECT_TRUE(display->present(&nothing));
+  EXPECT_TRUE(display->present(&off_screen));
+  EXPECT_EQ(rig.card->commits.size(), commits);
+  EXPECT_EQ(rig.surface->swaps, swaps);
+  const Rect some{0, 0, 1, 1};
+  EXPECT_TRUE(display->present(&some));
+  EXPECT_EQ(rig.card->commits.size(), commits + 1);
+}
+
 TEST(KmsOutput, PlaneWithoutDamageClipsGetsNone) {
   Rig rig;
   rig.card->plane_has_damage_clips = false;
