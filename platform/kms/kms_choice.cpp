@@ -153,6 +153,35 @@ std::string modeName(const drmModeModeInfo& m) {
          std::to_string(modeRefreshHz(m));
 }
 
+std::string describeCards(DrmSystem& system) {
+  const std::vector<std::string> cards = system.cards();
+  if (cards.empty()) return "no DRM card in /dev/dri\n";
+  std::string out;
+  for (const std::string& path : cards) {
+    std::string error;
+    std::unique_ptr<DrmDevice> dev = system.open(path, &error);
+    if (!dev) {
+      out += path + ": cannot open: " + error + "\n";
+      continue;
+    }
+    Resources res;
+    if (!dev->resources(&res)) {
+      out += path + ": not a KMS device\n";
+      continue;
+    }
+    out += path + ":\n";
+    for (std::uint32_t id : res.connectors) {
+      ConnectorInfo c;
+      if (!dev->connector(id, &c)) continue;
+      out += "  " + c.name + (c.connected ? " connected" : " disconnected");
+      for (const drmModeModeInfo& m : c.modes)
+        out += " " + modeName(m) + ((m.type & DRM_MODE_TYPE_PREFERRED) ? "*" : "");
+      out += "\n";
+    }
+  }
+  return out;
+}
+
 Selection choose(DrmSystem& system, const KmsOptions& options) {
   std::vector<std::string> cards;
   if (!options.card.empty()) {

@@ -35,6 +35,10 @@ struct Selection {
 
 Selection choose(DrmSystem& system, const KmsOptions& options);
 
+// Every card with its connectors (connected or not) and their modes, one line each, for a --list
+// option; cards that cannot be opened say why. Changes nothing on the display.
+std::string describeCards(DrmSystem& system);
+
 // "1404x1872@85" (vrefresh, or computed from the clock when the driver leaves it 0).
 std::string modeName(const drmModeModeInfo& mode);
 int modeRefreshHz(const drmModeModeInfo& mode);

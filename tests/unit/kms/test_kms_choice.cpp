@@ -181,3 +181,24 @@ TEST(KmsChoice, OpenKmsDisplayWithThrowsTheSameErrors) {
 
 }  // namespace
 }  // namespace folio::test
+
+namespace folio::test {
+namespace {
+
+TEST(KmsChoice, DescribeCardsListsConnectorsAndModesWithoutTouchingTheDisplay) {
+  FakeSystem sys = twoCards();
+  sys.unopenable.push_back("/dev/dri/card0");
+  const std::string text = describeCards(sys);
+  EXPECT_NE(text.find("/dev/dri/card0: cannot open: Permission denied\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("/dev/dri/card1:\n  DSI-1 connected 1404x1872@85* 1404x1872@50\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("  HDMI-A-1 connected 1280x720@60 1920x1080@60* 1920x1080@30 1920x1080@50\n"),
+            std::string::npos)
+      << text;
+  EXPECT_TRUE(sys.cards_[1]->commits.empty());
+  EXPECT_EQ(sys.cards_[1]->legacy_setcrtc_calls, 0);
+  FakeSystem none;
+  EXPECT_EQ(describeCards(none), "no DRM card in /dev/dri\n");
+}
+
+}  // namespace
+}  // namespace folio::test
