@@ -173,10 +173,16 @@ std::string describeCards(DrmSystem& system) {
     for (std::uint32_t id : res.connectors) {
       ConnectorInfo c;
       if (!dev->connector(id, &c)) continue;
-      out += "  " + c.name + (c.connected ? " connected" : " disconnected");
-      for (const drmModeModeInfo& m : c.modes)
-        out += " " + modeName(m) + ((m.type & DRM_MODE_TYPE_PREFERRED) ? "*" : "");
-      out += "\n";
+      // Appended piece by piece: `"literal" + std::string&&` trips GCC 12's -Wrestrict (bug 105329).
+      out += "  ";
+      out += c.name;
+      out += c.connected ? " connected" : " disconnected";
+      for (const drmModeModeInfo& m : c.modes) {
+        out += ' ';
+        out += modeName(m);
+        if (m.type & DRM_MODE_TYPE_PREFERRED) out += '*';
+      }
+      out += '\n';
     }
   }
   return out;
