@@ -46,7 +46,8 @@ enum class UpdateKind {
   kNone,         // draw nothing, commit nothing (the panel keeps what it shows)
   kFast,         // a moving frame: 2 levels, only `region`
   kRest,         // motion ended (or a still change): rest_levels, the union of all that moved
-  kFullRefresh,  // the whole display at rest_levels, flashing: clears ghosting
+  kFullRefresh,  // the whole display at rest_levels, flashing: clears ghosting. Over KMS this is a
+                 // commit damaging the whole plane; the panel driver picks the (flashing) waveform.
 };
 
 struct Update {
