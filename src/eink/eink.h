@@ -2,7 +2,8 @@
 // E-ink output: what to draw and commit each frame (the update policy), ordered dithering to the
 // panel's 2 or 16 grays (a GLSL ES 1.00 snippet for the renderer's last pass plus the CPU reference
 // the tests use), and damage-rectangle arithmetic (a world box seen through the camera -> pixels).
-// Portable: no GL, DRM or Linux headers. Facts behind the choices: docs/eink.md / shared notes.
+// Portable: no GL, DRM or Linux headers. Behind the choices: waveforms A2 (~120 ms, 2 levels) and
+// GC16 (~450 ms, 16 grays, flashing); drivers such as rockchip-ebc update only inside FB_DAMAGE_CLIPS.
 //
 // The frame loop, with an e-ink panel:
 //   eink::UpdatePolicy policy(options);                   // once, at start-up
