@@ -1,8 +1,6 @@
 // The real scanout surface: a GBM device and surface on the DRM descriptor, EGL on GBM with a GLES2
-// context (as kmscube sets it up), and a persistent frame store (an FBO with colour texture and depth)
-// that beginFrame() binds; swap() copies the store to the window surface with one textured triangle.
-// The store keeps last frame's pixels, so a caller can redraw only the damaged rectangle even though
-// GBM hands out buffers whose content is two or three frames old.
+// context (as kmscube sets it up), and the persistent frame store (frame_store.h) that beginFrame()
+// binds; swap() copies the store into the window surface, swaps and locks the new front buffer.
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GLES2/gl2.h>
@@ -12,6 +10,7 @@
 #include <cstring>
 #include <string>
 
+#include "kms/frame_store.h"
 #include "kms/kms_display.h"
 #include "kms/scanout_surface.h"
 
@@ -41,18 +40,6 @@ bool hasExtension(const char* list, const char* name) {
   return false;
 }
 
-const char* kCopyVertex = R"glsl(
-attribute vec2 a_pos;
-varying vec2 v_uv;
-void main() { v_uv = a_pos * 0.5 + 0.5; gl_Position = vec4(a_pos, 0.0, 1.0); }
-)glsl";
-const char* kCopyFragment = R"glsl(
-precision mediump float;
-uniform sampler2D u_store;
-varying vec2 v_uv;
-void main() { gl_FragColor = vec4(texture2D(u_store, v_uv).rgb, 1.0); }
-)glsl";
-
 class GbmEglSurface final : public ScanoutSurface {
  public:
   GbmEglSurface(DrmDevice& dev, int width, int height) : width_(width), height_(height) {
@@ -64,20 +51,24 @@ class GbmEglSurface final : public ScanoutSurface {
     if (!surface_) fail(where + "GBM: cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
                         " XRGB8888 scanout surface");
     initEgl(where);
-    initStore(where);
+    try {
+      store_ = std::make_unique<FrameStore>(width, height, where);
+    } catch (...) {
+      destroy();
+      throw;
+    }
   }
 
   ~GbmEglSurface() override { destroy(); }
 
   void beginFrame() override {
     eglMakeCurrent(display_, window_, window_, context_);
-    glBindFramebuffer(GL_FRAMEBUFFER, store_fbo_);
-    glViewport(0, 0, width_, height_);
+    store_->bind();
   }
 
   bool swap(ScanoutBuffer* front, std::string* error) override {
     eglMakeCurrent(display_, window_, window_, context_);
-    copyStoreToWindow();
+    store_->copyTo(0);
     if (!eglSwapBuffers(display_, window_)) {
       *error = std::string("EGL: eglSwapBuffers failed: ") + eglErrorName(eglGetError());
       return false;
@@ -149,110 +140,9 @@ class GbmEglSurface final : public ScanoutSurface {
       fail(where + "EGL: eglMakeCurrent failed: " + eglErrorName(eglGetError()));
   }
 
-  GLuint compile(GLenum type, const char* src, const std::string& where) {
-    const GLuint s = glCreateShader(type);
-    glShaderSource(s, 1, &src, nullptr);
-    glCompileShader(s);
-    GLint ok = 0;
-    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) fail(where + "GLES2: the frame-store copy shader does not compile");
-    return s;
-  }
-
-  void initStore(const std::string& where) {
-    glGenTextures(1, &store_tex_);
-    glBindTexture(GL_TEXTURE_2D, store_tex_);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, width_, height_, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    const char* gl_ext = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
-    glGenRenderbuffers(1, &store_depth_);
-    glBindRenderbuffer(GL_RENDERBUFFER, store_depth_);
-    glRenderbufferStorage(GL_RENDERBUFFER, hasExtension(gl_ext, "GL_OES_depth24") ? GL_DEPTH_COMPONENT24_OES
-                                                                                   : GL_DEPTH_COMPONENT16,
-                          width_, height_);
-    glGenFramebuffers(1, &store_fbo_);
-    glBindFramebuffer(GL_FRAMEBUFFER, store_fbo_);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, store_tex_, 0);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, store_depth_);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      fail(where + "GLES2: the " + std::to_string(width_) + "x" + std::to_string(height_) +
-           " frame store is not a complete framebuffer");
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-    const GLuint vs = compile(GL_VERTEX_SHADER, kCopyVertex, where);
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, kCopyFragment, where);
-    copy_program_ = glCreateProgram();
-    glAttachShader(copy_program_, vs);
-    glAttachShader(copy_program_, fs);
-    glBindAttribLocation(copy_program_, 0, "a_pos");
-    glLinkProgram(copy_program_);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(copy_program_, GL_LINK_STATUS, &ok);
-    if (!ok) fail(where + "GLES2: the frame-store copy program does not link");
-    copy_sampler_ = glGetUniformLocation(copy_program_, "u_store");
-    const GLfloat triangle[] = {-1.0f, -1.0f, 3.0f, -1.0f, -1.0f, 3.0f};  // covers the viewport
-    glGenBuffers(1, &copy_vbo_);
-    glBindBuffer(GL_ARRAY_BUFFER, copy_vbo_);
-    glBufferData(GL_ARRAY_BUFFER, sizeof triangle, triangle, GL_STATIC_DRAW);
-    glBindBuffer(GL_ARRAY_BUFFER, 0);
-  }
-
-  // One full-screen triangle sampling the store; the caller's GL state is put back afterwards.
-  void copyStoreToWindow() {
-    GLint program = 0, array_buffer = 0, active_texture = 0, texture = 0, viewport[4] = {0, 0, 0, 0};
-    glGetIntegerv(GL_CURRENT_PROGRAM, &program);
-    glGetIntegerv(GL_ARRAY_BUFFER_BINDING, &array_buffer);
-    glGetIntegerv(GL_ACTIVE_TEXTURE, &active_texture);
-    glGetIntegerv(GL_VIEWPORT, viewport);
-    const GLboolean scissor = glIsEnabled(GL_SCISSOR_TEST), depth = glIsEnabled(GL_DEPTH_TEST),
-                    blend = glIsEnabled(GL_BLEND), cull = glIsEnabled(GL_CULL_FACE);
-    GLint attrib_enabled = 0;
-    glGetVertexAttribiv(0, GL_VERTEX_ATTRIB_ARRAY_ENABLED, &attrib_enabled);
-    glActiveTexture(GL_TEXTURE0);
-    glGetIntegerv(GL_TEXTURE_BINDING_2D, &texture);
-
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glViewport(0, 0, width_, height_);
-    glDisable(GL_SCISSOR_TEST);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_BLEND);
-    glDisable(GL_CULL_FACE);
-    glUseProgram(copy_program_);
-    glBindTexture(GL_TEXTURE_2D, store_tex_);
-    glUniform1i(copy_sampler_, 0);
-    glBindBuffer(GL_ARRAY_BUFFER, copy_vbo_);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-
-    if (!attrib_enabled) glDisableVertexAttribArray(0);
-    glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(texture));
-    glActiveTexture(static_cast<GLenum>(active_texture));
-    glBindBuffer(GL_ARRAY_BUFFER, static_cast<GLuint>(array_buffer));
-    glUseProgram(static_cast<GLuint>(program));
-    glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
-    if (scissor) glEnable(GL_SCISSOR_TEST);
-    if (depth) glEnable(GL_DEPTH_TEST);
-    if (blend) glEnable(GL_BLEND);
-    if (cull) glEnable(GL_CULL_FACE);
-  }
-
   void destroy() {
-    if (display_ != EGL_NO_DISPLAY && context_ != EGL_NO_CONTEXT && window_ != EGL_NO_SURFACE &&
-        eglMakeCurrent(display_, window_, window_, context_)) {
-      if (copy_vbo_) glDeleteBuffers(1, &copy_vbo_);
-      if (copy_program_) glDeleteProgram(copy_program_);
-      if (store_fbo_) glDeleteFramebuffers(1, &store_fbo_);
-      if (store_depth_) glDeleteRenderbuffers(1, &store_depth_);
-      if (store_tex_) glDeleteTextures(1, &store_tex_);
-    }
-    copy_vbo_ = copy_program_ = store_fbo_ = store_depth_ = store_tex_ = 0;
+    if (store_ && eglMakeCurrent(display_, window_, window_, context_)) store_.reset();  // needs the context
+    store_.reset();
     if (display_ != EGL_NO_DISPLAY) {
       eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       if (window_ != EGL_NO_SURFACE) eglDestroySurface(display_, window_);
@@ -276,8 +166,7 @@ class GbmEglSurface final : public ScanoutSurface {
   EGLContext context_ = EGL_NO_CONTEXT;
   EGLSurface window_ = EGL_NO_SURFACE;
   bool egl_initialized_ = false;
-  GLuint store_tex_ = 0, store_depth_ = 0, store_fbo_ = 0, copy_program_ = 0, copy_vbo_ = 0;
-  GLint copy_sampler_ = -1;
+  std::unique_ptr<FrameStore> store_;
 };
 
 }  // namespace
