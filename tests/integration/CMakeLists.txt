@@ -4,7 +4,7 @@
 # `bash <script>` in a scratch directory <build>/tests/integration/work/<stem> (created, not emptied)
 # with these environment variables:
 #   FOLIO_SIM         absolute path of the built folio-sim
-#   FOLIO_BENCH, FOLIO_PACK, FOLIO_READER   folio-bench, folio-pack and folio, when the build has them
+#   FOLIO, FOLIO_BENCH, FOLIO_PACK   folio (the reader), folio-bench and folio-pack, when built
 #   FOLIO_TYPESET     folio-typeset (host builds with FreeType)
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
 #   FOLIO_BINARY_DIR  the build tree
@@ -45,7 +45,7 @@ function(folio_integration_test name script)
     "FOLIO_BINARY_DIR=${PROJECT_BINARY_DIR}"
     "FOLIO_WORK_DIR=${work}"
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
-  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO_READER folio-typeset:FOLIO_TYPESET)
+  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO folio-typeset:FOLIO_TYPESET)
     string(REPLACE ":" ";" pair ${pair})
     list(GET pair 0 tool)
     list(GET pair 1 var)

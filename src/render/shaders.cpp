@@ -1,0 +1,242 @@
+// The renderer's shaders. Lighting is linear; page images are sRGB (decoded with pow 2.2 after
+// filtering) and the output is sRGB-encoded in the fragment shader (GLES2 has no sRGB
+// framebuffers). The BTDF is the seed's Eq. 15-17:
+//   f   = k_d f_Lambert + k_s f_CookTorrance + k_t f_Lambert,back
+//   k_t = (1 - F_Schlick,back) e^{-alpha t}       (light from the other side that gets through)
+//   k_d = (1 - F_Schlick) (1 - e^{-alpha t})       (what is not transmitted is diffusely reflected)
+//   k_s = F_Schlick
+// with t the page's thickness (leaves held x leaf thickness) and alpha the paper preset's
+// material parameter: u_transmit = e^{-alpha t} and u_diffuse = 1 - e^{-alpha t} on the active page.
+// A block's top leaf has no light behind it (u_transmit = 0), but what it transmits is reflected
+// by the leaf below and comes back through it once more: u_diffuse = (1 - T) + T^2 rho
+// (T = e^{-alpha t}, rho the paper's albedo, one bounce) - so a page that lands on a block
+// brightens only a little, as a real leaf does. Other parts: u_diffuse = 1.
+#include "render/shaders.h"
+
+namespace folio::render::shaders {
+
+const char* const kMeshAttributes[] = {"a_pos", "a_normal", "a_uv", nullptr};
+const char* const kPostAttributes[] = {"a_corner", nullptr};
+
+const char* const kSceneVertex = R"(#version 100
+attribute vec3 a_pos;
+attribute vec3 a_normal;
+attribute vec2 a_uv;
+uniform mat4 u_view_proj;
+uniform mat4 u_light_view_proj;
+varying vec3 v_world;
+varying vec3 v_normal;
+varying highp vec2 v_uv;
+varying vec4 v_light_clip;
+void main() {
+  v_world = a_pos;
+  v_normal = a_normal;
+  v_uv = a_uv;
+  v_light_clip = u_light_view_proj * vec4(a_pos, 1.0);
+  gl_Position = u_view_proj * vec4(a_pos, 1.0);
+}
+)";
+
+// Compiled four times with MATERIAL defined (shaders.h: kMaterial*), so no program branches on
+// the material per fragment (llvmpipe runs both sides of a branch) and only the active page
+// samples two images.
+const char* const kSceneFragment = R"(
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
+precision mediump float;
+#endif
+varying vec3 v_world;
+varying vec3 v_normal;
+varying highp vec2 v_uv;
+varying vec4 v_light_clip;
+
+uniform sampler2D u_albedo;     // this side's page image (sRGB)
+uniform sampler2D u_other;      // the other side of the same leaf (seen through it)
+uniform sampler2D u_shadow;     // depth texture, or RGBA-packed depth
+uniform samplerCube u_env_spec; // prefiltered environment, radiance / u_env_scale
+uniform vec3 u_tint;            // linear albedo of the paper or board
+uniform float u_transmit;       // e^{-alpha t} on the active page, 0 on opaque parts
+uniform float u_diffuse;        // weight of the diffuse reflection after (1 - F), see renderer.cpp
+uniform vec3 u_eye;
+uniform vec3 u_light_pos;
+uniform vec3 u_light_intensity; // radiant intensity: irradiance at distance d is I / d^2
+uniform vec3 u_sh[9];           // environment irradiance E(n), cosine-convolved SH
+uniform float u_env_scale;
+uniform float u_roughness;
+uniform float u_f0;
+uniform float u_shadow_on;
+uniform float u_shadow_packed;
+uniform float u_shadow_texel;
+uniform float u_shadow_bias;
+uniform float u_exposure;
+uniform vec2 u_block_top;       // height of the left (x < 0) and right block's top leaf
+
+const float PI = 3.14159265;
+
+// sRGB <-> linear without pow (llvmpipe evaluates pow as exp2(log2), per channel): a cubic
+// fit of the decoding curve and a three-square-root fit of the encoding, both within 0.5/255 of
+// the exact sRGB transfer functions over [0, 1].
+vec3 toLinear(vec3 c) { return c * (c * (c * 0.305306011 + 0.682171111) + 0.012522878); }
+vec3 toSrgb(vec3 c) {
+  vec3 s1 = sqrt(c), s2 = sqrt(s1), s3 = sqrt(s2);
+  return max(0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3, 0.0);
+}
+
+vec3 irradiance(vec3 n) {
+  vec3 e = u_sh[0] * 0.282095
+         + u_sh[1] * (0.488603 * n.y) + u_sh[2] * (0.488603 * n.z) + u_sh[3] * (0.488603 * n.x)
+         + u_sh[4] * (1.092548 * n.x * n.y) + u_sh[5] * (1.092548 * n.y * n.z)
+         + u_sh[6] * (0.315392 * (3.0 * n.z * n.z - 1.0)) + u_sh[7] * (1.092548 * n.x * n.z)
+         + u_sh[8] * (0.546274 * (n.x * n.x - n.y * n.y));
+  return max(e, vec3(0.0));
+}
+
+vec3 envSpecular(vec3 r) { return textureCube(u_env_spec, r).rgb * u_env_scale; }
+
+float pow5(float x) { float x2 = x * x; return x2 * x2 * x; }
+float fresnel(float c) { return u_f0 + (1.0 - u_f0) * pow5(1.0 - clamp(c, 0.0, 1.0)); }
+
+float ggx(float nh, float a) {
+  float a2 = a * a;
+  float d = nh * nh * (a2 - 1.0) + 1.0;
+  return a2 / (PI * d * d);
+}
+
+float smith(float nl, float nv, float r) {
+  float k = (r + 1.0) * (r + 1.0) / 8.0;
+  return (nl / (nl * (1.0 - k) + k)) * (nv / (nv * (1.0 - k) + k));
+}
+
+float unpackDepth(vec4 e) { return dot(e, vec4(1.0, 1.0 / 255.0, 1.0 / 65025.0, 1.0 / 16581375.0)); }
+
+float shadowDepth(vec2 uv) {
+  vec4 s = texture2D(u_shadow, uv);
+  return u_shadow_packed > 0.5 ? unpackDepth(s) : s.r;
+}
+
+// Fraction of the point light reaching this point (2x2 taps); both sides of a thin page count
+// as lit when the page itself is the first thing the light meets (bias > page thickness).
+float lightVisible() {
+  if (u_shadow_on < 0.5) return 1.0;
+  vec3 p = v_light_clip.xyz / v_light_clip.w * 0.5 + 0.5;
+  if (v_light_clip.w <= 0.0 || p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0) return 1.0;
+  float z = p.z - u_shadow_bias;
+  float h = 0.5 * u_shadow_texel;
+  float lit = step(z, shadowDepth(p.xy + vec2(-h, -h))) + step(z, shadowDepth(p.xy + vec2(h, -h)))
+            + step(z, shadowDepth(p.xy + vec2(-h, h))) + step(z, shadowDepth(p.xy + vec2(h, h)));
+  return lit * 0.25;
+}
+
+void main() {
+  vec3 v = normalize(u_eye - v_world);
+  vec3 n = normalize(v_normal);
+  if (dot(n, v) < 0.0) n = -n;   // a side seen from behind (thin rims, grazing views)
+  vec3 albedo = u_tint;
+#if MATERIAL <= 1
+  albedo *= toLinear(texture2D(u_albedo, v_uv).rgb);
+#endif
+#if MATERIAL == 0
+  // The other side's image at the same point of the leaf: mirrored across the page (see the
+  // mesh's uv convention: u runs binding -> fore-edge on one side, the reverse on the other).
+  vec3 other = u_tint * toLinear(texture2D(u_other, vec2(1.0 - v_uv.x, v_uv.y)).rgb);
+#endif
+#if MATERIAL == 2
+  float f = fract(v_uv.y);
+  albedo *= 0.93 + 0.07 * smoothstep(0.0, 0.35, f) * smoothstep(1.0, 0.65, f);
+#endif
+
+  vec3 lvec = u_light_pos - v_world;
+  float dist2 = dot(lvec, lvec);
+  vec3 l = lvec * inversesqrt(dist2);
+  vec3 e_light = u_light_intensity / dist2 * lightVisible();
+  vec3 h = normalize(l + v);
+  float nl = dot(n, l);
+  float nv = max(dot(n, v), 1e-3);
+  float a = u_roughness * u_roughness;
+
+  // Front: Lambert + Cook-Torrance (Eq. 15), k_d as Eq. 17, k_s = F.
+  float f_front = fresnel(dot(h, v));
+  float kd = (1.0 - f_front) * u_diffuse;
+  vec3 color = vec3(0.0);
+  if (nl > 0.0) {
+    float spec = ggx(max(dot(n, h), 0.0), a) * smith(nl, nv, u_roughness) / (4.0 * nl * nv);
+    color += (kd * albedo / PI + vec3(f_front * spec)) * e_light * nl;
+  }
+  // Back: light entering the other side, through the other side's print and this side's (Eq. 16).
+  // Close to a block the other side faces the block's top leaf, not the room: what reaches it
+  // is then the light this leaf let through, reflected by the leaf below (the blocks' one-bounce
+  // model), blended over the first 2 cm above the block.
+  vec3 e_front_diffuse = irradiance(n);
+#if MATERIAL == 0
+  {
+    vec3 e_front = e_front_diffuse + e_light * max(nl, 0.0);
+    float top = v_world.x < 0.0 ? u_block_top.x : u_block_top.y;
+    float open_back = smoothstep(0.002, 0.02, v_world.y - top);
+    float nl_back = max(-nl, 0.0);
+    float kt = (1.0 - fresnel(nl_back)) * u_transmit;
+    color += kt * albedo * other / PI * e_light * nl_back * open_back;
+    vec3 e_back = mix(u_transmit * u_tint * e_front, irradiance(-n), open_back);
+    color += u_transmit * (1.0 - u_f0) * albedo * other / PI * e_back;
+  }
+#endif
+  // Environment: diffuse from the SH irradiance, specular from the prefiltered map.
+  float f_env = u_f0 + (max(1.0 - u_roughness, u_f0) - u_f0) * pow5(1.0 - nv);
+  color += (1.0 - f_env) * u_diffuse * albedo / PI * e_front_diffuse;
+  color += f_env * envSpecular(reflect(-v, n));
+
+  gl_FragColor = vec4(toSrgb(clamp(color * u_exposure, 0.0, 1.0)), 1.0);
+}
+)";
+
+const char* const kShadowVertex = R"(#version 100
+attribute vec3 a_pos;
+uniform mat4 u_light_view_proj;
+void main() { gl_Position = u_light_view_proj * vec4(a_pos, 1.0); }
+)";
+
+const char* const kShadowFragment = R"(#version 100
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
+precision mediump float;
+#endif
+uniform float u_packed;
+vec4 packDepth(float d) {
+  vec4 e = fract(d * vec4(1.0, 255.0, 65025.0, 16581375.0));
+  return e - e.yzww * vec4(1.0 / 255.0, 1.0 / 255.0, 1.0 / 255.0, 0.0);
+}
+void main() { gl_FragColor = u_packed > 0.5 ? packDepth(gl_FragCoord.z) : vec4(1.0); }
+)";
+
+const char* const kPostVertex = R"(#version 100
+attribute vec2 a_corner;
+void main() { gl_Position = vec4(a_corner, 0.0, 1.0); }
+)";
+
+const char* const kCopyFragment = R"(#version 100
+precision mediump float;
+uniform sampler2D u_scene;
+uniform vec2 u_size;
+void main() { gl_FragColor = vec4(texture2D(u_scene, gl_FragCoord.xy / u_size).rgb, 1.0); }
+)";
+
+const char* const kEinkFragmentHead = R"(#version 100
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
+precision mediump float;
+#endif
+uniform sampler2D u_scene;
+uniform vec2 u_size;
+)";
+
+const char* const kEinkFragmentMain = R"(
+void main() {
+  vec3 srgb = texture2D(u_scene, gl_FragCoord.xy / u_size).rgb;
+  float g = folio_dither(folio_luma(srgb), vec2(gl_FragCoord.x, u_size.y - gl_FragCoord.y));
+  gl_FragColor = vec4(g, g, g, 1.0);
+}
+)";
+
+}  // namespace folio::render::shaders
