@@ -131,7 +131,8 @@ TEST_P(Covers, SilhouetteAndPages) {
   EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::LeftTop)), 2 * kOpen - 1);
   EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::RightTop)), 2 * kOpen);
   const bool hard = std::string(GetParam()) == "hard";
-  EXPECT_EQ(b.mesh->range(Part::Boards).index_count > 0, hard);
+  // Boards: the hard cover's boards, or a soft cover's card under each block; none without cover.
+  EXPECT_EQ(b.mesh->range(Part::Boards).index_count > 0, std::string(GetParam()) != "none");
   if (hard) {
     // Board pixels (boards only, not covered by the block): the board's dark red cloth.
     const auto boards = test::meshMask(*b.mesh, b.camera, 640, 480, {Part::Boards});
