@@ -14,6 +14,9 @@ endfunction()
 folio_library(folio_core core)
 folio_library(folio_solver solver)
 target_link_libraries(folio_solver PUBLIC folio_core)
+# The factorization kernel is multiply-adds: let the compiler fuse them (ISO C++ mode turns
+# contraction off), so -march=native on x86 and every aarch64 build use FMA instructions.
+target_compile_options(folio_solver PRIVATE -ffp-contract=fast)
 folio_library(folio_book book)
 # Book folders probe their page images' headers (folio_image is defined further down).
 target_link_libraries(folio_book PUBLIC folio_core PRIVATE folio_image)
@@ -62,3 +65,12 @@ if(TARGET folio_image)
     set_target_properties(folio-typeset PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   endif()
 endif()
+
+# folio-bench: the error-against-run-time report (scripts/report.sh). It counts its own heap
+# allocations by wrapping malloc/calloc/realloc at link time.
+file(GLOB folio_bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/*.cpp)
+add_executable(folio-bench tools/folio_bench_main.cpp ${folio_bench_srcs})
+target_link_libraries(folio-bench PRIVATE folio_input folio_sim folio_warnings)
+target_compile_definitions(folio-bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_options(folio-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+set_target_properties(folio-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -2,7 +2,8 @@
 // E-ink output: what to draw and commit each frame (the update policy), ordered dithering to the
 // panel's 2 or 16 grays (a GLSL ES 1.00 snippet for the renderer's last pass plus the CPU reference
 // the tests use), and damage-rectangle arithmetic (a world box seen through the camera -> pixels).
-// Portable: no GL, DRM or Linux headers. Facts behind the choices: docs/eink.md / shared notes.
+// Portable: no GL, DRM or Linux headers. Behind the choices: waveforms A2 (~120 ms, 2 levels) and
+// GC16 (~450 ms, 16 grays, flashing); drivers such as rockchip-ebc update only inside FB_DAMAGE_CLIPS.
 //
 // The frame loop, with an e-ink panel:
 //   eink::UpdatePolicy policy(options);                   // once, at start-up
@@ -46,7 +47,8 @@ enum class UpdateKind {
   kNone,         // draw nothing, commit nothing (the panel keeps what it shows)
   kFast,         // a moving frame: 2 levels, only `region`
   kRest,         // motion ended (or a still change): rest_levels, the union of all that moved
-  kFullRefresh,  // the whole display at rest_levels, flashing: clears ghosting
+  kFullRefresh,  // the whole display at rest_levels, flashing: clears ghosting. Over KMS this is a
+                 // commit damaging the whole plane; the panel driver picks the (flashing) waveform.
 };
 
 struct Update {
@@ -103,7 +105,8 @@ class UpdatePolicy {
 const std::array<std::uint8_t, 64>& bayer8x8();
 
 // The threshold texture for the GLSL snippet: 8x8 GL_LUMINANCE bytes, row-major, row 0 = pixel rows
-// 0, 8, 16, ... from the top. byte = 4 * index + 2, i.e. thresholds (4i + 2) / 255 in (0, 1).
+// 0, 8, 16, ... from the top. byte = 4 * index + 2; the snippet uses thresholds (byte - 0.5) / 255,
+// in (0, 1), never making gray * (levels - 1) + threshold an integer for an 8-bit gray.
 // Upload with GL_NEAREST filtering and GL_REPEAT wrapping (8 is a power of two: fine in ES 2.0).
 const std::array<std::uint8_t, 64>& ditherThresholdTexture();
 
@@ -116,12 +119,13 @@ void ditherImage(const std::uint8_t* in, int width, int height, int stride, Leve
                  std::uint8_t* out, int out_stride);
 
 // GLSL ES 1.00 fragment-shader source to paste before the last pass's main(): declares
-//   uniform sampler2D u_folio_dither;   // the threshold texture above
+//   uniform sampler2D u_folio_dither;   // the threshold texture above (highp where available)
 //   uniform float u_folio_levels;       // 2.0 or 16.0
 //   float folio_luma(vec3 srgb);        // Rec. 709 weights on the encoded values
 //   float folio_dither(float gray, vec2 pixel);  // pixel = top-left-origin pixel center:
 //       vec2(gl_FragCoord.x, framebuffer_height - gl_FragCoord.y)
-// and returns the quantized gray (k / (levels - 1)); write it to all three channels.
+// and returns the quantized gray (k / (levels - 1)); write it to all three channels. With a highp
+// gray (GL_FRAGMENT_PRECISION_HIGH) the result equals ditherPixel exactly; fp16 may differ at ties.
 // No integer or bit operations; float math and one texture lookup only.
 const char* ditherGlsl();
 

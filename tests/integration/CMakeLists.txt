@@ -4,9 +4,8 @@
 # `bash <script>` in a scratch directory <build>/tests/integration/work/<stem> (created, not emptied)
 # with these environment variables:
 #   FOLIO_SIM         absolute path of the built folio-sim
-#   FOLIO             absolute path of the built folio (the reader; headless + KMS)
-#   FOLIO_PACK        absolute path of the built folio-pack (when it is built)
-#   FOLIO_TYPESET     absolute path of the built folio-typeset (host builds with FreeType)
+#   FOLIO, FOLIO_BENCH, FOLIO_PACK   folio (the reader), folio-bench and folio-pack, when built
+#   FOLIO_TYPESET     folio-typeset (host builds with FreeType)
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
 #   FOLIO_BINARY_DIR  the build tree
 #   FOLIO_WORK_DIR    the scratch directory (= working directory)
@@ -46,15 +45,14 @@ function(folio_integration_test name script)
     "FOLIO_BINARY_DIR=${PROJECT_BINARY_DIR}"
     "FOLIO_WORK_DIR=${work}"
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
-  if(TARGET folio)
-    list(APPEND env "FOLIO=$<TARGET_FILE:folio>")
-  endif()
-  if(TARGET folio-pack)
-    list(APPEND env "FOLIO_PACK=$<TARGET_FILE:folio-pack>")
-  endif()
-  if(TARGET folio-typeset)
-    list(APPEND env "FOLIO_TYPESET=$<TARGET_FILE:folio-typeset>")
-  endif()
+  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO folio-typeset:FOLIO_TYPESET)
+    string(REPLACE ":" ";" pair ${pair})
+    list(GET pair 0 tool)
+    list(GET pair 1 var)
+    if(TARGET ${tool})
+      list(APPEND env "${var}=$<TARGET_FILE:${tool}>")
+    endif()
+  endforeach()
   if(FOLIO_EMULATOR_CMD)
     list(APPEND env LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true)
   endif()
