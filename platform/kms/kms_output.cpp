@@ -71,7 +71,7 @@ bool KmsOutput::modesetLegacy(std::uint32_t fb_id, std::string* error) {
   const int ret = dev_.setCrtc(sel_.crtc_id, fb_id, 0, 0, &sel_.connector.id, 1, &sel_.mode);
   if (ret != 0) {
     *error = dev_.path() + ": cannot set mode " + modeName(sel_.mode) + " on " + sel_.connector.name + ": " +
-             errnoText(ret);
+             errnoText(ret) + (ret == -EACCES ? " (another program, e.g. a compositor, is the DRM master)" : "");
     return false;
   }
   return true;

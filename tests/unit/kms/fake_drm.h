@@ -64,7 +64,8 @@ struct FakeCard {
   bool plane_has_damage_clips = true;
   bool deliver_flip_events = true;
   int eintr_before_event = 0;          // waitFlip returns -EINTR this many times first
-  bool fail_setcrtc = false;
+  bool fail_setcrtc = false;          // every SETCRTC fails with -EINVAL
+  int setcrtc_error = 0;              // or with this (e.g. -EACCES: not the DRM master)
 
   std::vector<ConnectorInfo> connectors;
   std::vector<EncoderInfo> encoders;
@@ -297,6 +298,7 @@ class FakeDevice final : public DrmDevice {
               const std::uint32_t* connectors, int count, const drmModeModeInfo* mode) override {
     ++card_->legacy_setcrtc_calls;
     if (card_->fail_setcrtc) return -EINVAL;
+    if (card_->setcrtc_error) return card_->setcrtc_error;
     CrtcInfo* c = card_->crtc(crtc_id);
     if (!c) return -ENOENT;
     if (fb_id && !card_->fbs.count(fb_id)) return -ENOENT;

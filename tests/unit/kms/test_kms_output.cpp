@@ -298,6 +298,22 @@ TEST(KmsOutput, FailedModeSetThrowsWithTheDisplayUntouched) {
   rig.expectNothingLeft();
 }
 
+TEST(KmsOutput, NotTheDrmMasterSaysSo) {
+  Rig rig;
+  rig.card->refuse_atomic_commit = true;
+  rig.card->setcrtc_error = -EACCES;
+  try {
+    rig.open();
+    FAIL() << "no exception";
+  } catch (const KmsError& e) {
+    EXPECT_NE(std::string(e.what()).find("Permission denied (another program, e.g. a compositor, is the DRM master)"),
+              std::string::npos)
+        << e.what();
+  }
+  rig.card->setcrtc_error = 0;
+  rig.expectRestored();
+}
+
 TEST(KmsOutput, SurfaceFailureThrowsWithTheDisplayUntouched) {
   Rig rig;
   const ScanoutFactory failing = [](DrmDevice& dev, int, int) -> std::unique_ptr<ScanoutSurface> {
