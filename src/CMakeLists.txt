@@ -14,8 +14,12 @@ endfunction()
 folio_library(folio_core core)
 folio_library(folio_solver solver)
 target_link_libraries(folio_solver PUBLIC folio_core)
+# The factorization kernel is multiply-adds: let the compiler fuse them (ISO C++ mode turns
+# contraction off), so -march=native on x86 and every aarch64 build use FMA instructions.
+target_compile_options(folio_solver PRIVATE -ffp-contract=fast)
 folio_library(folio_book book)
-target_link_libraries(folio_book PUBLIC folio_core)
+# Book folders probe their page images' headers (folio_image is defined further down).
+target_link_libraries(folio_book PUBLIC folio_core PRIVATE folio_image)
 folio_library(folio_sim sim)
 target_link_libraries(folio_sim PUBLIC folio_solver folio_book folio_core)
 folio_library(folio_view view)
@@ -42,3 +46,31 @@ foreach(dir mesh image eink render reader)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Book tools (they need folio_image): folio-pack turns a PDF or a folder of images into a book
+# folder; folio-typeset (host only, FreeType) typesets the sample book's pages.
+if(TARGET folio_image)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/folio_pack_main.cpp)
+    file(GLOB pack_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/pack/*.cpp)
+    add_executable(folio-pack tools/folio_pack_main.cpp ${pack_srcs})
+    target_link_libraries(folio-pack PRIVATE folio_book folio_image folio_warnings)
+    set_target_properties(folio-pack PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+    install(TARGETS folio-pack)
+  endif()
+  find_package(Freetype QUIET)
+  if(NOT CMAKE_CROSSCOMPILING AND Freetype_FOUND)
+    file(GLOB typeset_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/typeset/*.cpp)
+    add_executable(folio-typeset tools/folio_typeset_main.cpp ${typeset_srcs})
+    target_link_libraries(folio-typeset PRIVATE folio_image folio_core Freetype::Freetype folio_warnings)
+    set_target_properties(folio-typeset PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  endif()
+endif()
+
+# folio-bench: the error-against-run-time report (scripts/report.sh). It counts its own heap
+# allocations by wrapping malloc/calloc/realloc at link time.
+file(GLOB folio_bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/*.cpp)
+add_executable(folio-bench tools/folio_bench_main.cpp ${folio_bench_srcs})
+target_link_libraries(folio-bench PRIVATE folio_input folio_sim folio_warnings)
+target_compile_definitions(folio-bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_options(folio-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+set_target_properties(folio-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
