@@ -174,6 +174,7 @@ int run(const Options& o) {
     ro.pages.push_back({p.path, p.state == folio::book::PageImage::State::Missing ||
                                     p.state == folio::book::PageImage::State::Unreadable});
   ro.eink = o.eink != "off";
+  ro.soft_cover = folder.scene.cover.type == folio::book::CoverType::Soft;
   ro.warn = [](const std::string& line) { std::cerr << "folio: " << line << "\n"; };
   display->beginFrame();
   folio::render::Renderer renderer(ro, mesh);

@@ -21,7 +21,8 @@ int nearestPowerOfTwo(double v) {
 // Linear albedo of each part's material (page images multiply the paper's).
 const Eigen::Vector3f kPaper(0.88f, 0.87f, 0.83f);
 const Eigen::Vector3f kEdges(0.80f, 0.78f, 0.72f);
-const Eigen::Vector3f kBoard(0.22f, 0.06f, 0.05f);
+const Eigen::Vector3f kBoard(0.22f, 0.06f, 0.05f);  // hard cover: dark red book cloth
+const Eigen::Vector3f kCard(0.42f, 0.50f, 0.60f);   // soft cover: blue-gray card
 
 int materialOf(Part p) {
   switch (p) {
@@ -443,7 +444,7 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
     const SceneUniforms& u = su_[m];
     const bool active_side = m == shaders::kMaterialTranslucentPage;
     const Eigen::Vector3f& tint = m == shaders::kMaterialStripes ? kEdges
-                                  : r.part == Part::Boards       ? kBoard
+                                  : r.part == Part::Boards       ? (options_.soft_cover ? kCard : kBoard)
                                                                  : kPaper;
     glUniform3fv(u.tint, 1, tint.data());
     glUniform1f(u.transmit, active_side ? transmit_ : 0.0f);

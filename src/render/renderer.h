@@ -42,6 +42,7 @@ struct RendererOptions {
   bool shadows = true;
   bool translucency = true;             // off: the active page opaque, k_t = 0, k_d = 1 - F
   bool eink = false;                    // draw() will be asked for Gray16 / Mono
+  bool soft_cover = false;              // the Boards part is a soft cover's card, not cloth boards
   bool force_packed_depth = false;      // use the RGBA-packed shadow map even with depth textures
   std::optional<Eigen::Vector3f> light_position;  // world m; default above the left shoulder
   float light_irradiance = 2.0f;        // of the point light at the book's centre

@@ -62,6 +62,7 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
     o.pages.push_back({p.path, p.state != folio::book::PageImage::State::Ok &&
                                    p.state != folio::book::PageImage::State::Blank});
   o.eink = eink;
+  o.soft_cover = folder.scene.cover.type == folio::book::CoverType::Soft;
   o.shadows = !std::getenv("FOLIO_BENCH_NO_SHADOWS");
   if (const char* s = std::getenv("FOLIO_BENCH_SHADOW_SIZE")) o.shadow_size = std::atoi(s);
   display->beginFrame();

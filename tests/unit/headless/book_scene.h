@@ -116,6 +116,7 @@ struct BookOnScreen {
     base.leaf_thickness_um = scene.paper.thickness_um;
     base.translucency_alpha = scene.paper.translucency_alpha;
     base.pages = std::move(pages);
+    base.soft_cover = scene.cover.type == book::CoverType::Soft;
     d.beginFrame();
     renderer = std::make_unique<render::Renderer>(base, *mesh);
   }
