@@ -24,11 +24,23 @@ attribute vec3 a_normal;
 attribute vec2 a_uv;
 uniform mat4 u_view_proj;
 uniform mat4 u_light_view_proj;
+uniform vec3 u_sh[9];           // environment irradiance E(n), cosine-convolved SH
 varying vec3 v_world;
 varying vec3 v_normal;
 varying highp vec2 v_uv;
 varying vec4 v_light_clip;
+varying vec3 v_irr_pos;         // E(+normal) and E(-normal): the SH irradiance is smooth, so
+varying vec3 v_irr_neg;         // per vertex is enough (and saves 2 x 9 terms per fragment)
 void main() {
+  vec3 n = normalize(a_normal);
+  // Even and odd SH bands: E(+n) = even + odd, E(-n) = even - odd.
+  vec3 even = u_sh[0] * 0.282095
+            + u_sh[4] * (1.092548 * n.x * n.y) + u_sh[5] * (1.092548 * n.y * n.z)
+            + u_sh[6] * (0.315392 * (3.0 * n.z * n.z - 1.0)) + u_sh[7] * (1.092548 * n.x * n.z)
+            + u_sh[8] * (0.546274 * (n.x * n.x - n.y * n.y));
+  vec3 odd = u_sh[1] * (0.488603 * n.y) + u_sh[2] * (0.488603 * n.z) + u_sh[3] * (0.488603 * n.x);
+  v_irr_pos = max(even + odd, vec3(0.0));
+  v_irr_neg = max(even - odd, vec3(0.0));
   v_world = a_pos;
   v_normal = a_normal;
   v_uv = a_uv;
@@ -50,6 +62,8 @@ varying vec3 v_world;
 varying vec3 v_normal;
 varying highp vec2 v_uv;
 varying vec4 v_light_clip;
+varying vec3 v_irr_pos;
+varying vec3 v_irr_neg;
 
 uniform sampler2D u_albedo;     // this side's page image (sRGB)
 uniform sampler2D u_other;      // the other side of the same leaf (seen through it)
@@ -61,7 +75,6 @@ uniform float u_diffuse;        // weight of the diffuse reflection after (1 - F
 uniform vec3 u_eye;
 uniform vec3 u_light_pos;
 uniform vec3 u_light_intensity; // radiant intensity: irradiance at distance d is I / d^2
-uniform vec3 u_sh[9];           // environment irradiance E(n), cosine-convolved SH
 uniform float u_env_scale;
 uniform float u_roughness;
 uniform float u_f0;
@@ -81,15 +94,6 @@ vec3 toLinear(vec3 c) { return c * (c * (c * 0.305306011 + 0.682171111) + 0.0125
 vec3 toSrgb(vec3 c) {
   vec3 s1 = sqrt(c), s2 = sqrt(s1), s3 = sqrt(s2);
   return max(0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3, 0.0);
-}
-
-vec3 irradiance(vec3 n) {
-  vec3 e = u_sh[0] * 0.282095
-         + u_sh[1] * (0.488603 * n.y) + u_sh[2] * (0.488603 * n.z) + u_sh[3] * (0.488603 * n.x)
-         + u_sh[4] * (1.092548 * n.x * n.y) + u_sh[5] * (1.092548 * n.y * n.z)
-         + u_sh[6] * (0.315392 * (3.0 * n.z * n.z - 1.0)) + u_sh[7] * (1.092548 * n.x * n.z)
-         + u_sh[8] * (0.546274 * (n.x * n.x - n.y * n.y));
-  return max(e, vec3(0.0));
 }
 
 vec3 envSpecular(vec3 r) { return textureCube(u_env_spec, r).rgb * u_env_scale; }
@@ -131,7 +135,12 @@ float lightVisible() {
 void main() {
   vec3 v = normalize(u_eye - v_world);
   vec3 n = normalize(v_normal);
-  if (dot(n, v) < 0.0) n = -n;   // a side seen from behind (thin rims, grazing views)
+  vec3 irr_n = v_irr_pos, irr_back = v_irr_neg;
+  if (dot(n, v) < 0.0) {         // a side seen from behind (thin rims, grazing views)
+    n = -n;
+    irr_n = v_irr_neg;
+    irr_back = v_irr_pos;
+  }
   vec3 albedo = u_tint;
 #if MATERIAL <= 1
   albedo *= toLinear(texture2D(u_albedo, v_uv).rgb);
@@ -167,7 +176,7 @@ void main() {
   // Close to a block the other side faces the block's top leaf, not the room: what reaches it
   // is then the light this leaf let through, reflected by the leaf below (the blocks' one-bounce
   // model), blended over the first 2 cm above the block.
-  vec3 e_front_diffuse = irradiance(n);
+  vec3 e_front_diffuse = irr_n;
 #if MATERIAL == 0
   {
     vec3 e_front = e_front_diffuse + e_light * max(nl, 0.0);
@@ -176,7 +185,7 @@ void main() {
     float nl_back = max(-nl, 0.0);
     float kt = (1.0 - fresnel(nl_back)) * u_transmit;
     color += kt * albedo * other / PI * e_light * nl_back * open_back;
-    vec3 e_back = mix(u_transmit * u_tint * e_front, irradiance(-n), open_back);
+    vec3 e_back = mix(u_transmit * u_tint * e_front, irr_back, open_back);
     color += u_transmit * (1.0 - u_f0) * albedo * other / PI * e_back;
   }
 #endif
