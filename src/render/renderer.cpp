@@ -179,7 +179,11 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
                  GL_UNSIGNED_BYTE, nullptr);
     glGenRenderbuffers(1, &off_depth_);
     glBindRenderbuffer(GL_RENDERBUFFER, off_depth_);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT16, options_.width, options_.height);
+    // 24-bit depth where the GPU has it (llvmpipe renders into 16-bit depth markedly slower).
+    const bool depth24 = hasGlExtension("GL_OES_depth24");
+    off_depth_bytes_ = depth24 ? 4 : 2;
+    glRenderbufferStorage(GL_RENDERBUFFER, depth24 ? GL_DEPTH_COMPONENT24_OES : GL_DEPTH_COMPONENT16,
+                          options_.width, options_.height);
     glGenFramebuffers(1, &off_fbo_);
     glBindFramebuffer(GL_FRAMEBUFFER, off_fbo_);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, off_color_, 0);
@@ -266,7 +270,7 @@ long long Renderer::textureBytes() const {
   long long bytes = cache_->bytes() + 6LL * Environment::kSpecFace * Environment::kSpecFace * 4;
   bytes += packed_ ? s * s * (4 + 2) : s * s * 4;
   if (dither_tex_) bytes += 64;
-  if (offscreen_) bytes += (long long)options_.width * options_.height * (4 + 2);
+  if (offscreen_) bytes += (long long)options_.width * options_.height * (4 + off_depth_bytes_);
   return bytes;
 }
 

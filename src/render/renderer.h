@@ -124,6 +124,7 @@ class Renderer {
   float shadow_bias_ = 0.002f, transmit_ = 0.0f, block_diffuse_ = 1.0f;
   int page_tex_w_ = 0, page_tex_h_ = 0;
   GLint depth_bits_ = 24;
+  int off_depth_bytes_ = 2;
   Eigen::AlignedBox3f book_box_, changed_reach_, last_spans_box_;
   Eigen::Vector2f block_top_ = Eigen::Vector2f::Zero();
   static Eigen::Vector2f blockTops(const mesh::BookMesh& mesh);
