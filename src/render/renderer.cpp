@@ -504,6 +504,8 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
     stats.shadow_pass = true;
   }
 
+  // Gray output needs the e-ink pass (RendererOptions::eink); without it the frame is colour.
+  if (!eink_prog_) output = Output::Color;
   const bool post = offscreen_ || output != Output::Color;
   glBindFramebuffer(GL_FRAMEBUFFER, post ? off_fbo_ : GLuint(target));
   glGetIntegerv(GL_DEPTH_BITS, &depth_bits_);
@@ -524,7 +526,7 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   if (post) {
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
     glDisable(GL_DEPTH_TEST);
-    const bool dither = output != Output::Color && eink_prog_;
+    const bool dither = output != Output::Color;
     glUseProgram(dither ? eink_prog_ : copy_prog_);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, off_color_);

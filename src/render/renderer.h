@@ -84,7 +84,8 @@ class Renderer {
   Rect damage(const mesh::BookMesh& mesh, const view::Camera& camera) const;
 
   // Draws the book into the framebuffer bound now. region: only this rectangle is redrawn
-  // (scissor; the rest keeps the last frame); nullptr = everything.
+  // (scissor; the rest keeps the last frame); nullptr = everything. Gray16/Mono need
+  // RendererOptions::eink (otherwise the frame is drawn in colour).
   FrameStats draw(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect* region,
                   Output output = Output::Color);
 

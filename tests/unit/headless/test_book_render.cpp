@@ -227,6 +227,17 @@ TEST_P(EinkLevels, MatchesTheCpuDitherOfTheColourFrame) {
   EXPECT_GT(double(same) / double(total), 0.99);
 }
 
+// Without the e-ink pass set up, asking for gray gives the colour frame (never another target).
+TEST(EinkOff, GrayRequestDrawsColour) {
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, 320, 240);
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("einkoff", kImages));
+  b.draw(render::Output::Color);
+  const std::vector<std::uint8_t> color = d->frame();
+  b.draw(render::Output::Gray16);
+  EXPECT_TRUE(color == d->frame());
+  EXPECT_FALSE(test::isBackground(b.pixel(160, 120), b.renderer->options()));
+}
+
 INSTANTIATE_TEST_SUITE_P(Levels, EinkLevels,
                          ::testing::Values(render::Output::Gray16, render::Output::Mono));
 
