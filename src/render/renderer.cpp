@@ -160,6 +160,8 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.vertexCount() * sizeof(mesh::Vertex)),
                mesh.vertices(), GL_DYNAMIC_DRAW);
+  shown_.assign(mesh.vertices(), mesh.vertices() + mesh.vertexCount());  // what the GPU holds
+  touched_.assign(std::size_t(mesh.vertexCount()), 0);
   const float tri[] = {-1.0f, -1.0f, 3.0f, -1.0f, -1.0f, 3.0f};
   glGenBuffers(1, &post_vbo_);
   glBindBuffer(GL_ARRAY_BUFFER, post_vbo_);
@@ -281,17 +283,34 @@ void Renderer::upload(const mesh::BookMesh& mesh) {
       glBufferSubData(GL_ARRAY_BUFFER, GLintptr(s.first * sizeof(mesh::Vertex)),
                       GLsizeiptr(s.count * sizeof(mesh::Vertex)), mesh.vertices() + s.first);
   if (!mesh.changedSpans().empty()) shadow_stale_ = true;
-  // The mesh's changed box holds what moved; a part whose normals turned without its vertices
-  // moving much changes its shading too, so the damage also covers the rewritten vertices where
-  // they are now and where they were at the last upload.
-  Eigen::AlignedBox3f now;
+  // The mesh's changed box holds the triangles that moved; a triangle whose normals turned
+  // without moving changes its shading too. Every triangle with a vertex whose position or
+  // normal differs from what was shown adds where it was and where it is now.
+  const mesh::Vertex* v = mesh.vertices();
   for (const mesh::VertexSpan& s : mesh.changedSpans())
-    for (int i = s.first; i < s.first + s.count; ++i)
-      now.extend(Eigen::Vector3f(mesh.vertices()[i].pos));
+    for (int i = s.first; i < s.first + s.count; ++i) {
+      const mesh::Vertex& a = v[i];
+      const mesh::Vertex& b = shown_[std::size_t(i)];
+      float d = 0.0f;
+      for (int k = 0; k < 3; ++k)
+        d = std::max({d, std::abs(a.pos[k] - b.pos[k]) * 1e3f, std::abs(a.normal[k] - b.normal[k])});
+      touched_[std::size_t(i)] = d > 2e-3f;  // 2 um of travel or ~0.1 degree of turn
+    }
   changed_reach_ = mesh.changedBox();
-  if (!now.isEmpty()) changed_reach_.extend(now);
-  if (!last_spans_box_.isEmpty() && !changed_reach_.isEmpty()) changed_reach_.extend(last_spans_box_);
-  last_spans_box_ = now;
+  const std::uint16_t* idx = mesh.indices();
+  for (const mesh::DrawRange& r : mesh.ranges())
+    for (int t = r.first_index; t + 2 < r.first_index + r.index_count; t += 3) {
+      if (!touched_[idx[t]] && !touched_[idx[t + 1]] && !touched_[idx[t + 2]]) continue;
+      for (int k = 0; k < 3; ++k) {
+        changed_reach_.extend(Eigen::Vector3f(v[idx[t + k]].pos));
+        changed_reach_.extend(Eigen::Vector3f(shown_[idx[t + k]].pos));
+      }
+    }
+  for (const mesh::VertexSpan& s : mesh.changedSpans())
+    for (int i = s.first; i < s.first + s.count; ++i) {
+      shown_[std::size_t(i)] = v[i];
+      touched_[std::size_t(i)] = 0;
+    }
   block_top_ = blockTops(mesh);
 }
 
@@ -308,8 +327,8 @@ Eigen::Vector2f Renderer::blockTops(const mesh::BookMesh& mesh) {
 }
 
 Rect Renderer::damage(const mesh::BookMesh& mesh, const view::Camera& camera) const {
-  if (mesh.changedBox().isEmpty()) return {};
-  const Eigen::AlignedBox3f box = changed_reach_.isEmpty() ? mesh.changedBox() : changed_reach_;
+  if (mesh.changedSpans().empty() || changed_reach_.isEmpty()) return {};
+  const Eigen::AlignedBox3f& box = changed_reach_;
   // The changed box's shadow on the table plane (y = 0) from the point light.
   Eigen::AlignedBox3f reach = box;
   for (int c = 0; c < 8; ++c) {

@@ -78,9 +78,9 @@ class Renderer {
   // marks the shadow map stale.
   void upload(const mesh::BookMesh& mesh);
 
-  // Pixels the last mesh change touches on screen: the changed box, and its shadow on the book
-  // (the box cast from the light onto the table plane), through the camera. Empty when nothing
-  // changed.
+  // Pixels the last mesh change touches on screen: the changed box united with every triangle
+  // that moved or turned (old and new place), and its shadow on the book (cast from the light
+  // onto the table plane), through the camera. Empty when nothing changed. Call after upload().
   Rect damage(const mesh::BookMesh& mesh, const view::Camera& camera) const;
 
   // Draws the book into the framebuffer bound now. region: only this rectangle is redrawn
@@ -126,7 +126,9 @@ class Renderer {
   int page_tex_w_ = 0, page_tex_h_ = 0;
   GLint depth_bits_ = 24;
   int off_depth_bytes_ = 2;
-  Eigen::AlignedBox3f book_box_, changed_reach_, last_spans_box_;
+  Eigen::AlignedBox3f book_box_, changed_reach_;
+  std::vector<mesh::Vertex> shown_;   // the vertex buffer as on the GPU (damage of re-shading)
+  std::vector<char> touched_;
   Eigen::Vector2f block_top_ = Eigen::Vector2f::Zero();
   static Eigen::Vector2f blockTops(const mesh::BookMesh& mesh);
 };

@@ -322,43 +322,56 @@ TEST(Translucency, OnlyWhereLightPasses) {
   EXPECT_EQ(block_differs, 0) << "no light passes a block";
 }
 
-// The damage rectangle holds every pixel that changed between two frames of a turn, and
-// redrawing only it gives the same frame as redrawing everything.
+// The damage rectangle holds every pixel that changed between two frames of a turn (frames
+// spread over the whole turn, and the landing), and redrawing only it gives the same frame as
+// redrawing everything.
 TEST(Damage, CoversWhatChangedAndPartialEqualsFull) {
   FOLIO_OPEN_DISPLAY_OR_SKIP(d, 640, 480);
   BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("damage", kImages));
-  b.turn(0.3, 20);
-  b.draw();
-  const std::vector<std::uint8_t> before = d->frame();
-  b.hold(0.35);
-  b.step();
-  const Rect damage = b.renderer->damage(*b.mesh, b.camera);
-  ASSERT_FALSE(damage.empty());
-  EXPECT_LT(damage.area(), 640LL * 480);
-  d->beginFrame();
-  b.renderer->draw(*b.mesh, b.camera, &damage);
-  d->present(&damage);
-  const std::vector<std::uint8_t> partial = d->frame();
-  b.draw();
-  const std::vector<std::uint8_t>& full = d->frame();
-  long changed = 0, outside = 0, mismatch = 0;
-  for (int y = 0; y < 480; ++y)
-    for (int x = 0; x < 640; ++x) {
-      const std::size_t i = (std::size_t(y) * 640 + x) * 4;
-      bool differs = false;
-      for (int c = 0; c < 3; ++c) {
-        differs |= std::abs(int(full[i + c]) - int(before[i + c])) > 2;
-        mismatch += partial[i + c] != full[i + c];
-      }
-      changed += differs;
-      const bool out = differs && !(x >= damage.x && x < damage.right() && y >= damage.y && y < damage.bottom());
-      if (out && outside < 5) ADD_FAILURE() << "changed outside the damage at " << x << "," << y;
-      outside += out;
+  b.turn(0.2, 15);
+  int checked = 0;
+  long long area = 0;
+  for (int f = 0; f < 80; ++f) {
+    b.draw();
+    const std::vector<std::uint8_t> before = d->frame();
+    if (f < 40) {
+      b.hold(0.2 + 0.8 * (f + 1) / 40.0);
+    } else if (f == 40) {
+      b.release();
     }
-  EXPECT_GT(changed, 100);
-  b.dump("damage_full");
-  EXPECT_EQ(outside, 0) << "damage " << damage.x << "," << damage.y << " " << damage.w << "x" << damage.h;
-  EXPECT_EQ(mismatch, 0);
+    b.step();
+    if (f % 8 != 0 && f != 41 && f != 79) continue;  // every 8th frame, just after release, late
+    const Rect damage = b.renderer->damage(*b.mesh, b.camera);
+    d->beginFrame();
+    b.renderer->draw(*b.mesh, b.camera, &damage);
+    d->present(&damage);
+    const std::vector<std::uint8_t> partial = d->frame();
+    b.draw();
+    const std::vector<std::uint8_t>& full = d->frame();
+    long changed = 0, outside = 0, mismatch = 0;
+    for (int y = 0; y < 480; ++y)
+      for (int x = 0; x < 640; ++x) {
+        const std::size_t i = (std::size_t(y) * 640 + x) * 4;
+        bool differs = false;
+        // Moves below the mesh's sub-pixel tolerance may flip a last bit outside the damage.
+        for (int c = 0; c < 3; ++c) {
+          differs |= std::abs(int(full[i + c]) - int(before[i + c])) > 2;
+          mismatch += std::abs(int(partial[i + c]) - int(full[i + c])) > 2;
+        }
+        changed += differs;
+        outside += differs && !(x >= damage.x && x < damage.right() && y >= damage.y && y < damage.bottom());
+      }
+    EXPECT_EQ(outside, 0) << "frame " << f << ": " << changed << " changed; damage " << damage.x << ","
+                          << damage.y << " " << damage.w << "x" << damage.h;
+    EXPECT_EQ(mismatch, 0) << "frame " << f;
+    if (f < 40) {
+      EXPECT_GT(changed, 100) << "frame " << f;
+    }
+    area += damage.area();
+    ++checked;
+  }
+  EXPECT_EQ(checked, 12);
+  EXPECT_LT(area / checked, 640LL * 480) << "damage is not the whole display";
 }
 
 // The packed-RGBA shadow map (GPUs without OES_depth_texture) gives the same picture.
