@@ -251,6 +251,7 @@ int run(const Options& o) {
       }
       ++drawn;
     }
+    if (!draw) renderer.prefetch(mesh, 1);  // idle: get the next pages ready
     first = false;
     ++frames;
     // Nothing drawn on a device: no page flip paced this frame, so wait one frame's time here

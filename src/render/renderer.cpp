@@ -490,6 +490,12 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
   }
 }
 
+int Renderer::prefetch(const mesh::BookMesh& mesh, int budget) {
+  int visible[4], ahead[4];
+  pagesInView(mesh, visible, ahead);
+  return cache_->prepare(visible, ahead, budget);
+}
+
 FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect* region,
                           Output output) {
   FrameStats stats;

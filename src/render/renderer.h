@@ -89,6 +89,10 @@ class Renderer {
   FrameStats draw(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect* region,
                   Output output = Output::Color);
 
+  // Uploads up to `budget` of the pages a turn either way would show next (for idle frames: a
+  // book at rest draws nothing but can get ready). Returns the uploads made.
+  int prefetch(const mesh::BookMesh& mesh, int budget);
+
   const TextureCache& cache() const { return *cache_; }
   bool depthTextureShadows() const { return !packed_; }
   const Eigen::Vector3f& lightPosition() const { return light_pos_; }

@@ -144,6 +144,15 @@ TEST_P(BookSizes, AfterATurnThePagesAdvance) {
   EXPECT_GT(silhouetteIoU(b), 0.97);
   EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::LeftTop)), 2 * kOpen + 1);   // the turned leaf's verso
   EXPECT_EQ(pageAt(b, centroid(*b.mesh, Part::RightTop)), 2 * kOpen + 2);  // the next recto
+  // At rest, idle frames get the pages of the next turn either way ready.
+  const int l = kOpen + 1;
+  d->beginFrame();
+  for (int k = 0; k < 4; ++k) b.renderer->prefetch(*b.mesh, 1);
+  for (int page : {2 * l + 1, 2 * l + 2, 2 * l - 2, 2 * l - 3})
+    EXPECT_TRUE(b.renderer->cache().resident(page)) << "page " << page;
+  EXPECT_TRUE(b.renderer->cache().resident(2 * l - 1));
+  EXPECT_TRUE(b.renderer->cache().resident(2 * l));
+  EXPECT_LE(b.renderer->cache().slots(), 10);
 }
 
 // The reading camera (straight from above) through the same checks at rest and mid-turn.
