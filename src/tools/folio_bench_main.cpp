@@ -421,7 +421,7 @@ class Capture final : public folio::sim::KktSolver {
 
 struct SolverRow {
   std::string name;
-  double factor_ms = 0, solve_ms = 0, total_ms = 0, residual_max = 0, gflops = 0;
+  double factor_ms = 0, solve_ms = 0, total_ms = 0, residual_max = 0, gflops = 0, mflop = 0;
   int systems = 0, failures = 0;
 };
 
@@ -429,7 +429,7 @@ std::vector<SolverRow> timeSolvers(const std::vector<folio::bench::KktSystem>& s
                                    int dense_max_n) {
   struct Entry {
     std::unique_ptr<folio::bench::SolverTimer> timer;
-    std::vector<double> f, s, t, rate;
+    std::vector<double> f, s, t, rate, work;
     double res_max = 0;
     int failures = 0;
     bool dense = false;
@@ -462,7 +462,10 @@ std::vector<SolverRow> timeSolvers(const std::vector<folio::bench::KktSystem>& s
         x.s.push_back(ts * 1e3);
         x.t.push_back((tf + ts) * 1e3);
         x.res_max = std::max(x.res_max, std::isfinite(res) ? res : 1.0);
-        if (x.timer->lastFactorFlops() > 0 && tf > 0) x.rate.push_back(x.timer->lastFactorFlops() / tf * 1e-9);
+        if (x.timer->lastFactorFlops() > 0 && tf > 0) {
+          x.rate.push_back(x.timer->lastFactorFlops() / tf * 1e-9);
+          x.work.push_back(x.timer->lastFactorFlops() * 1e-6);
+        }
       }
   std::vector<SolverRow> rows;
   for (auto& x : e) {
@@ -473,6 +476,7 @@ std::vector<SolverRow> timeSolvers(const std::vector<folio::bench::KktSystem>& s
     r.total_ms = median(x.t);
     r.residual_max = x.res_max;
     r.gflops = x.rate.empty() ? 0.0 : median(x.rate);
+    r.mflop = x.work.empty() ? 0.0 : median(x.work);
     r.systems = int(x.t.size());
     r.failures = x.failures;
     rows.push_back(r);
@@ -713,11 +717,12 @@ int run(const Options& o) {
        << (capture.systems.empty() ? 0 : capture.systems.front().n) << " with the page), each solver timed "
        << (o.tiny ? 2 : o.reps) << " times per system, interleaved (dense: 3 times). Residual: relative, "
           "against the unregularized matrix, double.\n\n"
-       << "| solver | factor ms | solve ms | factor + solve ms | max residual | failures | factor GFLOP/s |\n"
-       << "|---|---|---|---|---|---|---|\n";
+       << "| solver | factor ms | solve ms | factor + solve ms | max residual | failures | factor MFLOP (median) | factor GFLOP/s |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : solvers)
       md << "| " << s.name << " | " << num(s.factor_ms, 3) << " | " << num(s.solve_ms, 3) << " | " << num(s.total_ms, 3)
-         << " | " << num(s.residual_max, 2) << " | " << s.failures << " | " << (s.gflops > 0 ? num(s.gflops, 3) : "") << " |\n";
+         << " | " << num(s.residual_max, 2) << " | " << s.failures << " | " << (s.mflop > 0 ? num(s.mflop, 3) : "")
+         << " | " << (s.gflops > 0 ? num(s.gflops, 3) : "") << " |\n";
     md << "\nSingle-core float FMA peak (" << peak.unit << "), measured before and after the solver timings: "
        << num(peak.gflops, 3) << " / " << num(peak_after.gflops, 3) << " GFLOP/s.\n\n";
   };
@@ -728,10 +733,10 @@ int run(const Options& o) {
   };
   {
     std::ofstream csv(o.out + "/solvers.csv");
-    csv << "solver,systems_timed,failures,factor_ms,solve_ms,factor_solve_ms,residual_max,factor_gflops\n";
+    csv << "solver,systems_timed,failures,factor_ms,solve_ms,factor_solve_ms,residual_max,factor_mflop,factor_gflops\n";
     for (const auto& s : solvers)
       csv << s.name << ',' << s.systems << ',' << s.failures << ',' << num(s.factor_ms) << ',' << num(s.solve_ms)
-          << ',' << num(s.total_ms) << ',' << num(s.residual_max) << ',' << num(s.gflops) << "\n";
+          << ',' << num(s.total_ms) << ',' << num(s.residual_max) << ',' << num(s.mflop) << ',' << num(s.gflops) << "\n";
   }
   if (o.solvers_only) {
     std::ofstream md(o.out + "/bench.md");

@@ -74,11 +74,26 @@ struct SparseRunner final : Runner {
     t_factor = seconds(t0, t1);
     t_solve = seconds(t1, t2);
     if (!ok) return false;
+    if constexpr (!kFull) {  // SimplicialLDLT: the work its fill implies, once per pattern
+      double& f = fill_flops_[n];
+      if (f == 0) {
+        const auto& l = slot->matrixL().nestedExpression();  // strictly lower, unit diagonal implied
+        for (int j = 0; j < n; ++j) {
+          const double c = double(l.outerIndexPtr()[j + 1] - l.outerIndexPtr()[j]);
+          f += c * (c + 1);  // 2 x the multiply-adds of column j's update
+        }
+      }
+    }
     for (int i = 0; i < n; ++i) rhs[i] = double(x[i]);
     return x.allFinite();
   }
+  double flops(int n) const override {
+    const auto it = fill_flops_.find(n);
+    return it == fill_flops_.end() ? 0.0 : it->second;
+  }
   double eps_;
   std::map<int, std::unique_ptr<Solver>> solvers_;
+  std::map<int, double> fill_flops_;
 };
 
 struct DenseRunner final : Runner {

@@ -45,7 +45,9 @@ class SolverTimer {
   bool run(const KktSystem& sys, double& t_factor, double& t_solve, double& residual);
   const std::vector<double>& solution() const;  // of the last run
   std::string name() const;
-  double lastFactorFlops() const;  // skyline only: flops of its blocked kernel (0 otherwise)
+  // Flops of the last factorization: the skyline's blocked kernel as it runs; SimplicialLDLT's
+  // count from the fill of its L (sum over columns of c (c + 1)); 0 for the others.
+  double lastFactorFlops() const;
 
  private:
   struct Impl;
