@@ -88,12 +88,13 @@ uniform vec2 u_block_top;       // height of the left (x < 0) and right block's 
 const float PI = 3.14159265;
 
 // sRGB <-> linear without pow (llvmpipe evaluates pow as exp2(log2), per channel): a cubic
-// fit of the decoding curve and a three-square-root fit of the encoding, both within 0.5/255 of
-// the exact sRGB transfer functions over [0, 1].
+// fit of the decoding curve and a three-square-root fit of the encoding (with the linear toe),
+// both within 0.5/255 of the exact sRGB transfer functions over [0, 1].
 vec3 toLinear(vec3 c) { return c * (c * (c * 0.305306011 + 0.682171111) + 0.012522878); }
 vec3 toSrgb(vec3 c) {
   vec3 s1 = sqrt(c), s2 = sqrt(s1), s3 = sqrt(s2);
-  return max(0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3, 0.0);
+  vec3 fit = max(0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3, 0.0);
+  return max(fit, c * 12.92 * step(c, vec3(0.0031308)));  // the linear toe near black
 }
 
 vec3 envSpecular(vec3 r) { return textureCube(u_env_spec, r).rgb * u_env_scale; }
