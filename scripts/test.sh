@@ -15,7 +15,11 @@
 #   FOLIO_STAGES="deps host aarch64 armhf fuzz"   stages to run
 #   AARCH64_INTEGRATION=1       also run the integration tests under qemu-aarch64 (0: unit only)
 #   ARMHF_TESTS=0               1: also run the armhf unit tests under qemu-arm (default: build only, to stay within 30 min)
-#   CROSS_EXCLUDE=REGEX         ctest -E REGEX for the qemu runs (tests too slow under emulation)
+#   CROSS_EXCLUDE=REGEX         ctest -E REGEX for the qemu runs (tests too slow under emulation).
+#                               Default: the big headless screenshot suites (20-70 s each under
+#                               qemu's llvmpipe; they all run on the host); the cross runs keep the
+#                               cover screenshots, the headless display, frame store, e-ink GLSL
+#                               and folio_headless end to end. CROSS_EXCLUDE='^$' runs everything.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
 #   Time limits in seconds (each command is killed with SIGKILL when over):
 #   CONFIGURE_LIMIT=300 BUILD_LIMIT=1200 TEST_LIMIT=900 DEPS_LIMIT=900
@@ -27,7 +31,7 @@ JOBS=${FOLIO_JOBS:-2}
 STAGES=${FOLIO_STAGES:-"deps host aarch64 armhf fuzz"}
 AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-0}
-CROSS_EXCLUDE=${CROSS_EXCLUDE:-}
+CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
 FUZZ_SECONDS=${FOLIO_FUZZ_SECONDS:-20}

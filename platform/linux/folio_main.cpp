@@ -3,6 +3,7 @@
 // the KMS display. Bad input: one line on stderr naming the thing, exit 2.
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -43,12 +44,18 @@ struct Options {
   std::string card, connector, mode;
   int max_seconds = 30;
   bool quiet = false;
+  int refresh_every = 6;  // e-ink: page turns between full (flashing) refreshes; 0 = on request only
+  bool animate = true;    // e-ink: false = a turn shows only its result
 };
+
+// "Refresh now" on a device: SIGUSR1 asks for one full e-ink refresh (e.g. from a button daemon).
+volatile std::sig_atomic_t g_refresh_requested = 0;
+extern "C" void onRefreshSignal(int) { g_refresh_requested = 1; }
 
 const char* kUsage =
     "usage: folio --book DIR [--headless --gesture FILE --frames-out DIR] [--size WxH]\n"
     "             [--camera default|reading] [--eink off|gray16|mono] [--contact-sheet FILE]\n"
-    "             [--max-seconds S] [--quiet]\n"
+    "             [--max-seconds S] [--quiet] [--refresh-every N] [--no-animation]\n"
     "       on a device (KMS): folio --book DIR [--gesture FILE] [--card PATH] [--connector NAME]\n"
     "             [--mode WxH[@R]] [--camera ...] [--eink ...]\n";
 
@@ -98,6 +105,8 @@ Options parseArgs(int argc, char** argv) {
     else if (a == "--mode") o.mode = value();
     else if (a == "--max-seconds") o.max_seconds = integer(a, value(), 1, 3600);
     else if (a == "--quiet") o.quiet = true;
+    else if (a == "--refresh-every") o.refresh_every = integer(a, value(), 0, 1000);
+    else if (a == "--no-animation") o.animate = false;
     else if (a == "--help" || a == "-h") {
       std::cout << kUsage;
       std::exit(0);
@@ -184,7 +193,10 @@ int run(const Options& o) {
   po.width = w;
   po.height = h;
   po.rest_levels = o.eink == "mono" ? folio::eink::Levels::kMono : folio::eink::Levels::kGray16;
+  po.full_refresh_every = o.refresh_every;
+  po.animate = o.animate;
   folio::eink::UpdatePolicy policy(po);
+  if (!headless) std::signal(SIGUSR1, onRefreshSignal);
 
   if (headless) std::filesystem::create_directories(o.frames_out);
   const double dt = folder.scene.sim.dt;
@@ -226,7 +238,9 @@ int run(const Options& o) {
     folio::render::Output output = folio::render::Output::Color;
     bool draw = false;
     if (eink) {
-      const folio::eink::Update u = policy.next({changed, damage, info.merged, false});
+      const bool refresh = g_refresh_requested != 0;
+      g_refresh_requested = 0;
+      const folio::eink::Update u = policy.next({changed, damage, info.merged, refresh});
       draw = u.draw;
       region = u.region;
       output = u.levels == folio::eink::Levels::kMono ? folio::render::Output::Mono

@@ -18,6 +18,17 @@ check "tour settled" "$(printf '%s' "$out" | grep -c 'settled yes') == 1"
 check "contact sheet written" "$( [ -s "$w/sheet.png" ] && echo 1 || echo 0) == 1"
 check "no warnings for the sample" "$(grep -c . "$w/err") == 0"
 
+# E-ink with and without animation: without it, a turn draws nothing while the page moves, only
+# its result (so far fewer frames are drawn, but at least the first and the one at rest).
+drawn() { printf '%s' "$1" | grep -o '([0-9]* drawn)' | grep -o '[0-9]*'; }
+g=$src/assets/sample/turn.gesture
+anim=$(run --book "$src/assets/sample" --headless --gesture "$g" --frames-out "$w/eink-anim" --size 160x120 --eink mono 2>&1)
+still=$(run --book "$src/assets/sample" --headless --gesture "$g" --frames-out "$w/eink-still" --size 160x120 \
+  --eink mono --no-animation --refresh-every 2 2>&1); rc=$?
+check "e-ink without animation exits 0" "$rc == 0"
+check "e-ink without animation draws fewer frames ($(drawn "$still") vs $(drawn "$anim"))" \
+  "$(drawn "$still") >= 2 && $(drawn "$still") * 4 < $(drawn "$anim")"
+
 expect_error() {  # expect_error DESCRIPTION PATTERN ARGS...
   local what=$1 pattern=$2; shift 2
   local err rc
@@ -35,6 +46,7 @@ expect_error "missing gesture" "nope.gesture" --book "$src/assets/sample" --head
 expect_error "bad size" "--size" --book "$src/assets/sample" --headless --gesture "$g" --frames-out "$w/x" --size 12x
 expect_error "bad camera" "--camera" --book "$src/assets/sample" --camera top
 expect_error "headless without frames" "--frames-out" --book "$src/assets/sample" --headless --gesture "$g"
+expect_error "bad refresh count" "--refresh-every" --book "$src/assets/sample" --refresh-every -1
 
 # No display: EGL without a vendor library (headless) and no DRM card (KMS, none on this machine).
 err=$(__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json run --book "$src/assets/sample" --headless \
