@@ -914,11 +914,29 @@ int run(const Options& o) {
   const double def_ms = median(def.step_ms);
   md << "## Ratios\n\n| ratio | measured | seed / goal |\n|---|---|---|\n";
   solverRatiosMd(md);
+  if (peak_gflops > 0 && median(def.factor) > 0)  // the same kernel inside the step, warm caches
+    md << "| skyline float factorization rate inside the default step / FMA peak | "
+       << num(100.0 * def.sim->factorFlops() / (median(def.factor) * 1e-3) * 1e-9 / peak_gflops, 3) << " % ("
+       << num(def.sim->factorFlops() / (median(def.factor) * 1e-3) * 1e-9, 3) << " GFLOP/s, the first attempt's "
+       << num(def.sim->factorFlops() * 1e-6, 3) << " MFLOP per factorization) | goal >= 25 % |\n";
   if (dbl) md << "| step, float / double (11x8) | " << num(def_ms / median(dbl->step_ms), 3) << " |  |\n";
   if (n2) md << "| step, 1 vs 2 Newton steps | " << num(100.0 * (def_ms / median(n2->step_ms) - 1.0), 3) << " % | seed -45 % |\n";
   if (ch) md << "| step, constraint Hessian off vs on | " << num(100.0 * (def_ms / median(ch->step_ms) - 1.0), 3) << " % | seed -7 % |\n";
   md << "| default step median | " << num(def_ms, 3) << " ms | goal <= 0.5 ms |\n"
      << "| heap allocations per solved step (default) | " << num(def.alloc_steps ? double(def.allocations) / double(def.alloc_steps) : 0.0, 3) << " | goal 0 |\n\n";
+  // Why the solver goals land where they do, from this run's own figures.
+  if (sky && sl && sl->mflop > 0)
+    md << "Work per factorization: the skyline's blocked envelope runs " << num(sky->mflop, 3)
+       << " MFLOP, SimplicialLDLT's AMD ordering leaves " << num(sl->mflop, 3) << " MFLOP of fill ("
+       << num(sky->mflop / sl->mflop, 2) << "x less); the skyline is faster only because its dense 8x8 tiles run at "
+       << num(sky->gflops, 3) << " GFLOP/s against " << num(sl->gflops, 3)
+       << " GFLOP/s of scalar sparse updates. Reaching 2x needs less envelope (an ordering with less fill) "
+          "or a faster kernel, not just more GFLOP/s.\n\n";
+  if (n2 && ch)
+    md << "Constraint Hessian: on the benchmark it costs " << ch->corrections << " inertia corrections ("
+       << "each one more factorization) where the default needs " << def.corrections
+       << "; with them the page barely follows the hand (see its trajectory error), so its -"
+       << num(100.0 * (1.0 - def_ms / median(ch->step_ms)), 3) << " % is not the seed's -7 %.\n\n";
 
   md << "## What a scene does not need (same run)\n\n| scene | steps | step median ms | KKT size | cover nodes |\n|---|---|---|---|---|\n"
      << "| book at rest | " << def.rest_ms.size() << " | " << num(median(def.rest_ms), 3) << " | 0 | " << def.sim->coverCount() << " |\n"
