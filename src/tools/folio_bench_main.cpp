@@ -27,6 +27,7 @@
 #include "tools/bench/fma_peak.h"
 #include "tools/bench/kkt_solvers.h"
 #include "tools/bench/svg_plot.h"
+#include "tools/tool_main.h"
 
 // ---------------------------------------------------------------- heap allocation counter
 // The link wraps malloc/calloc/realloc (-Wl,--wrap, see src/CMakeLists.txt): every allocation of
@@ -78,12 +79,7 @@ double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t k = std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5));
-  return v[k];
-}
+using folio::tools::percentile;
 double median(const std::vector<double>& v) { return percentile(v, 0.5); }
 
 // ---------------------------------------------------------------- configurations
@@ -973,13 +969,5 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   const Options o = parseArgs(argc, argv);
-  try {
-    return run(o);
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "folio-bench: " << e.what() << "\n";
-    return 2;
-  }
+  return folio::tools::runTool("folio-bench", [&] { return run(o); });
 }

@@ -16,6 +16,7 @@
 #include "input/gesture_driver.h"
 #include "input/gesture_script.h"
 #include "sim/simulation.h"
+#include "tools/tool_main.h"
 
 namespace {
 
@@ -88,11 +89,9 @@ Options parseArgs(int argc, char** argv) {
   return o;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k = std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5));
-  return v[k];
+// folio-sim's JSON contract reports 0 (not NaN) for an empty set (e.g. no frame at rest).
+double percentile(const std::vector<double>& v, double q) {
+  return v.empty() ? 0.0 : folio::tools::percentile(v, q);
 }
 
 void dumpNodes(const folio::sim::Simulation& sim, const std::string& path) {
@@ -202,13 +201,5 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   const Options o = parseArgs(argc, argv);
-  try {
-    return run(o);
-  } catch (const InputError& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "folio-sim: " << e.what() << "\n";
-    return 2;
-  }
+  return folio::tools::runTool("folio-sim", [&] { return run(o); });
 }
