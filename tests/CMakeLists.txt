@@ -39,6 +39,12 @@ folio_unit_tests(solver folio_solver)
 folio_unit_tests(sim folio_sim)
 folio_unit_tests(view folio_view)
 folio_unit_tests(input folio_input)
+# The no-allocation tests count through one replaced operator new (tests/support/alloc_counter).
+foreach(exe test_solver test_input)
+  if(TARGET ${exe})
+    target_sources(${exe} PRIVATE ${FOLIO_TESTS_DIR}/support/alloc_counter.cpp)
+  endif()
+endforeach()
 # Folders whose tests need more than a library (GL, a fake DRM layer): tests/unit/<folder>/
 # CMakeLists.txt calls folio_unit_tests(<folder> <libraries>) itself.
 foreach(folder mesh image eink render headless kms reader)

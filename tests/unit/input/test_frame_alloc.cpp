@@ -1,30 +1,12 @@
 // No heap allocation in the frame loop: touch events through the gesture driver into the
-// simulation, 1,000 frames after start-up, counted by replacing the global operator new.
+// simulation, 1,000 frames after start-up, counted by the replaced operator new
+// (tests/support/alloc_counter).
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "book/book_file.h"
 #include "input/gesture_driver.h"
 #include "sim/simulation.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.h"
 
 namespace folio {
 namespace {
@@ -50,16 +32,14 @@ TEST(FrameLoop, ThousandFramesAllocateNothing) {
   const int left_before = sim->leftLeaves();
   std::size_t next = 0;
   int solved = 0, with_page = 0;
-  g_allocations = 0;
-  g_counting = true;
+  const long before = test::allocationCount();
   for (int f = 0; f < 1000; ++f) {
     while (next < events.size() && events[next].t_ms <= f * dt_ms) driver.apply(events[next++]);
     const sim::StepInfo info = sim->step();
     solved += info.solved;
     with_page += sim->metrics().has_page;
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(test::allocationCount() - before, 0);
   // The loop did real work: all three gestures were applied and pages were simulated.
   EXPECT_EQ(next, events.size());
   EXPECT_GT(with_page, 150);

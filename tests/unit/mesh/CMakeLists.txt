@@ -1,4 +1,7 @@
 folio_unit_tests(mesh folio_mesh folio_sim)
+if(TARGET test_mesh)
+  target_sources(test_mesh PRIVATE ${FOLIO_TESTS_DIR}/support/alloc_counter.cpp)
+endif()
 
 # Not a test: prints BookMesh::update() timings (build with --target bench_mesh).
 add_executable(bench_mesh EXCLUDE_FROM_ALL ${FOLIO_TESTS_DIR}/bench/bench_mesh.cpp)

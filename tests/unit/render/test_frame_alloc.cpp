@@ -1,5 +1,4 @@
-// The frame path allocates nothing on the heap (operator new, counted by the solver tests'
-// replacement): simulation step, mesh update, GPU upload of the changed spans, damage, and a
+// The frame path allocates nothing on the heap (operator new, counted by tests/support/alloc_counter): simulation step, mesh update, GPU upload of the changed spans, damage, and a
 // partial draw, once the pages in view are resident.
 #include <gtest/gtest.h>
 
@@ -12,7 +11,7 @@
 #include "render/renderer.h"
 #include "sim/simulation.h"
 #include "support/scenes.h"
-#include "unit/solver/alloc_counter.h"
+#include "support/alloc_counter.h"
 #include "view/camera.h"
 
 #include <filesystem>
@@ -50,18 +49,18 @@ TEST(RenderFrame, AllocatesNothing) {
   const int node = p.grid_x * (p.grid_y + 1) + p.grid_y / 2;
   long in_sim = 0, in_render = 0;
   auto frame = [&](int f, Output out) {
-    const long a = solver::test::allocationCount();
+    const long a = folio::test::allocationCount();
     sim->setGrab(0, node, test::turnArc(p, 0.01 * f, 0.5 * p.height));
     sim->step();
     const bool changed = mesh.update(*sim);
-    const long b = solver::test::allocationCount();
+    const long b = folio::test::allocationCount();
     if (changed) renderer.upload(mesh);
     const Rect damage = renderer.damage(mesh, camera);
     d->beginFrame();
     renderer.draw(mesh, camera, &damage, out);
     glFinish();
     in_sim += b - a;
-    in_render += solver::test::allocationCount() - b;
+    in_render += folio::test::allocationCount() - b;
   };
   // Warm-up: the pages in view get resident, and the GL driver builds its state for each pass
   // (llvmpipe compiles shader variants with LLVM on first use, which allocates).

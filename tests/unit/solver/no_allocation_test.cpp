@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "solver/skyline_ldlt.h"
-#include "unit/solver/alloc_counter.h"
+#include "support/alloc_counter.h"
 #include "unit/solver/kkt_systems.h"
 
 namespace folio::solver {
@@ -25,8 +25,8 @@ void expectNoAllocation() {
   for (auto& e : negated)
     if (e.i == e.j && e.i < s.pattern.num_primal && e.i % 3 == 0) e.v = -3.0 * e.v;
 
-  ASSERT_GT(test::allocationCount(), 0) << "the counting operator new is not linked in";
-  const long before = test::allocationCount();
+  ASSERT_GT(folio::test::allocationCount(), 0) << "the counting operator new is not linked in";
+  const long before = folio::test::allocationCount();
   int failures = 0, corrected = 0;
   for (int it = 0; it < 100; ++it) {
     solver.setZero();
@@ -38,7 +38,7 @@ void expectNoAllocation() {
     solver.solve(x.data(), 1e-10, 3);
     solver.multiply(x.data(), y.data());
   }
-  const long after = test::allocationCount();
+  const long after = folio::test::allocationCount();
   EXPECT_EQ(after - before, 0) << "allocations in setZero/add/factor/solve/multiply";
   EXPECT_EQ(failures, 0);
   EXPECT_EQ(corrected, 50);

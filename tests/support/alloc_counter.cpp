@@ -1,12 +1,12 @@
-// Counting replacements of the global allocation functions for the solver test binary, so a test
-// can assert that the per-step calls (setZero, add, factor, solve, multiply) never allocate.
-#include "unit/solver/alloc_counter.h"
+// Counting replacements of the global allocation functions, so a test can assert that a frame path
+// (solver calls, the simulation step, mesh update, rendering) never allocates.
+#include "support/alloc_counter.h"
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
-namespace folio::solver::test {
+namespace folio::test {
 namespace {
 std::atomic<long> g_allocations{0};
 
@@ -27,10 +27,10 @@ void* allocateAligned(std::size_t size, std::size_t align) {
 
 long allocationCount() { return g_allocations.load(std::memory_order_relaxed); }
 
-}  // namespace folio::solver::test
+}  // namespace folio::test
 
-using folio::solver::test::allocate;
-using folio::solver::test::allocateAligned;
+using folio::test::allocate;
+using folio::test::allocateAligned;
 
 void* operator new(std::size_t size) { return allocate(size); }
 void* operator new[](std::size_t size) { return allocate(size); }

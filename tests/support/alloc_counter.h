@@ -1,0 +1,7 @@
+#pragma once
+// Number of calls to the global operator new (any form) so far in this test binary
+// (alloc_counter.cpp replaces them with counting versions; a test binary that asserts "no heap
+// allocation" compiles it in: see tests/CMakeLists.txt and tests/unit/<folder>/CMakeLists.txt).
+namespace folio::test {
+long allocationCount();
+}
