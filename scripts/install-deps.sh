@@ -13,7 +13,7 @@ case "$mode" in
 esac
 
 host_pkgs=(cmake ninja-build pkg-config g++ clang libclang-rt-14-dev libeigen3-dev libgtest-dev
-           libbenchmark-dev ccache valgrind
+           libbenchmark-dev ccache valgrind time
            # display, rendering (Mesa's llvmpipe for headless EGL), images, the sample book's fonts
            libdrm-dev libgbm-dev libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
            libpng-dev libjpeg62-turbo-dev libfreetype-dev fonts-dejavu-core poppler-utils)
