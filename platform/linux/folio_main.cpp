@@ -26,6 +26,7 @@
 #include "platform/headless/headless_display.h"
 #include "render/renderer.h"
 #include "sim/simulation.h"
+#include "tools/tool_main.h"
 #ifdef FOLIO_HAVE_KMS
 #include "kms/kms_display.h"
 #include "kms/stop_signal.h"
@@ -59,18 +60,10 @@ const char* kUsage =
     "       on a device (KMS): folio --book DIR [--gesture FILE] [--card PATH] [--connector NAME]\n"
     "             [--mode WxH[@R]] [--camera ...] [--eink ...]\n";
 
-[[noreturn]] void usageError(const std::string& what) {
-  std::cerr << "folio: " << what << " (folio --help for usage)\n";
-  std::exit(2);
-}
+[[noreturn]] void usageError(const std::string& what) { folio::tools::usageError("folio", what); }
 
 int integer(const std::string& opt, const std::string& v, int lo, int hi) {
-  char* end = nullptr;
-  const long d = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || d < lo || d > hi)
-    usageError(opt + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-               "], got '" + v + "'");
-  return int(d);
+  return folio::tools::integerArg("folio", opt, v, lo, hi);
 }
 
 Options parseArgs(int argc, char** argv) {
@@ -120,11 +113,7 @@ Options parseArgs(int argc, char** argv) {
   return o;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+double median(const std::vector<double>& v) { return v.empty() ? 0.0 : folio::tools::percentile(v, 0.5); }
 
 folio::Image rgbFrame(const folio::platform::HeadlessDisplay& d) {
   folio::Image img;

@@ -579,10 +579,7 @@ struct Options {
   int reps = 15;
 };
 
-[[noreturn]] void usageError(const std::string& what) {
-  std::cerr << "folio-bench: " << what << " (folio-bench --help for usage)\n";
-  std::exit(2);
-}
+[[noreturn]] void usageError(const std::string& what) { folio::tools::usageError("folio-bench", what); }
 
 const char* kUsage =
     "usage: folio-bench [--out DIR] [--scene FILE] [--gesture FILE] [--turn FILE] [--frames N]\n"
@@ -602,14 +599,7 @@ Options parseArgs(int argc, char** argv) {
       if (i + 1 >= argc) usageError(a + " needs a value");
       return argv[++i];
     };
-    auto integer = [&](int lo, int hi) {
-      const std::string v = value();
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < lo || n > hi)
-        usageError(a + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
-      return int(n);
-    };
+    auto integer = [&](int lo, int hi) { return folio::tools::integerArg("folio-bench", a, value(), lo, hi); };
     if (a == "--out") o.out = value();
     else if (a == "--scene") o.scene = value();
     else if (a == "--gesture") o.gesture = value();

@@ -37,18 +37,10 @@ const char* kUsage =
     "                 [--precision float|double] [--screen WxH] [--dump-nodes FILE] [--json]\n"
     "                 [--trace]   (one line a frame on stderr)\n";
 
-[[noreturn]] void usageError(const std::string& what) {
-  std::cerr << "folio-sim: " << what << " (folio-sim --help for usage)\n";
-  std::exit(2);
-}
+[[noreturn]] void usageError(const std::string& what) { folio::tools::usageError("folio-sim", what); }
 
 double number(const std::string& opt, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(d) || d < lo || d > hi)
-    usageError(opt + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-               "], got '" + v + "'");
-  return d;
+  return folio::tools::numberArg("folio-sim", opt, v, lo, hi);
 }
 
 Options parseArgs(int argc, char** argv) {
