@@ -27,7 +27,9 @@ target_link_libraries(folio_view PUBLIC folio_core)
 # input/ is two libraries: the touch side (gesture scripts, picking, drag targets) knows nothing of
 # the simulation, so parsers and their fuzzers build without the simulation's templates; the
 # driver that applies gestures to a simulation links both.
-add_library(folio_touch STATIC input/gesture_script.cpp input/grab.cpp)
+file(GLOB touch_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/input/*.cpp)
+list(FILTER touch_srcs EXCLUDE REGEX "gesture_driver\\.cpp$")
+add_library(folio_touch STATIC ${touch_srcs})
 target_include_directories(folio_touch PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(folio_touch PUBLIC folio_view folio_core PRIVATE folio_warnings)
 add_library(folio_input STATIC input/gesture_driver.cpp)

@@ -47,7 +47,7 @@ foreach(exe test_solver test_input)
 endforeach()
 # Folders whose tests need more than a library (GL, a fake DRM layer): tests/unit/<folder>/
 # CMakeLists.txt calls folio_unit_tests(<folder> <libraries>) itself.
-foreach(folder mesh image eink render headless kms reader)
+foreach(folder mesh image eink render headless kms reader evdev linux)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/CMakeLists.txt)
     add_subdirectory(unit/${folder})
   endif()

@@ -35,7 +35,11 @@ void GestureDriver::apply(const TouchEvent& e) {
       if (finite) drag(e.slot, e.x, e.y);
       break;
     case TouchKind::Up:
+    case TouchKind::Cancel:
       lift(e.slot);
+      break;
+    case TouchKind::KeyForward:
+    case TouchKind::KeyBack:
       break;
   }
 }

@@ -6,17 +6,9 @@
 #include <string_view>
 #include <vector>
 
+#include "input/touch_event.h"
+
 namespace folio::input {
-
-enum class TouchKind { Down, Move, Up };
-
-struct TouchEvent {
-  double t_ms = 0.0;
-  TouchKind kind = TouchKind::Move;
-  int slot = 0;
-  float x = 0.0f;  // [0, 1], left to right
-  float y = 0.0f;  // [0, 1], top to bottom
-};
 
 // Parses a whole script. Throws folio::InputError (file:line) on: unknown event, slot out of
 // range, non-finite or out-of-range numbers, times going backwards, move/up on a slot that is
