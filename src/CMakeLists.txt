@@ -36,7 +36,7 @@ add_library(folio_input STATIC input/gesture_driver.cpp)
 target_link_libraries(folio_input PUBLIC folio_touch folio_sim PRIVATE folio_warnings)
 
 add_executable(folio-sim tools/folio_sim_main.cpp)
-target_link_libraries(folio-sim PRIVATE folio_input folio_sim folio_warnings)
+target_link_libraries(folio-sim PRIVATE folio_input folio_turn folio_sim folio_warnings)
 # Tools land at the top of the build tree: build/<preset>/folio-sim.
 set_target_properties(folio-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS folio-sim)
@@ -72,7 +72,7 @@ endif()
 # allocations by wrapping malloc/calloc/realloc at link time.
 file(GLOB folio_bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/*.cpp)
 add_executable(folio-bench tools/folio_bench_main.cpp ${folio_bench_srcs})
-target_link_libraries(folio-bench PRIVATE folio_input folio_sim folio_warnings)
+target_link_libraries(folio-bench PRIVATE folio_input folio_turn folio_sim folio_warnings)
 target_compile_definitions(folio-bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_options(folio-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 set_target_properties(folio-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/rect.h"
-#include "platform/display.h"
+#include "reader/display.h"
 
 namespace folio::platform {
 
@@ -19,7 +19,7 @@ class NoDisplayError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-class HeadlessDisplay final : public Display {
+class HeadlessDisplay final : public reader::Display {
  public:
   // Opens EGL surfaceless and an RGBA8 + depth FBO of width x height (1..8192). Throws
   // NoDisplayError when EGL or GLES2 is missing, std::invalid_argument for a bad size.

@@ -1,4 +1,4 @@
-// KmsDisplay: platform::Display over a chosen CRTC (kms_choice), a scanout surface (GBM + EGL) and
+// KmsDisplay: reader::Display over a chosen CRTC (kms_choice), a scanout surface (GBM + EGL) and
 // the output logic (kms_output): each swapped buffer becomes a DRM framebuffer once, then flips.
 #include "kms/kms_display.h"
 
@@ -34,7 +34,7 @@ bool parseModeString(const std::string& text, int* width, int* height, int* refr
 namespace kms {
 namespace {
 
-class KmsDisplay final : public Display {
+class KmsDisplay final : public reader::Display {
  public:
   KmsDisplay(Selection sel, const KmsOptions& options, const ScanoutFactory& make_surface)
       : sel_(std::move(sel)), width_(sel_.mode.hdisplay), height_(sel_.mode.vdisplay) {
@@ -130,14 +130,14 @@ class KmsDisplay final : public Display {
 
 }  // namespace
 
-std::unique_ptr<Display> openKmsDisplayWith(DrmSystem& system, const KmsOptions& options,
+std::unique_ptr<reader::Display> openKmsDisplayWith(DrmSystem& system, const KmsOptions& options,
                                             const ScanoutFactory& make_surface) {
   return std::make_unique<KmsDisplay>(choose(system, options), options, make_surface);
 }
 
 }  // namespace kms
 
-std::unique_ptr<Display> openKmsDisplay(const KmsOptions& options) {
+std::unique_ptr<reader::Display> openKmsDisplay(const KmsOptions& options) {
   const std::unique_ptr<kms::DrmSystem> system = kms::makeLibdrmSystem();
   return kms::openKmsDisplayWith(*system, options, kms::makeGbmEglSurface);
 }

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "display.h"
+#include "reader/display.h"
 
 namespace folio::platform {
 
@@ -39,7 +39,7 @@ class KmsError : public std::runtime_error {
 // beginFrame() and bind that one back. present(damage) copies the store to the scanout buffer,
 // commits it with FB_DAMAGE_CLIPS = damage (nullptr: the whole plane) and waits for the flip; an
 // empty damage rectangle commits nothing (the panel keeps its content).
-std::unique_ptr<Display> openKmsDisplay(const KmsOptions& options);
+std::unique_ptr<reader::Display> openKmsDisplay(const KmsOptions& options);
 
 // Parses a mode string as in KmsOptions::mode; false on a malformed one (refresh 0 = any).
 bool parseModeString(const std::string& text, int* width, int* height, int* refresh_hz);

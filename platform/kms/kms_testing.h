@@ -9,7 +9,7 @@
 
 namespace folio::platform::kms {
 
-std::unique_ptr<Display> openKmsDisplayWith(DrmSystem& system, const KmsOptions& options,
+std::unique_ptr<reader::Display> openKmsDisplayWith(DrmSystem& system, const KmsOptions& options,
                                             const ScanoutFactory& make_surface);
 
 }  // namespace folio::platform::kms

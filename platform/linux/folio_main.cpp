@@ -1,18 +1,21 @@
-// folio: the reader. Headless it replays a gesture script (one frame per 1/60 s) through
-// sim -> mesh -> render -> display and writes PNG frames and a contact sheet; on a device it opens
-// the KMS display. Bad input: one line on stderr naming the thing, exit 2.
+// folio: the reader. main only chooses backends (as kmscube does): the display (headless EGL or
+// KMS), the touch source (a gesture script, an evemu recording, the live evdev devices, or none)
+// and the loop (virtual time for replays, a poll() loop that sleeps at rest otherwise); what a
+// frame does is src/reader/frame_loop.h. It restores the saved reading position at start and
+// saves it when the book comes to rest after a turn. Bad input: one line on stderr naming the
+// thing, exit 2.
 #include <algorithm>
-#include <chrono>
-#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "book/book_folder.h"
@@ -24,12 +27,16 @@
 #include "mesh/book_mesh.h"
 #include "platform/headless/contact_sheet.h"
 #include "platform/headless/headless_display.h"
+#include "platform/linux/evdev/touch_input.h"
+#include "platform/linux/live_loop.h"
+#include "platform/linux/position_file.h"
+#include "reader/frame_loop.h"
+#include "reader/reader.h"
 #include "render/renderer.h"
 #include "sim/simulation.h"
 #include "tools/tool_main.h"
 #ifdef FOLIO_HAVE_KMS
 #include "kms/kms_display.h"
-#include "kms/stop_signal.h"
 #endif
 
 namespace {
@@ -37,28 +44,41 @@ namespace {
 using folio::InputError;
 
 struct Options {
-  std::string book, gesture, frames_out, contact_sheet;
+  std::string book, gesture, input_replay, frames_out, contact_sheet, state, touch;
   bool headless = false;
   int width = 1872, height = 1404;
   std::string camera = "default";
   std::string eink = "off";
   std::string card, connector, mode;
   int max_seconds = 30;
-  bool quiet = false;
+  bool quiet = false, json = false;
   int refresh_every = 6;  // e-ink: page turns between full (flashing) refreshes; 0 = on request only
   bool animate = true;    // e-ink: false = a turn shows only its result
+  double dpi = 300.0;
+  folio::platform::PanelTransform transform;
 };
 
-// "Refresh now" on a device: SIGUSR1 asks for one full e-ink refresh (e.g. from a button daemon).
-volatile std::sig_atomic_t g_refresh_requested = 0;
-extern "C" void onRefreshSignal(int) { g_refresh_requested = 1; }
-
 const char* kUsage =
-    "usage: folio --book DIR [--headless --gesture FILE --frames-out DIR] [--size WxH]\n"
-    "             [--camera default|reading] [--eink off|gray16|mono] [--contact-sheet FILE]\n"
-    "             [--max-seconds S] [--quiet] [--refresh-every N] [--no-animation]\n"
-    "       on a device (KMS): folio --book DIR [--gesture FILE] [--card PATH] [--connector NAME]\n"
-    "             [--mode WxH[@R]] [--camera ...] [--eink ...]\n";
+    "usage: folio --book DIR [options]\n"
+    "  input (at most one; none: the book at rest until SIGTERM, or the touch devices on KMS):\n"
+    "    --gesture FILE        a gesture script (T_MS down|move|up SLOT X Y), replayed\n"
+    "    --input-replay FILE   an evemu recording (evemu-record output), replayed\n"
+    "    --touch PATH          on a device: only this /dev/input/eventN (default: every touch\n"
+    "                          device and page-key device, also those plugged in later)\n"
+    "    --swap-xy --invert-x --invert-y   the panel transform (recordings and devices)\n"
+    "    --dpi N               screen density for gesture thresholds (default 300)\n"
+    "  display:\n"
+    "    --headless            EGL surfaceless, no screen; --size WxH (default 1872x1404)\n"
+    "    --frames-out DIR      headless: write every frame as DIR/frame_NNNN.png\n"
+    "    --contact-sheet FILE  headless: 16 frames of the run in one PNG\n"
+    "    --card PATH --connector NAME --mode WxH[@R]   on a device (KMS)\n"
+    "    --camera default|reading  --eink off|gray16|mono  --refresh-every N  --no-animation\n"
+    "  state and output:\n"
+    "    --state FILE          the reading position (default: $STATE_DIRECTORY, $XDG_STATE_HOME/folio,\n"
+    "                          ~/.local/state/folio; one file per book)\n"
+    "    --json                replays: one JSON line of results at the end\n"
+    "    --max-seconds S       replays: stop after S simulated seconds (default 30)\n"
+    "    --quiet\n";
 
 [[noreturn]] void usageError(const std::string& what) { folio::tools::usageError("folio", what); }
 
@@ -77,6 +97,14 @@ Options parseArgs(int argc, char** argv) {
     if (a == "--book") o.book = value();
     else if (a == "--headless") o.headless = true;
     else if (a == "--gesture") o.gesture = value();
+    else if (a == "--input-replay") o.input_replay = value();
+    else if (a == "--touch") o.touch = value();
+    else if (a == "--swap-xy") o.transform.swap_xy = true;
+    else if (a == "--invert-x") o.transform.invert_x = true;
+    else if (a == "--invert-y") o.transform.invert_y = true;
+    else if (a == "--dpi") o.dpi = folio::tools::numberArg("folio", a, value(), 50, 2000);
+    else if (a == "--state") o.state = value();
+    else if (a == "--json") o.json = true;
     else if (a == "--frames-out") o.frames_out = value();
     else if (a == "--contact-sheet") o.contact_sheet = value();
     else if (a == "--size") {
@@ -106,10 +134,12 @@ Options parseArgs(int argc, char** argv) {
     } else usageError("unknown option '" + a + "'");
   }
   if (o.book.empty()) usageError("--book is required");
-  if (o.headless && o.gesture.empty()) usageError("--headless needs --gesture FILE");
-  if (o.headless && o.frames_out.empty()) usageError("--headless needs --frames-out DIR");
+  if (!o.gesture.empty() && !o.input_replay.empty()) usageError("--gesture and --input-replay exclude each other");
   if (!o.headless && (!o.frames_out.empty() || !o.contact_sheet.empty()))
     usageError("--frames-out and --contact-sheet need --headless");
+  if (!o.contact_sheet.empty() && o.gesture.empty() && o.input_replay.empty())
+    usageError("--contact-sheet needs a replay (--gesture or --input-replay)");
+  if (o.headless && !o.touch.empty()) usageError("--touch is for a device; headless replays use --input-replay");
   return o;
 }
 
@@ -127,14 +157,58 @@ folio::Image rgbFrame(const folio::platform::HeadlessDisplay& d) {
   return img;
 }
 
-int run(const Options& o) {
-  const folio::book::BookFolder folder = folio::book::loadBookFolder(o.book);
-  for (const std::string& w : folder.warnings) std::cerr << "folio: warning: " << w << "\n";
-  std::vector<folio::input::TouchEvent> events;
-  if (!o.gesture.empty()) events = folio::input::loadGestureFile(o.gesture);
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
-  // The display first: "no display" must fail before any work.
-  std::unique_ptr<folio::platform::Display> display;
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+void warn(const std::string& line) { std::cerr << "folio: warning: " << line << "\n"; }
+
+int run(const Options& o) {
+  folio::book::BookFolder folder = folio::book::loadBookFolder(o.book);
+  for (const std::string& w : folder.warnings) warn(w);
+  auto& book = *folder.scene.book;
+
+  // The input first: a bad script or recording fails before any work.
+  std::unique_ptr<folio::input::ReplayTouchSource> replay;
+  if (!o.gesture.empty())
+    replay = std::make_unique<folio::input::ReplayTouchSource>(folio::input::loadGestureFile(o.gesture));
+  else if (!o.input_replay.empty())
+    replay = folio::platform::openRecording(o.input_replay, o.transform);
+
+  // The reading position: restored over the book's open_at_leaf.
+  const folio::reader::BookIdentity identity =
+      folio::reader::bookIdentity(readText(folder.book_file), int(folder.pages.size()));
+  const std::string state_path =
+      folio::platform::positionFilePath(folder.dir, identity, o.state, [](const char* n) { return std::getenv(n); });
+  folio::platform::PositionFile position(state_path, identity, warn);
+  if (const auto saved = position.load()) {
+    if (saved->left_leaves >= 0 && saved->left_leaves <= book.leaves)
+      book.open_at_leaf = saved->left_leaves;
+    else
+      warn(state_path + ": saved leaf " + std::to_string(saved->left_leaves) + " is outside the book (0.." +
+           std::to_string(book.leaves) + "); opening at leaf " + std::to_string(book.open_at_leaf));
+  }
+
+  // The display: "no display" must fail before any work.
+  std::unique_ptr<folio::reader::Display> display;
   folio::platform::HeadlessDisplay* headless = nullptr;
   if (o.headless) {
     auto d = folio::platform::HeadlessDisplay::open(o.width, o.height);
@@ -142,23 +216,25 @@ int run(const Options& o) {
     display = std::move(d);
   } else {
 #ifdef FOLIO_HAVE_KMS
-    folio::platform::installStopSignalHandlers();
     display = folio::platform::openKmsDisplay({o.card, o.connector, o.mode});
 #else
     std::cerr << "folio: KMS backend not built (this build has only --headless)\n";
     return 2;
 #endif
   }
+  // On a device without a script: the touch devices.
+  std::unique_ptr<folio::platform::DeviceTouchSource> device;
+  if (!o.headless && !replay) device = folio::platform::DeviceTouchSource::open(o.touch, o.transform, warn);
+
   const int w = display->width(), h = display->height();
   const float aspect = float(w) / float(h);
-
   auto sim = folio::sim::createSimulation(folder.scene);
-  const folio::view::Camera touch_camera = folio::input::GestureDriver::defaultCamera(*sim, aspect);
-  folio::input::GestureDriver driver(*sim, touch_camera);
-  const auto& book = *folder.scene.book;
+  const int left_before = sim->leftLeaves();
   const float page_w = float(book.width_mm * 1e-3), page_h = float(book.height_mm * 1e-3);
-  const folio::view::Camera camera =
-      o.camera == "reading" ? folio::view::Camera::readingForBook(page_w, page_h, aspect) : touch_camera;
+  // Gestures and picking go through the camera on screen.
+  const folio::view::Camera camera = o.camera == "reading"
+                                         ? folio::view::Camera::readingForBook(page_w, page_h, aspect)
+                                         : folio::input::GestureDriver::defaultCamera(*sim, aspect);
 
   folio::mesh::BookMesh mesh(*sim);
   folio::render::RendererOptions ro;
@@ -177,129 +253,115 @@ int run(const Options& o) {
   display->beginFrame();
   folio::render::Renderer renderer(ro, mesh);
 
-  const bool eink = ro.eink;
-  folio::eink::PolicyOptions po;
-  po.width = w;
-  po.height = h;
-  po.rest_levels = o.eink == "mono" ? folio::eink::Levels::kMono : folio::eink::Levels::kGray16;
-  po.full_refresh_every = o.refresh_every;
-  po.animate = o.animate;
-  folio::eink::UpdatePolicy policy(po);
-  if (!headless) std::signal(SIGUSR1, onRefreshSignal);
+  folio::reader::ReaderOptions rdo;
+  rdo.gestures.screen_width_px = w;
+  rdo.gestures.screen_height_px = h;
+  rdo.gestures.dpi = float(o.dpi);
+  folio::reader::Reader reader(*sim, camera, rdo);
 
-  if (headless) std::filesystem::create_directories(o.frames_out);
-  const double dt = folder.scene.sim.dt;
-  const double last_input_ms = events.empty() ? 0.0 : events.back().t_ms;
-  // Headless (and a device replaying a script) stop when all is at rest after the last input; a
-  // device without a script runs until SIGTERM/SIGINT.
-  const bool until_stopped = !headless && events.empty();
-  const long max_frames = until_stopped ? std::numeric_limits<long>::max() : long(std::ceil(o.max_seconds / dt));
-  // Per-frame statistics, reserved up front (a device running until stopped keeps none).
-  const bool keep_stats = !until_stopped;
-  std::vector<double> render_ms, step_ms;
-  std::vector<int> draw_calls;
-  std::vector<long long> eink_area;
+  folio::reader::FrameLoopOptions fo;
+  fo.eink = ro.eink;
+  fo.policy.width = w;
+  fo.policy.height = h;
+  fo.policy.rest_levels = o.eink == "mono" ? folio::eink::Levels::kMono : folio::eink::Levels::kGray16;
+  fo.policy.full_refresh_every = o.refresh_every;
+  fo.policy.animate = o.animate;
+  fo.eink_output = o.eink == "mono" ? folio::render::Output::Mono : folio::render::Output::Gray16;
+  folio::reader::FrameLoop loop(reader, *sim, mesh, renderer, *display, camera, fo);
+
+  // After every frame: save the position at rest after a turn, keep statistics, write frames.
+  const bool keep_stats = replay != nullptr;
+  const double dt_ms = folder.scene.sim.dt * 1e3;
+  const long max_frames = long(std::ceil(o.max_seconds * 1e3 / dt_ms));
+  std::vector<double> render_ms, step_ms, draw_calls;
   if (keep_stats) {
-    for (auto* v : {&render_ms, &step_ms}) v->reserve(std::size_t(max_frames));
+    render_ms.reserve(std::size_t(max_frames));
+    step_ms.reserve(std::size_t(max_frames));
     draw_calls.reserve(std::size_t(max_frames));
-    eink_area.reserve(std::size_t(max_frames));
   }
+  if (!o.frames_out.empty()) std::filesystem::create_directories(o.frames_out);
   std::vector<folio::Image> thumbs;
   long frames = 0, drawn = 0;
-  std::size_t next_event = 0;
-  bool first = true, settled = false;
-  for (long f = 0; f < max_frames; ++f) {
-#ifdef FOLIO_HAVE_KMS
-    if (!headless && folio::platform::stopRequested()) break;
-#endif
-    const double t_ms = double(f) * dt * 1e3;
-    while (next_event < events.size() && events[next_event].t_ms <= t_ms)
-      driver.apply(events[next_event++]);
-    const auto t0 = std::chrono::steady_clock::now();
-    const folio::sim::StepInfo info = sim->step();
-    const bool changed = mesh.update(*sim);
-    if (keep_stats)
-      step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    if (changed) renderer.upload(mesh);
-    const folio::Rect damage = first ? folio::Rect{0, 0, w, h} : renderer.damage(mesh, camera);
-
-    folio::Rect region;
-    folio::render::Output output = folio::render::Output::Color;
-    bool draw = false;
-    if (eink) {
-      const bool refresh = g_refresh_requested != 0;
-      g_refresh_requested = 0;
-      const folio::eink::Update u = policy.next({changed, damage, info.merged, refresh});
-      draw = u.draw;
-      region = u.region;
-      output = u.levels == folio::eink::Levels::kMono ? folio::render::Output::Mono
-                                                      : folio::render::Output::Gray16;
-      if (keep_stats) eink_area.push_back(u.draw ? u.region.area() : 0);
-    } else {
-      draw = first || !damage.empty();
-      region = damage;
+  double eink_area = 0;
+  bool settled = false;
+  auto after_frame = [&](double, const folio::reader::FrameResult& r) {
+    int leaves = 0;
+    if (reader.takePositionToSave(leaves) && position.save(leaves))
+      std::cerr << "folio: position saved: left_leaves " << leaves << "\n";
+    if (keep_stats) {
+      step_ms.push_back(r.step_ms);
+      if (r.drawn) {
+        render_ms.push_back(r.render_ms);
+        draw_calls.push_back(r.draw_calls);
+      }
     }
-    if (draw) {
-      display->beginFrame();
-      const auto r0 = std::chrono::steady_clock::now();
-      const folio::render::FrameStats st = renderer.draw(mesh, camera, &region, output);
-      glFinish();
-      if (keep_stats) {
-        render_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count());
-        draw_calls.push_back(st.draw_calls);
-      }
-      if (!display->present(&region)) {
-        std::cerr << "folio: the display failed to present a frame\n";
-        return 2;
-      }
+    if (r.drawn) {
       ++drawn;
+      eink_area += double(r.region.area());
     }
-    if (!draw) renderer.prefetch(mesh, 1);  // idle: get the next pages ready
-    first = false;
-    ++frames;
-    // Nothing drawn on a device: no page flip paced this frame, so wait one frame's time here
-    // (there is no touch input yet to wake on; see the report of issue 4).
-    if (!headless && !draw) std::this_thread::sleep_for(std::chrono::microseconds(long(dt * 1e6)));
-    if (headless) {
+    if (headless && !o.frames_out.empty()) {
       char name[32];
-      std::snprintf(name, sizeof name, "frame_%04ld.png", f);
+      std::snprintf(name, sizeof name, "frame_%04ld.png", frames);
       folio::Image img = rgbFrame(*headless);
       folio::writePng(o.frames_out + "/" + name, img);
-      if (!o.contact_sheet.empty())
-        thumbs.push_back(folio::resized(img, 480, std::max(1, 480 * h / w)));
+      if (!o.contact_sheet.empty()) thumbs.push_back(folio::resized(img, 480, std::max(1, 480 * h / w)));
     }
-    const bool inputs_done = next_event >= events.size() && t_ms >= last_input_ms;
-    settled = inputs_done && info.at_rest && !changed;
-    if (settled && (headless || !events.empty())) break;
+    ++frames;
+    settled = !loop.busy();
+    return true;
+  };
+
+  folio::platform::LoopEnd end;
+  if (replay) {
+    end = folio::platform::runReplay(loop, *replay, dt_ms, max_frames, after_frame);
+    settled = settled && replay->finished();
+  } else {
+    auto at_rest = [&] { std::cerr << "folio: at rest" << std::endl; };
+    end = folio::platform::runLive(loop, device.get(), dt_ms, after_frame, at_rest);
   }
+  if (end.display_failed) {
+    std::cerr << "folio: the display failed to present a frame\n";
+    return 2;
+  }
+
   if (headless && !o.contact_sheet.empty() && !thumbs.empty()) {
     std::vector<folio::Image> picked;
     for (int i : folio::platform::contactSheetPicks(int(thumbs.size()), 16)) picked.push_back(thumbs[std::size_t(i)]);
     folio::writePng(o.contact_sheet, folio::platform::contactSheet(picked, 4, 480));
   }
-  if (!o.quiet) {
-    long long area_sum = 0;
-    for (long long a : eink_area) area_sum += a;
-    std::printf("folio: %ld frames (%ld drawn) at %dx%d, camera %s, eink %s, settled %s\n", frames, drawn,
-                w, h, o.camera.c_str(), o.eink.c_str(), settled ? "yes" : "no");
+  const folio::reader::ReaderStats& st = reader.stats();
+  if (!o.quiet && keep_stats) {
+    std::printf("folio: %ld frames (%ld drawn) at %dx%d, camera %s, eink %s, settled %s\n", frames, drawn, w, h,
+                o.camera.c_str(), o.eink.c_str(), settled ? "yes" : "no");
     std::printf("folio: render median %.2f ms, sim+mesh median %.3f ms, draw calls median %d, "
                 "texture memory %.1f MiB, page uploads %lld, shadow map %s\n",
-                median(render_ms), median(step_ms),
-                draw_calls.empty() ? 0 : int(median(std::vector<double>(draw_calls.begin(), draw_calls.end()))),
+                median(render_ms), median(step_ms), int(median(draw_calls)),
                 double(renderer.textureBytes()) / 1048576.0, renderer.cache().uploads(),
                 renderer.depthTextureShadows() ? "depth texture" : "packed RGBA");
-    if (eink)
+    std::printf("folio: leaves left %d -> %d (%d forward, %d back), grip max %d, %lld touches\n", left_before,
+                sim->leftLeaves(), st.turns_forward, st.turns_back, st.grip_max, (long long)st.contacts);
+    if (fo.eink)
       std::printf("folio: e-ink updated %.1f%% of the display per frame on average\n",
-                  frames ? 100.0 * double(area_sum) / double(frames) / (double(w) * h) : 0.0);
-    if (headless) std::printf("folio: frames in %s%s%s\n", o.frames_out.c_str(),
-                              o.contact_sheet.empty() ? "" : ", contact sheet ", o.contact_sheet.c_str());
+                  frames ? 100.0 * eink_area / double(frames) / (double(w) * h) : 0.0);
+    if (!o.frames_out.empty())
+      std::printf("folio: frames in %s%s%s\n", o.frames_out.c_str(), o.contact_sheet.empty() ? "" : ", contact sheet ",
+                  o.contact_sheet.c_str());
   }
+  if (o.json)
+    std::printf("{\"frames\": %ld, \"drawn\": %ld, \"contacts\": %lld, \"turns_forward\": %d, \"turns_back\": %d, "
+                "\"grip_max\": %d, \"left_leaves_before\": %d, \"left_leaves_after\": %d, \"settled\": %s, "
+                "\"state_file\": %s}\n",
+                frames, drawn, (long long)st.contacts, st.turns_forward, st.turns_back, st.grip_max, left_before,
+                sim->leftLeaves(), settled ? "true" : "false", jsonString(state_path).c_str());
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread exists (Mesa starts some): SIGTERM, SIGINT and SIGUSR1 go to the loop's
+  // signalfd, so a stop always ends the loop and runs the destructors that restore the display.
+  folio::platform::blockSignals();
   const Options o = parseArgs(argc, argv);
   try {
     return run(o);

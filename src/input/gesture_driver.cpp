@@ -35,8 +35,10 @@ void GestureDriver::apply(const TouchEvent& e) {
       if (finite) drag(e.slot, e.x, e.y);
       break;
     case TouchKind::Up:
-    case TouchKind::Cancel:
       lift(e.slot);
+      break;
+    case TouchKind::Cancel:
+      cancel(e.slot);
       break;
     case TouchKind::KeyForward:
     case TouchKind::KeyBack:
@@ -53,30 +55,46 @@ int GestureDriver::freeGrabSlot() const {
   return -1;
 }
 
-void GestureDriver::press(int slot, float sx, float sy) {
+std::optional<sim::Side> GestureDriver::blockAt(float sx, float sy) const {
+  switch (pickBlock(camera_.rayThrough(sx, sy), footprint())) {
+    case BlockSide::Left: return sim::Side::Left;
+    case BlockSide::Right: return sim::Side::Right;
+    case BlockSide::None: break;
+  }
+  return std::nullopt;
+}
+
+bool GestureDriver::press(int slot, float sx, float sy) {
+  if (slot < 0 || slot >= kSlots || !std::isfinite(sx) || !std::isfinite(sy)) return false;
   Finger& f = fingers_[slot];
   lift(slot);  // a repeated down on a slot starts over
   f.down = true;
   const view::Ray ray = camera_.rayThrough(sx, sy);
   if (!sim_.hasActivePage()) {
-    const BlockSide side = pickBlock(ray, footprint());
-    if (side == BlockSide::None) return;
-    if (!sim_.beginActivePage(side == BlockSide::Left ? sim::Side::Left : sim::Side::Right)) return;
+    const std::optional<sim::Side> side = blockAt(sx, sy);
+    if (!side || !sim_.beginActivePage(*side)) return false;
   }
   const int grab = freeGrabSlot();
-  if (grab < 0) return;
+  if (grab < 0) return false;
   const int nx = sim_.gridX(), ny = sim_.gridY();
   for (int i = 0; i <= nx; ++i)
     for (int j = 0; j <= ny; ++j) nodes_[i * (ny + 1) + j] = sim_.pageNode(i, j).cast<float>();
   const int node = pickPageNode(ray, nodes_.data(), nx, ny);
-  if (node < 0) return;
+  if (node < 0) return false;
   f.grab = grab;
   f.node = node;
   f.origin = nodes_[node];
   sim_.setGrab(grab, node, f.origin.cast<double>());
+  return true;
+}
+
+bool GestureDriver::holds(int slot) const {
+  return slot >= 0 && slot < kSlots && fingers_[slot].down && fingers_[slot].grab >= 0 &&
+         sim_.hasActivePage();
 }
 
 void GestureDriver::drag(int slot, float sx, float sy) {
+  if (slot < 0 || slot >= kSlots || !std::isfinite(sx) || !std::isfinite(sy)) return;
   Finger& f = fingers_[slot];
   if (!f.down || f.grab < 0 || !sim_.hasActivePage()) return;
   const BookFootprint book = footprint();
@@ -86,8 +104,16 @@ void GestureDriver::drag(int slot, float sx, float sy) {
 }
 
 void GestureDriver::lift(int slot) {
+  if (slot < 0 || slot >= kSlots) return;
   Finger& f = fingers_[slot];
   if (f.down && f.grab >= 0) sim_.releaseGrab(f.grab);
+  f = Finger{};
+}
+
+void GestureDriver::cancel(int slot) {
+  if (slot < 0 || slot >= kSlots) return;
+  Finger& f = fingers_[slot];
+  if (f.down && f.grab >= 0) sim_.cancelGrab(f.grab);
   f = Finger{};
 }
 

@@ -1,9 +1,12 @@
 #pragma once
-// Turns touch events into the reader's hand on the simulation (seed Sec. 3.3, 4.1): a finger
-// down on a block makes an active page of its top leaf and grabs the page node one row in from
-// the border nearest the finger; moving drags it along the tent over the book; lifting lets go.
-// A second finger holds a second grab on the same page. Allocation-free per event.
+// The hand on the simulation (seed Sec. 3.3, 4.1): a finger down on a block makes an active page
+// of its top leaf and grabs the page node one row in from the border nearest the finger; moving
+// drags it along the tent over the book; lifting lets go. apply() replays raw scripted events
+// (folio-sim, folio-bench: every finger grabs at once, a second finger holds a second grab); the
+// reader (src/reader) calls press/drag/lift/cancel itself after gesture recognition.
+// Allocation-free per event.
 #include <array>
+#include <optional>
 
 #include "input/gesture_script.h"
 #include "input/grab.h"
@@ -26,6 +29,17 @@ class GestureDriver {
   // The default camera for a simulation's book and a screen aspect (width / height).
   static view::Camera defaultCamera(const sim::Simulation& sim, float screen_aspect);
   BookFootprint footprint() const;
+  const view::Camera& camera() const { return camera_; }
+
+  // The hand itself, one finger per slot (0..kSlots-1). press: grabs the active page, or makes
+  // one of the top leaf of the block under the point first; false when nothing was grabbed.
+  bool press(int slot, float sx, float sy);
+  void drag(int slot, float sx, float sy);
+  void lift(int slot);    // lets go: the page keeps the hand's velocity
+  void cancel(int slot);  // lets go without the velocity (sim::Simulation::cancelGrab)
+  bool holds(int slot) const;
+  // The block under a screen point (its top face), if any.
+  std::optional<sim::Side> blockAt(float sx, float sy) const;
 
  private:
   struct Finger {
@@ -34,9 +48,6 @@ class GestureDriver {
     int node = -1;
     Eigen::Vector3f origin = Eigen::Vector3f::Zero();
   };
-  void press(int slot, float sx, float sy);
-  void drag(int slot, float sx, float sy);
-  void lift(int slot);
   int freeGrabSlot() const;
 
   sim::Simulation& sim_;

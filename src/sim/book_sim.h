@@ -40,10 +40,14 @@ class BookSim final : public Simulation {
   bool hasActivePage() const override { return page_active_; }
   bool beginActivePage(Side side, int leaves = 1) override;
   int activeLeaves() const override { return page_active_ ? held_ : 0; }
+  Side activeSource() const override { return source_; }
+  bool setActiveLeaves(int leaves) override;
+  Side mergeActivePage() override;
   int leftLeaves() const override { return left_; }
   int rightLeaves() const override { return right_; }
   void setGrab(int slot, int node, const Eigen::Vector3d& target) override;
   void releaseGrab(int slot) override;
+  void cancelGrab(int slot) override;
   bool grabbed() const override;
   Eigen::Vector3d pageNode(int i, int j) const override { return x_[pageIndex(i, j)].template cast<double>(); }
   int midlineCount() const override { return nm_; }
@@ -164,7 +168,8 @@ class BookSim final : public Simulation {
   int nm_ = 0, nc_ = 0, b1_ = 0, b2_ = 0;
   int left_ = 0, right_ = 0, held_ = 1;
   bool page_active_ = false, resting_ = false;
-  int rest_frames_ = 0, release_frames_ = 0, still_frames_ = 0;
+  int rest_frames_ = 0;
+  Side source_ = Side::Right;
   V2 fix_point_ = V2::Zero();
 
   std::array<V3, kMaxNodes> x_, xprev_, vel_, xpred_, xtrial_, xstart_;

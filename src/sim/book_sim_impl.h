@@ -43,11 +43,6 @@ inline double seconds(std::chrono::steady_clock::time_point a,
 
 constexpr double kRestSpeed = 2e-4;   // m/s: below this for kRestFrames the scene is at rest
 constexpr int kRestFrames = 5;
-// A released page whose fore-edge has lain on a block for kMergeTime, moving slower than
-// kMergeSpeed, is merged into that block.
-constexpr double kMergeSpeed = 0.1;   // m/s
-constexpr double kMergeTime = 0.25;   // s
-constexpr double kMergeTimeout = 4.0; // s after release: merge wherever it lies
 constexpr int kMaxHalvings = 10;
 // m: how far below a block's top surface a page node is still pushed out. Below a block is under
 // the book, where the page never belongs, so this can be generous; only the segment's own span
@@ -668,6 +663,7 @@ template <class S, int QX, int QY>
 StepInfo BookSim<S, QX, QY>::step() {
   using clock = std::chrono::steady_clock;
   StepInfo info;
+  info.dt = double(h_);
   if (resting_) {  // nothing moves: a book at rest costs nothing
     info.at_rest = true;
     return info;
@@ -771,28 +767,11 @@ StepInfo BookSim<S, QX, QY>::step() {
   info.max_speed = double(vmax);
 
   if (page_active_ && !p_.sheet) {
-    if (grabbed()) {
-      release_frames_ = 0;
-      still_frames_ = 0;
-    } else {
-      ++release_frames_;
-      still_frames_ = vpage < S(detail::kMergeSpeed) && foreEdgeLying() ? still_frames_ + 1 : 0;
-      if (still_frames_ * double(h_) >= detail::kMergeTime ||
-          release_frames_ * double(h_) > detail::kMergeTimeout) {
-        // The page lies still: merge it into the block on whose side its fore-edge lies.
-        S xs = 0;
-        for (int j = 0; j < kNy; ++j) xs += x_[pageIndex(QX, j)][0];
-        if (xs / S(kNy) < fix_point_[0])
-          left_ += held_;
-        else
-          right_ += held_;
-        page_active_ = false;
-        for (auto& g : grabs_) g.node = -1;
-        updateMassesAndWeights();
-        wake();
-        info.merged = true;
-      }
-    }
+    // When the page has come to rest is the turn lifecycle's decision (src/reader): it gets the
+    // facts. The fore-edge test walks the block surfaces, so it runs only while nothing holds
+    // the page.
+    info.page_speed = double(vpage);
+    info.fore_edge_lying = !grabbed() && foreEdgeLying();
   } else if (!grabbed()) {
     rest_frames_ = vmax < S(detail::kRestSpeed) ? rest_frames_ + 1 : 0;
     if (rest_frames_ >= detail::kRestFrames) resting_ = true;
@@ -835,7 +814,7 @@ void BookSim<S, QX, QY>::saveState(std::vector<double>& out) const {
   for (S w : glue_w_) out.push_back(double(w));
   out.push_back(double(pos_w_));
   for (int v : {left_, right_, held_, int(page_active_), int(resting_), rest_frames_,
-                release_frames_, still_frames_})
+                int(source_)})
     out.push_back(double(v));
   for (int g = 0; g < kMaxGrabs; ++g) {
     out.push_back(double(grabs_[g].node));
@@ -847,7 +826,7 @@ void BookSim<S, QX, QY>::saveState(std::vector<double>& out) const {
 template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::loadState(const std::vector<double>& in) {
   const std::size_t need =
-      5 + 3 * 3 * std::size_t(kMaxNodes) + lambda_.size() + kMaxNodes + 3 + 2 + 1 + 8 + 7 * kMaxGrabs;
+      5 + 3 * 3 * std::size_t(kMaxNodes) + lambda_.size() + kMaxNodes + 3 + 2 + 1 + 7 + 7 * kMaxGrabs;
   if (in.size() != need || in[0] != QX || in[1] != QY || in[2] != nm_ || in[3] != nc_ ||
       in[4] != double(lambda_.size()))
     throw std::invalid_argument("BookSim::loadState: the state is of another scene or grid");
@@ -866,8 +845,7 @@ void BookSim<S, QX, QY>::loadState(const std::vector<double>& in) {
   page_active_ = in[k++] != 0;
   resting_ = in[k++] != 0;
   rest_frames_ = int(in[k++]);
-  release_frames_ = int(in[k++]);
-  still_frames_ = int(in[k++]);
+  source_ = in[k++] != 0 ? Side::Right : Side::Left;
   for (int g = 0; g < kMaxGrabs; ++g) {
     grabs_[g].node = int(in[k++]);
     for (int c = 0; c < 3; ++c) grabs_[g].target[c] = in[k++];
@@ -1096,13 +1074,41 @@ bool BookSim<S, QX, QY>::beginActivePage(Side side, int leaves) {
   if (block < leaves) return false;
   block -= leaves;
   held_ = leaves;
+  source_ = side;
   placePageOnBlock(side);
   page_active_ = true;
-  release_frames_ = still_frames_ = 0;
   updateMassesAndWeights();
   std::fill(lambda_.begin(), lambda_.end(), S(0));
   wake();
   return true;
+}
+
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::setActiveLeaves(int leaves) {
+  if (!page_active_ || p_.sheet || leaves < 1) return false;
+  int& block = source_ == Side::Left ? left_ : right_;
+  const int more = leaves - held_;
+  if (more > block) return false;
+  block -= more;
+  held_ = leaves;
+  updateMassesAndWeights();
+  wake();
+  return true;
+}
+
+template <class S, int QX, int QY>
+Side BookSim<S, QX, QY>::mergeActivePage() {
+  if (!page_active_ || p_.sheet) return Side::Left;
+  // The page joins the block on whose side its fore-edge lies.
+  S xs = 0;
+  for (int j = 0; j < kNy; ++j) xs += x_[pageIndex(QX, j)][0];
+  const Side side = xs / S(kNy) < fix_point_[0] ? Side::Left : Side::Right;
+  (side == Side::Left ? left_ : right_) += held_;
+  page_active_ = false;
+  for (auto& g : grabs_) g.node = -1;
+  updateMassesAndWeights();
+  wake();
+  return side;
 }
 
 template <class S, int QX, int QY>
@@ -1157,6 +1163,14 @@ template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::releaseGrab(int slot) {
   if (slot < 0 || slot >= kMaxGrabs) return;
   grabs_[slot].node = -1;
+}
+
+template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::cancelGrab(int slot) {
+  if (slot < 0 || slot >= kMaxGrabs || grabs_[slot].node < 0) return;
+  grabs_[slot].node = -1;
+  for (int n = 0; n < kPage; ++n) vel_[n].setZero();
+  wake();
 }
 
 template <class S, int QX, int QY>

@@ -17,7 +17,12 @@ enum class Side { Left, Right };
 struct StepInfo {
   bool solved = false;        // false: nothing was moving, the step returned at once
   bool at_rest = false;       // the scene is at rest after this step
-  bool merged = false;        // the active page came to rest and merged into a block this step
+  bool merged = false;        // set by the turn lifecycle (src/reader) when it merged the page
+  // The active page after this step, for the turn lifecycle (src/reader/turn_lifecycle.h), which
+  // decides when a released page has come to rest and merges it (mergeActivePage).
+  double dt = 0.0;            // the time step as the simulation's scalar type holds it (s)
+  double page_speed = 0.0;    // fastest page node (m/s); 0 without an active page
+  bool fore_edge_lying = false;  // every fore-edge node lies on a block or the table
   int newton_iterations = 0;
   int line_search_halvings = 0;
   int inertia_corrections = 0;
@@ -74,11 +79,23 @@ class Simulation {
   virtual bool hasActivePage() const = 0;
   virtual bool beginActivePage(Side side, int leaves = 1) = 0;
   virtual int activeLeaves() const = 0;
+  // The block the active page was taken from.
+  virtual Side activeSource() const = 0;
+  // Changes how many leaves the active page stands for (the grip): leaves move between it and
+  // the block it came from. false (nothing changes) without an active page, for n < 1, or when
+  // that block has too few leaves.
+  virtual bool setActiveLeaves(int leaves) = 0;
+  // Merges the active page into the block on whose side its fore-edge lies (the turn is done);
+  // returns that side. Grabs end. Without an active page it does nothing and returns Left.
+  virtual Side mergeActivePage() = 0;
   virtual int leftLeaves() const = 0;
   virtual int rightLeaves() const = 0;
   static constexpr int kMaxGrabs = 2;
   virtual void setGrab(int slot, int node, const Eigen::Vector3d& target) = 0;
   virtual void releaseGrab(int slot) = 0;
+  // Ends a grab without the hand's velocity (the touch was cancelled: unplug, revoke, resync):
+  // the page stops and then falls where gravity takes it, never flicked by accident.
+  virtual void cancelGrab(int slot) = 0;
   virtual bool grabbed() const = 0;
 
   // Node read-out in metres. Page node (i, j): i across from the binding or clamp, j along it.

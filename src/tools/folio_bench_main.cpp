@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "input/gesture_driver.h"
 #include "input/gesture_script.h"
+#include "reader/turn_lifecycle.h"
 #include "sim/simulation.h"
 #include "tools/bench/fma_peak.h"
 #include "tools/bench/kkt_solvers.h"
@@ -214,6 +215,7 @@ struct Run {
   Config c;
   std::unique_ptr<folio::sim::Simulation> sim, probe;
   std::unique_ptr<folio::input::GestureDriver> driver;
+  folio::reader::TurnLifecycle turns;
   std::unique_ptr<folio::sim::KktSolver> outside;
   std::size_t next_event = 0;
   long steps = 0;
@@ -332,7 +334,7 @@ void advance(Run& r, const Bench& b, int f) {
       g_folio_allocations.fetch_sub(g_folio_allocations.load() - s0);  // not part of the frame
     }
     const auto t0 = Clock::now();
-    const folio::sim::StepInfo info = r.sim->step();
+    const folio::sim::StepInfo info = r.turns.step(*r.sim);
     const double t = ms(t0, Clock::now());
     const long allocs = g_folio_allocations.load(std::memory_order_relaxed) - a0;
     ++r.steps;
@@ -501,10 +503,11 @@ BoundaryRow boundaryRun(const folio::sim::SimParams& p, const std::vector<folio:
   const long max_steps = long(std::ceil((last_s + 8.0) / p.dt));
   std::size_t next = 0;
   int page_steps = 0;
+  folio::reader::TurnLifecycle turns;
   for (long k = 0; k < max_steps; ++k) {
     const double t_ms = double(k) * p.dt * 1e3;
     while (next < events.size() && events[next].t_ms <= t_ms) driver.apply(events[next++]);
-    const auto info = sim->step();
+    const auto info = turns.step(*sim);
     if (!info.finite) ++row.nonfinite;
     page_steps = sim->hasActivePage() ? page_steps + 1 : 0;
     if (page_steps > 3) row.residual_max = std::max(row.residual_max, info.constraint_residual);
@@ -676,9 +679,10 @@ int run(const Options& o) {
     sim->setKktSolver(&capture);
     folio::input::GestureDriver driver(*sim, folio::input::GestureDriver::defaultCamera(*sim, b.aspect));
     std::size_t next = 0;
+    folio::reader::TurnLifecycle turns;
     for (int f = 0; f < b.frames; ++f) {
       while (next < b.events.size() && b.events[next].t_ms <= f * kFrame * 1e3) driver.apply(b.events[next++]);
-      sim->step();
+      turns.step(*sim);
     }
   }
   const folio::bench::FmaPeak peak = folio::bench::measureFmaPeak(o.tiny ? 0.05 : 1.0);

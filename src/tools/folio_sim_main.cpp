@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "input/gesture_driver.h"
 #include "input/gesture_script.h"
+#include "reader/turn_lifecycle.h"
 #include "sim/simulation.h"
 #include "tools/tool_main.h"
 
@@ -127,12 +128,13 @@ int run(const Options& o) {
   long page_frames = 0, nonfinite = 0, frames = 0, corrections = 0;
   bool settled = false;
   std::size_t next_event = 0;
+  folio::reader::TurnLifecycle turns;
   for (long f = 0; f < max_frames; ++f) {
     const double t_ms = double(f) * dt * 1e3;
     while (next_event < events.size() && events[next_event].t_ms <= t_ms)
       driver.apply(events[next_event++]);
     const auto t0 = std::chrono::steady_clock::now();
-    const folio::sim::StepInfo info = sim->step();
+    const folio::sim::StepInfo info = turns.step(*sim);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     (info.solved ? solved_ms : rest_ms).push_back(ms);
     ++frames;

@@ -13,6 +13,7 @@
 #include "input/gesture_driver.h"
 #include "mesh/book_mesh.h"
 #include "sim/simulation.h"
+#include "reader/turn_lifecycle.h"
 
 namespace {
 
@@ -35,9 +36,10 @@ int main() {
   int changed_frames = 0;
   const double dt_ms = sim->params().dt * 1e3;
   std::size_t next = 0;
+  reader::TurnLifecycle turns;
   for (int f = 0; f < 600; ++f) {
     while (next < events.size() && events[next].t_ms <= f * dt_ms) driver.apply(events[next++]);
-    sim->step();
+    turns.step(*sim);
     const auto t0 = std::chrono::steady_clock::now();
     changed_frames += mesh.update(*sim);
     const auto t1 = std::chrono::steady_clock::now();

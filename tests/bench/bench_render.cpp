@@ -23,6 +23,7 @@
 #include "platform/headless/headless_display.h"
 #include "render/renderer.h"
 #include "sim/simulation.h"
+#include "reader/turn_lifecycle.h"
 
 namespace {
 
@@ -74,10 +75,11 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
   std::size_t next = 0;
   const double dt = folder.scene.sim.dt;
   bool first = true;
+  folio::reader::TurnLifecycle turns;
   for (long f = 0; f < 2000; ++f) {
     const double t_ms = double(f) * dt * 1e3;
     while (next < events.size() && events[next].t_ms <= t_ms) driver.apply(events[next++]);
-    const folio::sim::StepInfo info = sim->step();
+    const folio::sim::StepInfo info = turns.step(*sim);
     const bool changed = mesh.update(*sim);
     display->beginFrame();
     if (changed) renderer.upload(mesh);

@@ -23,6 +23,7 @@
 #include "sim/simulation.h"
 #include "support/scenes.h"
 #include "view/camera.h"
+#include "reader/turn_lifecycle.h"
 
 namespace folio::test {
 
@@ -94,6 +95,7 @@ struct BookOnScreen {
   std::unique_ptr<sim::Simulation> sim;
   std::unique_ptr<mesh::BookMesh> mesh;
   std::unique_ptr<render::Renderer> renderer;
+  reader::TurnLifecycle turns;  // merges released pages as the reader does
   view::Camera camera;
   platform::HeadlessDisplay* display = nullptr;
 
@@ -123,7 +125,7 @@ struct BookOnScreen {
 
   // Advances the simulation one frame and updates the mesh (and the GPU copy).
   sim::StepInfo step() {
-    const sim::StepInfo info = sim->step();
+    const sim::StepInfo info = turns.step(*sim);
     if (mesh->update(*sim)) {
       display->beginFrame();
       renderer->upload(*mesh);

@@ -7,6 +7,7 @@
 #include "input/gesture_driver.h"
 #include "sim/simulation.h"
 #include "support/alloc_counter.h"
+#include "reader/turn_lifecycle.h"
 
 namespace folio {
 namespace {
@@ -33,9 +34,10 @@ TEST(FrameLoop, ThousandFramesAllocateNothing) {
   std::size_t next = 0;
   int solved = 0, with_page = 0;
   const long before = test::allocationCount();
+  reader::TurnLifecycle turns;
   for (int f = 0; f < 1000; ++f) {
     while (next < events.size() && events[next].t_ms <= f * dt_ms) driver.apply(events[next++]);
-    const sim::StepInfo info = sim->step();
+    const sim::StepInfo info = turns.step(*sim);
     solved += info.solved;
     with_page += sim->metrics().has_page;
   }

@@ -11,7 +11,7 @@
 namespace folio::test {
 namespace {
 
-using platform::Display;
+using reader::Display;
 using platform::KmsError;
 using platform::KmsOptions;
 

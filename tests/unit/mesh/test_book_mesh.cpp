@@ -10,6 +10,7 @@
 #include "sim/simulation.h"
 #include "support/scenes.h"
 #include "unit/mesh/mesh_checks.h"
+#include "reader/turn_lifecycle.h"
 
 namespace folio {
 namespace {
@@ -40,8 +41,9 @@ bool turnPage(sim::Simulation& s, BookMesh* m = nullptr) {
     if (m) m->update(s);
   }
   s.releaseGrab(0);
+  reader::TurnLifecycle turns;  // merges the page once it lies still, as the reader does
   for (int f = 0; f < 1500 && s.hasActivePage(); ++f) {
-    s.step();
+    turns.step(s);
     if (m) m->update(s);
   }
   settle(s);
@@ -374,8 +376,9 @@ TEST_F(MeshSampleBook, VanishingPageDamagesWhereItWas) {
   const Eigen::AlignedBox3d page = test::boxOf(m, test::trianglesOf(m, {Part::PageFront}));
   // Let it lie until it merges back into the right block.
   bool merged = false;
+  reader::TurnLifecycle turns;
   for (int f = 0; f < 1500 && !merged; ++f) {
-    merged = s->step().merged;
+    merged = turns.step(*s).merged;
     m.update(*s);
   }
   ASSERT_TRUE(merged);

@@ -11,6 +11,7 @@
 #include "sim/simulation.h"
 #include "support/scenes.h"
 #include "unit/mesh/mesh_checks.h"
+#include "reader/turn_lifecycle.h"
 
 namespace folio {
 namespace {
@@ -44,8 +45,9 @@ TEST(MeshEdgeCases, EmptyLeftBlockThenFirstLeafTurned) {
     }
   }
   s->releaseGrab(0);
+  reader::TurnLifecycle turns;  // merges the page once it lies still, as the reader does
   for (int f = 0; f < 1500 && s->hasActivePage(); ++f) {
-    s->step();
+    turns.step(*s);
     m.update(*s);
   }
   ASSERT_EQ(s->leftLeaves(), 1);
@@ -89,10 +91,14 @@ class FaultySim final : public sim::Simulation {
   bool hasActivePage() const override { return s_.hasActivePage(); }
   bool beginActivePage(Side side, int leaves) override { return s_.beginActivePage(side, leaves); }
   int activeLeaves() const override { return s_.activeLeaves(); }
+  Side activeSource() const override { return s_.activeSource(); }
+  bool setActiveLeaves(int n) override { return s_.setActiveLeaves(n); }
+  Side mergeActivePage() override { return s_.mergeActivePage(); }
   int leftLeaves() const override { return s_.leftLeaves(); }
   int rightLeaves() const override { return s_.rightLeaves(); }
   void setGrab(int slot, int node, const Eigen::Vector3d& t) override { s_.setGrab(slot, node, t); }
   void releaseGrab(int slot) override { s_.releaseGrab(slot); }
+  void cancelGrab(int slot) override { s_.cancelGrab(slot); }
   bool grabbed() const override { return s_.grabbed(); }
   Eigen::Vector3d pageNode(int i, int j) const override { return broken ? nan() : s_.pageNode(i, j); }
   int midlineCount() const override { return s_.midlineCount(); }

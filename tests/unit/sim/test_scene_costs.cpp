@@ -4,6 +4,7 @@
 
 #include "sim/book_sim.h"
 #include "support/scenes.h"
+#include "reader/turn_lifecycle.h"
 
 namespace folio::sim {
 namespace {
@@ -31,8 +32,9 @@ TEST(SceneCosts, ActivePageWakesTheSolveAndRestEndsIt) {
   EXPECT_TRUE(sim.step().solved);
   // Left alone, the page lies back down, merges, and the book comes to rest again.
   bool merged = false, rest = false;
+  reader::TurnLifecycle turns;
   for (int f = 0; f < 600 && !rest; ++f) {
-    const StepInfo info = sim.step();
+    const StepInfo info = turns.step(sim);
     merged |= info.merged;
     rest = info.at_rest;
   }

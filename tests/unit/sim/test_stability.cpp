@@ -38,6 +38,7 @@
 
 #include "sim/book_sim.h"
 #include "support/scenes.h"
+#include "reader/turn_lifecycle.h"
 
 namespace folio::sim {
 namespace {
@@ -202,14 +203,15 @@ Result run(const Case& c) {
     std::printf("\n");
   }
   r.drag_frames = dragFrames(p, c.script);
+  reader::TurnLifecycle turns;  // merges the released page as the reader does
   for (int f = 0; f < r.drag_frames; ++f) {
     sim.setGrab(0, node, target(p, c.script, f, r.drag_frames));
-    record(sim.step());
+    record(turns.step(sim));
   }
   sim.releaseGrab(0);
   const int limit = int(std::ceil(kRestLimitSeconds / p.dt));
   for (int k = 0; k < limit; ++k) {
-    const StepInfo info = sim.step();
+    const StepInfo info = turns.step(sim);
     record(info);
     if (info.merged && r.merge_frame < 0) {
       r.merge_frame = k + 1;

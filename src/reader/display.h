@@ -1,10 +1,10 @@
 #pragma once
-// What the main loop needs of a display: a current GLES2 context, a framebuffer to draw into and a
-// way to show the frame. Backends: headless (EGL surfaceless + FBO, frames to PNG) and KMS (GBM +
+// What the frame loop (src/reader/frame_loop.h) needs of a display: a current GLES2 context, a
+// framebuffer to draw into and a way to show the frame. Backends: headless (EGL surfaceless + FBO, frames to PNG) and KMS (GBM +
 // EGL window surface, atomic page flips). kmscube's shape: one small interface, one file a backend.
 #include "core/rect.h"
 
-namespace folio::platform {
+namespace folio::reader {
 
 class Display {
  public:
@@ -19,4 +19,4 @@ class Display {
   virtual bool present(const Rect* damage) = 0;
 };
 
-}  // namespace folio::platform
+}  // namespace folio::reader

@@ -1,0 +1,71 @@
+#include "reader/frame_loop.h"
+
+#include <chrono>
+
+namespace folio::reader {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+FrameLoop::FrameLoop(Reader& reader, sim::Simulation& sim, mesh::BookMesh& mesh,
+                     render::Renderer& renderer, Display& display, const view::Camera& camera,
+                     const FrameLoopOptions& options)
+    : reader_(reader), sim_(sim), mesh_(mesh), renderer_(renderer), display_(display),
+      camera_(camera), o_(options) {
+  if (o_.eink) policy_.emplace(o_.policy);
+}
+
+FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refresh) {
+  FrameResult r;
+  const auto t0 = Clock::now();
+  // Input immediately before the step: an event's effect shows in the first frame after it.
+  for (;;) {
+    const int n = input.read(now_ms, events_.data(), kMaxEventsPerRead);
+    reader_.input(events_.data(), n);
+    r.events += n;
+    if (n < kMaxEventsPerRead) break;
+  }
+  r.info = reader_.frame(now_ms);
+  r.changed = mesh_.update(sim_);
+  r.step_ms = msSince(t0);
+  if (r.changed) {
+    display_.beginFrame();
+    renderer_.upload(mesh_);
+  }
+  const int w = display_.width(), h = display_.height();
+  const Rect damage = first_ ? Rect{0, 0, w, h} : renderer_.damage(mesh_, camera_);
+
+  render::Output output = render::Output::Color;
+  if (policy_) {
+    const eink::Update u = policy_->next({r.changed, damage, r.info.merged, refresh});
+    r.drawn = u.draw;
+    r.region = u.region;
+    output = o_.eink_output;
+  } else {
+    r.drawn = first_ || !damage.empty();
+    r.region = damage;
+  }
+  if (r.drawn) {
+    const auto t1 = Clock::now();
+    display_.beginFrame();
+    r.draw_calls = renderer_.draw(mesh_, camera_, &r.region, output).draw_calls;
+    r.present_failed = !display_.present(&r.region);
+    r.render_ms = msSince(t1);
+  } else {
+    renderer_.prefetch(mesh_, 1);  // a frame with nothing to draw gets the next pages ready
+  }
+  first_ = false;
+  return r;
+}
+
+bool FrameLoop::prefetch() {
+  display_.beginFrame();
+  return renderer_.prefetch(mesh_, 1) > 0;
+}
+
+}  // namespace folio::reader

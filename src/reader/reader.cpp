@@ -1,0 +1,195 @@
+#include "reader/reader.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace folio::reader {
+namespace {
+
+constexpr int kHand = 0;  // the hand's slot for the primary finger and for synthesized turns
+
+// Screen-third tap zones (KOReader uses quarters; thirds leave a middle for a later menu).
+constexpr float kBackZone = 1.0f / 3.0f, kForwardZone = 2.0f / 3.0f;
+
+// A synthesized turn grabs the page this far out along its width (the fore-edge side, where a
+// reader's thumb takes a page) and at mid height.
+constexpr float kTurnGrip = 0.9f;
+
+float smoothstep(float s) { return s * s * (3.0f - 2.0f * s); }
+
+}  // namespace
+
+Reader::Reader(sim::Simulation& sim, const view::Camera& touch_camera, const ReaderOptions& options)
+    : sim_(sim), camera_(touch_camera), o_(options), gestures_(options.gestures),
+      hand_(sim, touch_camera) {
+  last_saved_ = sim_.leftLeaves();
+}
+
+Eigen::Vector2f Reader::screenOf(const Eigen::Vector3f& world) const {
+  return camera_.project(world);
+}
+
+void Reader::input(const input::TouchEvent* events, int count) {
+  for (int e = 0; e < count; ++e) {
+    const int n = gestures_.feed(events[e], intents_.data());
+    for (int k = 0; k < n; ++k) apply(intents_[std::size_t(k)]);
+  }
+}
+
+sim::StepInfo Reader::frame(double now_ms) {
+  const int n = gestures_.advance(now_ms, intents_.data());
+  for (int k = 0; k < n; ++k) apply(intents_[std::size_t(k)]);
+
+  animateTurn(now_ms);
+  if (queued_ != 0 && !sim_.hasActivePage() && !holding_) {
+    const bool forward = queued_ > 0;
+    queued_ += forward ? -1 : 1;
+    startTurn(forward, now_ms);
+  }
+
+  if (sim_.hasActivePage()) {
+    page_source_ = sim_.activeSource();
+    page_leaves_ = sim_.activeLeaves();
+    if (holding_ || sim_.grabbed()) stats_.grip_max = std::max(stats_.grip_max, page_leaves_);
+  }
+  const sim::StepInfo info = turns_.step(sim_, holding_);
+  if (info.merged) {
+    hold_made_page_ = false;
+    const sim::Side side = turns_.lastMergeSide();
+    if (page_source_ == sim::Side::Right && side == sim::Side::Left) stats_.turns_forward += page_leaves_;
+    if (page_source_ == sim::Side::Left && side == sim::Side::Right) stats_.turns_back += page_leaves_;
+    save_pending_ = true;
+  }
+  sim_at_rest_ = info.at_rest;
+  return info;
+}
+
+void Reader::apply(const input::Intent& in) {
+  switch (in.kind) {
+    case input::IntentKind::Grab:
+      turn_.active = false;  // a finger takes over a synthesized turn where it is
+      holding_ = true;
+      hand_.press(kHand, in.x, in.y);
+      break;
+    case input::IntentKind::Drag:
+      if (holding_) hand_.drag(kHand, in.x, in.y);
+      break;
+    case input::IntentKind::Release:
+      hand_.lift(kHand);
+      holding_ = false;
+      break;
+    case input::IntentKind::Cancel:
+      hand_.cancel(kHand);
+      holding_ = false;
+      break;
+    case input::IntentKind::Tap:
+      if (in.x >= kForwardZone) startTurn(true, in.t_ms);
+      else if (in.x < kBackZone) startTurn(false, in.t_ms);
+      break;  // the middle third: nothing yet
+    case input::IntentKind::PageForward:
+      startTurn(true, in.t_ms);
+      break;
+    case input::IntentKind::PageBack:
+      startTurn(false, in.t_ms);
+      break;
+    case input::IntentKind::Swipe:
+      changeGrip(in);
+      break;
+    case input::IntentKind::HoldGrow: {
+      // A long press on a block lifts its top leaves as one stack, a leaf per grow interval.
+      if (turn_.active) break;
+      if (!sim_.hasActivePage()) {
+        const std::optional<sim::Side> side = hand_.blockAt(in.x, in.y);
+        if (!side || !sim_.beginActivePage(*side, 1)) break;
+        hold_made_page_ = true;
+        holding_ = true;
+      }
+      if (!hold_made_page_) break;  // a press on a page that was already falling: no stack
+      const sim::Side src = sim_.activeSource();
+      const int available = sim_.activeLeaves() + (src == sim::Side::Left ? sim_.leftLeaves() : sim_.rightLeaves());
+      sim_.setActiveLeaves(std::clamp(in.leaves, 1, available));
+      break;
+    }
+  }
+}
+
+bool Reader::swipeTowardBinding(const input::Intent& s) const {
+  // The binding line as drawn on screen: the spine's top edge from Z = 0 to Z = H, projected.
+  const float top = float(sim_.tableHeight() +
+                          std::max(sim_.blockThickness(sim::Side::Left), sim_.blockThickness(sim::Side::Right)));
+  const Eigen::Vector2f a = screenOf({0.0f, top, 0.0f});
+  const Eigen::Vector2f b = screenOf({0.0f, top, float(sim_.params().height)});
+  // Work in pixels so that the screen's aspect does not tilt directions.
+  const Eigen::Vector2f px(float(o_.gestures.screen_width_px), float(o_.gestures.screen_height_px));
+  const Eigen::Vector2f pa = a.cwiseProduct(px), pb = b.cwiseProduct(px);
+  const Eigen::Vector2f p0 = Eigen::Vector2f(s.x0, s.y0).cwiseProduct(px);
+  const Eigen::Vector2f p1 = Eigen::Vector2f(s.x, s.y).cwiseProduct(px);
+  const Eigen::Vector2f d = pb - pa;
+  if (!d.allFinite() || d.squaredNorm() <= 0.0f) return false;
+  // From the swipe's start toward its foot on the binding line.
+  const Eigen::Vector2f foot = pa + d * ((p0 - pa).dot(d) / d.squaredNorm());
+  return (p1 - p0).dot(foot - p0) > 0.0f;
+}
+
+void Reader::changeGrip(const input::Intent& swipe) {
+  // Finger bookmarking needs a page in the primary finger's hand.
+  if (!holding_ || !sim_.hasActivePage()) return;
+  const int n = sim_.activeLeaves();
+  if (swipeTowardBinding(swipe))
+    sim_.setActiveLeaves(n + 1);  // false at the end of the block: the grip stays
+  else if (n > 1)
+    sim_.setActiveLeaves(n - 1);
+  stats_.grip_max = std::max(stats_.grip_max, sim_.activeLeaves());
+}
+
+void Reader::startTurn(bool forward, double now_ms) {
+  if (holding_) return;  // a finger has the book: a tap elsewhere does not turn under it
+  if (sim_.hasActivePage() || turn_.active) {
+    // A page is still falling (or being turned): turn next, once it has landed.
+    queued_ = std::clamp(queued_ + (forward ? 1 : -1), -kMaxQueuedTurns, kMaxQueuedTurns);
+    return;
+  }
+  const sim::Side side = forward ? sim::Side::Right : sim::Side::Left;
+  if ((forward ? sim_.rightLeaves() : sim_.leftLeaves()) < 1) return;  // the end of the book
+  const float w = float(sim_.params().width), h = float(sim_.params().height);
+  const float sign = forward ? 1.0f : -1.0f;
+  const float top = float(sim_.tableHeight() + sim_.blockThickness(side));
+  const Eigen::Vector2f from = screenOf({sign * kTurnGrip * w, top, 0.5f * h});
+  const Eigen::Vector2f to = screenOf({-sign * kTurnGrip * w, top, 0.5f * h});
+  if (!from.allFinite() || !to.allFinite()) return;
+  if (!hand_.press(kHand, from.x(), from.y())) {
+    hand_.lift(kHand);
+    return;
+  }
+  turn_ = {true, now_ms, from, to};
+}
+
+void Reader::animateTurn(double now_ms) {
+  if (!turn_.active) return;
+  const float s = float(std::clamp((now_ms - turn_.t0_ms) / o_.turn_ms, 0.0, 1.0));
+  const Eigen::Vector2f p = turn_.from + smoothstep(s) * (turn_.to - turn_.from);
+  hand_.drag(kHand, p.x(), p.y());
+  if (s >= 1.0f) {
+    hand_.lift(kHand);
+    turn_.active = false;
+  }
+}
+
+bool Reader::busy() const {
+  return !sim_at_rest_ || turn_.active || queued_ != 0 || gestures_.nextDeadlineMs() >= 0.0 ||
+         sim_.hasActivePage();
+}
+
+double Reader::nextDeadlineMs() const { return gestures_.nextDeadlineMs(); }
+
+bool Reader::takePositionToSave(int& left_leaves) {
+  // Only at rest: never while a page moves, and once per change.
+  if (!save_pending_ || !sim_at_rest_ || sim_.hasActivePage()) return false;
+  save_pending_ = false;
+  if (sim_.leftLeaves() == last_saved_) return false;
+  last_saved_ = left_leaves = sim_.leftLeaves();
+  ++stats_.saves;
+  return true;
+}
+
+}  // namespace folio::reader

@@ -1,0 +1,109 @@
+#pragma once
+// The reader: what a person's touches mean for the book. Touch events go through gesture
+// recognition (input/gestures.h) into intents, and the reader turns intents into calls on the
+// simulation's hand (input/gesture_driver.h):
+//  - a drag grabs the top leaf of the block under the finger and carries it (a turn when it
+//    lands on the other block, a peek when it falls back);
+//  - a tap on the right third of the screen turns one leaf forward, on the left third one back,
+//    animated as a physical turn (a synthesized drag through the same simulation); page keys do
+//    the same; a tap while a page is still falling waits for it (at most kMaxQueuedTurns);
+//  - finger bookmarking (seed Sec. 4.1): while one finger holds a page, each swipe of a second
+//    finger toward the binding (as drawn on screen) adds the next leaf of the same block to the
+//    grip, each swipe away gives one back (never below one); the grip falls as one stack;
+//  - stack grab: a long press grows the grip one leaf per grow interval before the drag.
+// It owns the turn lifecycle (turn_lifecycle.h), counts leaves turned, and says when the
+// position is to be saved: once the book has come to rest after a turn changed it, never while a
+// page moves. Portable: no OS calls; allocation-free per frame.
+#include <array>
+#include <cstdint>
+
+#include "input/gesture_driver.h"
+#include "input/gestures.h"
+#include "input/touch_event.h"
+#include "reader/turn_lifecycle.h"
+#include "sim/simulation.h"
+#include "view/camera.h"
+
+namespace folio::reader {
+
+struct ReaderOptions {
+  input::GestureOptions gestures;  // the screen (pixels, dpi) and the thresholds
+  double turn_ms = 600.0;          // a synthesized turn's drag from fore-edge to fore-edge
+};
+
+struct ReaderStats {
+  std::int64_t contacts = 0;  // distinct touches
+  int turns_forward = 0;      // leaves turned forward (right block to left)
+  int turns_back = 0;         // leaves turned back
+  int grip_max = 0;           // the largest grip in hand (leaves)
+  int saves = 0;              // positions handed out to be saved
+};
+
+class Reader {
+ public:
+  static constexpr int kMaxQueuedTurns = 4;
+
+  // touch_camera: the camera the screen shows (gestures and picking go through it).
+  Reader(sim::Simulation& sim, const view::Camera& touch_camera, const ReaderOptions& options);
+
+  // Touch events for the coming frame (t_ms <= that frame's time, oldest first).
+  void input(const input::TouchEvent* events, int count);
+  // One frame at now_ms: fires the timers due by now, moves a synthesized turn on, then steps
+  // the simulation once. The returned info has `merged` set when a page merged this frame.
+  sim::StepInfo frame(double now_ms);
+
+  // True while the next frame would change something: the simulation moves, a turn is being
+  // synthesized or queued, a long press is pending. False: the book is at rest and nothing will
+  // happen before the next input (a loop may block).
+  bool busy() const;
+  // The next time a timer needs a frame although no input comes (-1: none).
+  double nextDeadlineMs() const;
+
+  // A position to save, handed out once per change: the left block's leaves at rest.
+  bool takePositionToSave(int& left_leaves);
+
+  TurnPhase phase() const { return turns_.phase(sim_, holding_); }
+  int grip() const { return sim_.activeLeaves(); }
+  const ReaderStats& stats() const { return stats_; }
+  const input::GestureRecognizer& gestures() const { return gestures_; }
+
+ private:
+  void apply(const input::Intent& intent);
+  void startTurn(bool forward, double now_ms);
+  void animateTurn(double now_ms);
+  void changeGrip(const input::Intent& swipe);
+  bool swipeTowardBinding(const input::Intent& swipe) const;
+  Eigen::Vector2f screenOf(const Eigen::Vector3f& world) const;
+
+  sim::Simulation& sim_;
+  view::Camera camera_;
+  ReaderOptions o_;
+  input::GestureRecognizer gestures_;
+  input::GestureDriver hand_;
+  TurnLifecycle turns_;
+  ReaderStats stats_;
+
+  // The primary finger: holding_ from Grab or HoldGrow until Release or Cancel.
+  bool holding_ = false;
+  bool hold_made_page_ = false;  // the long press made the active page (before any grab)
+
+  // A synthesized turn (tap, page key): the hand drags from `from` to `to` on screen.
+  struct SyntheticTurn {
+    bool active = false;
+    double t0_ms = 0.0;
+    Eigen::Vector2f from = Eigen::Vector2f::Zero(), to = Eigen::Vector2f::Zero();
+  };
+  SyntheticTurn turn_;
+  int queued_ = 0;  // > 0 forward, < 0 back: turns waiting for the falling page
+
+  // Where the active page came from and how many leaves it held, for counting turns.
+  sim::Side page_source_ = sim::Side::Right;
+  int page_leaves_ = 0;
+  bool sim_at_rest_ = false;
+  bool save_pending_ = false;
+  int last_saved_ = -1;
+
+  std::array<input::Intent, input::GestureRecognizer::kMaxIntentsPerCall> intents_{};
+};
+
+}  // namespace folio::reader
