@@ -113,17 +113,31 @@ TEST(PositionRecord, RecordCutAtEveryByteOffsetIsNeverValid) {
   }
 }
 
-TEST(PositionRecord, TornOverAnOlderRecordIsNeverValid) {
-  // A new record written over an old one and cut at byte `cut`: old tail, new head.
+TEST(PositionRecord, TornOverAnOlderRecordIsTheOldRecordOrCorrupt) {
+  // A new record written over an old one and cut at byte `cut`: new head, old tail. While the
+  // head written so far equals the old bytes (magic, version, size) it is the old record; from
+  // the first differing byte on it is corrupt, never a mixture of the two.
   Record old_r, new_r;
   encodePosition(kBook, {5, 10}, old_r);
   encodePosition(kBook, {6, 11}, new_r);
-  for (std::size_t cut = 1; cut < kPositionRecordBytes; ++cut) {
+  std::size_t first_diff = 0;
+  while (old_r[first_diff] == new_r[first_diff]) ++first_diff;
+  EXPECT_EQ(first_diff, 8u);  // the sequence is the first field that differs
+  for (std::size_t cut = 0; cut <= kPositionRecordBytes; ++cut) {
     Record torn;
     std::memcpy(torn, old_r, sizeof torn);
     std::memcpy(torn, new_r, cut);
     ReadingPosition p{};
-    EXPECT_EQ(decodePosition(torn, sizeof torn, kBook, p), RecordStatus::Corrupt) << cut;
+    const RecordStatus s = decodePosition(torn, sizeof torn, kBook, p);
+    if (cut <= first_diff) {
+      ASSERT_EQ(s, RecordStatus::Ok) << cut;
+      EXPECT_EQ(p.left_leaves, 10) << cut;
+    } else if (cut < kPositionRecordBytes) {
+      EXPECT_EQ(s, RecordStatus::Corrupt) << cut;
+    } else {
+      ASSERT_EQ(s, RecordStatus::Ok);
+      EXPECT_EQ(p.left_leaves, 11);
+    }
   }
 }
 
