@@ -15,8 +15,6 @@ constexpr float kBackZone = 1.0f / 3.0f, kForwardZone = 2.0f / 3.0f;
 // reader's thumb takes a page) and at mid height.
 constexpr float kTurnGrip = 0.9f;
 
-float smoothstep(float s) { return s * s * (3.0f - 2.0f * s); }
-
 }  // namespace
 
 Reader::Reader(sim::Simulation& sim, const view::Camera& touch_camera, const ReaderOptions& options)
@@ -108,6 +106,7 @@ void Reader::apply(const input::Intent& in) {
       const sim::Side src = sim_.activeSource();
       const int available = sim_.activeLeaves() + (src == sim::Side::Left ? sim_.leftLeaves() : sim_.rightLeaves());
       sim_.setActiveLeaves(std::clamp(in.leaves, 1, available));
+      gestures_.limitGrowth(available);  // a finger resting on a thin block stops the timer
       break;
     }
   }
@@ -166,8 +165,10 @@ void Reader::startTurn(bool forward, double now_ms) {
 
 void Reader::animateTurn(double now_ms) {
   if (!turn_.active) return;
+  // At a steady pace and let go while moving, as a thumb turns a page: the page, which lags the
+  // hand, keeps the swing that carries it over.
   const float s = float(std::clamp((now_ms - turn_.t0_ms) / o_.turn_ms, 0.0, 1.0));
-  const Eigen::Vector2f p = turn_.from + smoothstep(s) * (turn_.to - turn_.from);
+  const Eigen::Vector2f p = turn_.from + s * (turn_.to - turn_.from);
   hand_.drag(kHand, p.x(), p.y());
   if (s >= 1.0f) {
     hand_.lift(kHand);

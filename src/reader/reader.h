@@ -28,7 +28,7 @@ namespace folio::reader {
 
 struct ReaderOptions {
   input::GestureOptions gestures;  // the screen (pixels, dpi) and the thresholds
-  double turn_ms = 600.0;          // a synthesized turn's drag from fore-edge to fore-edge
+  double turn_ms = 800.0;          // a synthesized turn's drag from fore-edge to fore-edge
 };
 
 struct ReaderStats {
@@ -64,7 +64,11 @@ class Reader {
 
   TurnPhase phase() const { return turns_.phase(sim_, holding_); }
   int grip() const { return sim_.activeLeaves(); }
-  const ReaderStats& stats() const { return stats_; }
+  ReaderStats stats() const {
+    ReaderStats s = stats_;
+    s.contacts = gestures_.contacts();
+    return s;
+  }
   const input::GestureRecognizer& gestures() const { return gestures_; }
 
  private:

@@ -1,2 +1,5 @@
-# The reader: record format, turn lifecycle, grip, frame loop (headless GL for the loop tests).
+# The reader: record format, turn lifecycle, gestures through the reader, the frame loop.
 folio_unit_tests(reader folio_reader folio_headless)
+if(TARGET test_reader)
+  target_sources(test_reader PRIVATE ${FOLIO_TESTS_DIR}/support/alloc_counter.cpp)
+endif()

@@ -1,0 +1,303 @@
+// The reader between touch and simulation, on the sample book: drags, taps, bounces, page keys,
+// finger bookmarking, stack grab, cancel, latency, when the position is saved, no allocation.
+// Leaf counts are the simulation's own (what a person sees), not the reader's bookkeeping alone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "book/book_file.h"
+#include "input/gesture_driver.h"
+#include "reader/reader.h"
+#include "sim/simulation.h"
+#include "support/alloc_counter.h"
+
+namespace folio::reader {
+namespace {
+
+using input::TouchEvent;
+using input::TouchKind;
+
+constexpr int kW = 1872, kH = 1404;  // the screen the events are normalized to (300 dpi)
+
+// Touch events written as gestures (times in ms).
+struct Script {
+  std::vector<TouchEvent> ev;
+  void at(double t, TouchKind k, int slot, double x, double y) {
+    ev.push_back({t, k, slot, float(x), float(y)});
+  }
+  // A straight drag of `slot` from (x0, y0) to (x1, y1) in `ms`, events every 16 ms.
+  void drag(double t0, int slot, double x0, double y0, double x1, double y1, double ms, bool lift = true) {
+    at(t0, TouchKind::Down, slot, x0, y0);
+    const int n = std::max(1, int(ms / 16));
+    for (int k = 1; k <= n; ++k) {
+      const double s = double(k) / n;
+      at(t0 + s * ms, TouchKind::Move, slot, x0 + s * (x1 - x0), y0 + s * (y1 - y0));
+    }
+    if (lift) at(t0 + ms + 16, TouchKind::Up, slot, x1, y1);
+  }
+  void tap(double t, double x, double y) {
+    at(t, TouchKind::Down, 0, x, y);
+    at(t + 80, TouchKind::Up, 0, x, y);
+  }
+  void key(double t, TouchKind k) { at(t, k, 0, 0, 0); }
+  double end() const { return ev.empty() ? 0.0 : ev.back().t_ms; }
+};
+
+struct Session {
+  std::unique_ptr<sim::Simulation> sim;
+  std::unique_ptr<Reader> reader;
+  int left_before = 0;
+  std::vector<int> saved;  // positions handed out to be saved, in order
+  long frames = 0;
+  bool saved_while_moving = false;
+  std::vector<double> speeds;  // the page's fastest node after each frame (m/s)
+  std::vector<double> edge_x;  // X of the fore-edge's middle node after each frame (m)
+
+  Session() {
+    sim = sim::createSimulation(book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/assets/sample/book.ini"));
+    const view::Camera camera = input::GestureDriver::defaultCamera(*sim, float(kW) / float(kH));
+    ReaderOptions o;
+    o.gestures.screen_width_px = kW;
+    o.gestures.screen_height_px = kH;
+    reader = std::make_unique<Reader>(*sim, camera, o);
+    left_before = sim->leftLeaves();
+    saved.reserve(64);
+    speeds.reserve(8192);
+    edge_x.reserve(8192);
+  }
+  // Frames at 60 Hz with the events due by each, until the events are done and the reader is
+  // no longer busy (at most max_s after the last event).
+  void run(const Script& s, double max_s = 12.0, bool to_rest = true) {
+    const double dt = sim->params().dt * 1e3;
+    std::size_t next = 0;
+    for (long f = 0; f < long((s.end() + max_s * 1e3) / dt); ++f) {
+      const double t = double(f) * dt;
+      const std::size_t first = next;
+      while (next < s.ev.size() && s.ev[next].t_ms <= t) ++next;
+      reader->input(s.ev.data() + first, int(next - first));
+      speeds.push_back(reader->frame(t).page_speed);
+      edge_x.push_back(sim->hasActivePage() ? sim->pageNode(sim->gridX(), sim->gridY() / 2).x() : 0.0);
+      ++frames;
+      int leaves = 0;
+      if (reader->takePositionToSave(leaves)) {
+        saved.push_back(leaves);
+        saved_while_moving |= sim->hasActivePage();
+      }
+      if (next == s.ev.size() && t >= s.end() && !reader->busy()) return;
+    }
+    if (to_rest) ADD_FAILURE() << "the book did not come to rest";
+  }
+  int left() const { return sim->leftLeaves(); }
+};
+
+// The right page's fore-edge area and the left page's, at mid height, on the default camera.
+constexpr double kRightX = 0.85, kLeftX = 0.15, kMidY = 0.5;
+
+TEST(Reader, DragsTurnThreeForwardAndOneBack) {
+  Session s;
+  Script g;
+  double t = 0;
+  for (int k = 0; k < 3; ++k, t += 2500) g.drag(t, 0, kRightX, kMidY, kLeftX, kMidY, 800);
+  g.drag(t, 0, kLeftX, kMidY, kRightX, kMidY, 800);
+  s.run(g);
+  EXPECT_EQ(s.left(), s.left_before + 2);
+  EXPECT_EQ(s.reader->stats().turns_forward, 3);
+  EXPECT_EQ(s.reader->stats().turns_back, 1);
+  EXPECT_EQ(s.reader->stats().grip_max, 1);
+  EXPECT_EQ(s.reader->stats().contacts, 4);
+  // Saved at rest after each turn, never while a page moved.
+  ASSERT_FALSE(s.saved.empty());
+  EXPECT_EQ(s.saved.back(), s.left());
+  EXPECT_FALSE(s.saved_while_moving);
+  EXPECT_EQ(s.saved, (std::vector<int>{s.left_before + 1, s.left_before + 2, s.left_before + 3, s.left_before + 2}));
+}
+
+TEST(Reader, TapsTurnForwardAndBack) {
+  Session s;
+  Script g;
+  g.tap(0, 0.9, kMidY);
+  g.tap(3000, 0.1, kMidY);
+  g.tap(6000, 0.1, kMidY);
+  g.tap(9000, 0.5, kMidY);  // the middle third does nothing
+  s.run(g);
+  EXPECT_EQ(s.reader->stats().turns_forward, 1);
+  EXPECT_EQ(s.reader->stats().turns_back, 2);
+  EXPECT_EQ(s.left(), s.left_before - 1);
+}
+
+TEST(Reader, BouncingDoubleTapTurnsOneLeaf) {
+  Session s;
+  Script g;
+  g.tap(0, 0.9, kMidY);
+  g.tap(80 + 100, 0.9, kMidY);  // lands 100 ms after the first lift, same place: a bounce
+  s.run(g);
+  EXPECT_EQ(s.reader->stats().turns_forward, 1);
+  EXPECT_EQ(s.left(), s.left_before + 1);
+}
+
+TEST(Reader, QuickSecondTapTurnsTwoLeaves) {
+  // Not a bounce (300 ms later): the second turn waits for the first page to land.
+  Session s;
+  Script g;
+  g.tap(0, 0.9, kMidY);
+  g.tap(380, 0.9, kMidY);
+  s.run(g);
+  EXPECT_EQ(s.reader->stats().turns_forward, 2);
+  EXPECT_EQ(s.left(), s.left_before + 2);
+}
+
+TEST(Reader, PeekAndPutBackChangesNothing) {
+  Session s;
+  Script g;
+  g.drag(0, 0, kRightX, kMidY, 0.62, 0.45, 500);
+  s.run(g);
+  EXPECT_EQ(s.left(), s.left_before);
+  EXPECT_EQ(s.reader->stats().turns_forward + s.reader->stats().turns_back, 0);
+  EXPECT_TRUE(s.saved.empty());  // nothing changed: nothing to save
+}
+
+TEST(Reader, PageKeysTurnLikeTaps) {
+  Session s;
+  Script g;
+  g.key(0, TouchKind::KeyForward);
+  g.key(2500, TouchKind::KeyForward);
+  g.key(5000, TouchKind::KeyBack);
+  s.run(g);
+  EXPECT_EQ(s.reader->stats().turns_forward, 2);
+  EXPECT_EQ(s.reader->stats().turns_back, 1);
+  EXPECT_EQ(s.left(), s.left_before + 1);
+}
+
+// Finger bookmarking: finger 0 lifts the right page and holds it; finger 1 swipes toward the
+// binding (from the left page's area toward the middle of the screen) `toward` times and away
+// `away` times; then finger 0 carries the grip over the binding.
+void bookmark(Session& s, int toward, int away) {
+  Script g;
+  g.drag(0, 0, kRightX, kMidY, 0.72, 0.45, 300, false);
+  double t = 600;
+  for (int k = 0; k < toward; ++k, t += 400) g.drag(t, 1, 0.20, 0.6, 0.40, 0.6, 150);
+  for (int k = 0; k < away; ++k, t += 400) g.drag(t, 1, 0.40, 0.6, 0.20, 0.6, 150);
+  // Finger 0 still holds: it carries the stack over and lets go.
+  const int n = 50;
+  for (int k = 1; k <= n; ++k) g.at(t + k * 16, TouchKind::Move, 0, 0.72 + (kLeftX - 0.72) * k / n, 0.45);
+  g.at(t + n * 16 + 16, TouchKind::Up, 0, kLeftX, 0.45);
+  s.run(g);
+}
+
+TEST(Reader, FingerBookmarkingCarriesSixLeaves) {
+  Session s;
+  bookmark(s, 5, 0);
+  EXPECT_EQ(s.reader->stats().grip_max, 6);
+  EXPECT_EQ(s.reader->stats().turns_forward, 6);
+  EXPECT_EQ(s.left(), s.left_before + 6);
+  EXPECT_EQ(s.saved.back(), s.left_before + 6);
+}
+
+TEST(Reader, SwipeAwayGivesOneBack) {
+  Session s;
+  bookmark(s, 3, 1);
+  EXPECT_EQ(s.reader->stats().grip_max, 4);
+  EXPECT_EQ(s.reader->stats().turns_forward, 3);
+  EXPECT_EQ(s.left(), s.left_before + 3);
+}
+
+TEST(Reader, StackGrabGrowsWhileHeld) {
+  // 500 ms still, then a leaf every 100 ms: at 900 ms the grip is 5 leaves; then the drag.
+  Session s;
+  Script g;
+  g.at(0, TouchKind::Down, 0, kRightX, kMidY);
+  g.at(450, TouchKind::Move, 0, kRightX + 0.0005, kMidY);  // within 2 mm: still a press
+  g.at(950, TouchKind::Move, 0, kRightX + 0.0005, kMidY);
+  const int n = 50;
+  for (int k = 1; k <= n; ++k) g.at(950 + k * 16, TouchKind::Move, 0, kRightX + (kLeftX - kRightX) * k / n, kMidY);
+  g.at(950 + n * 16 + 16, TouchKind::Up, 0, kLeftX, kMidY);
+  s.run(g);
+  EXPECT_EQ(s.reader->stats().grip_max, 5);
+  EXPECT_EQ(s.reader->stats().turns_forward, 5);
+  EXPECT_EQ(s.left(), s.left_before + 5);
+}
+
+TEST(Reader, SecondFingerNeverDropsThePage) {
+  Session s;
+  Script g;
+  g.drag(0, 0, kRightX, kMidY, 0.70, 0.45, 300, false);
+  g.at(400, TouchKind::Down, 1, 0.3, 0.3);  // a second finger lands and rests
+  g.at(420, TouchKind::Down, 2, 0.3, 0.8);  // a third one too: ignored
+  s.run(g, 0.5, false);  // not to rest: the page is held
+  EXPECT_TRUE(s.sim->hasActivePage());
+  EXPECT_TRUE(s.sim->grabbed());
+  EXPECT_EQ(s.sim->activeLeaves(), 1);
+}
+
+TEST(Reader, CancelledDragLosesTheHandsSwing) {
+  // The same stroke, ended by a lift or by a cancel (unplug, revoke) at t = 410 ms. Lifted, the
+  // page keeps the hand's swing toward the binding for a while; cancelled, it falls back from
+  // rest at once: its fore-edge never moves on toward the turn, and stays behind the lifted
+  // one's (the one-Newton-step page lags the hand, so the swing is small: 1-4 mm here).
+  auto stroke = [](TouchKind end) {
+    // The first 400 ms of the 800 ms drag of a page turn: the page swings up behind the hand.
+    Script g;
+    g.drag(0, 0, kRightX, kMidY, 0.5, kMidY, 400, false);
+    g.at(410, end, 0, 0.5, kMidY);
+    return g;
+  };
+  Session released, cancelled;
+  released.run(stroke(TouchKind::Up));
+  cancelled.run(stroke(TouchKind::Cancel));
+  const std::size_t after = 25;  // the frame at 416.7 ms, the first after the end at 410 ms
+  ASSERT_GT(cancelled.edge_x.size(), after + 8);
+  ASSERT_EQ(released.edge_x[after - 1], cancelled.edge_x[after - 1]);  // the same stroke
+  double behind = 0;
+  for (std::size_t f = after; f <= after + 8; ++f) {
+    EXPECT_GE(cancelled.edge_x[f], cancelled.edge_x[after - 1]) << "frame " << f;
+    EXPECT_GE(cancelled.edge_x[f], released.edge_x[f]) << "frame " << f;
+    behind += (cancelled.edge_x[f] - released.edge_x[f]) / 9;
+  }
+  EXPECT_GT(behind, 1e-3);  // m, on average over the 9 frames
+  EXPECT_EQ(cancelled.left(), cancelled.left_before);
+  EXPECT_EQ(cancelled.reader->stats().turns_forward, 0);
+}
+
+TEST(Reader, AnEventShowsInTheFirstFrameAfterIt) {
+  Session s;
+  const double dt = s.sim->params().dt * 1e3;
+  // The drag passes the pan threshold at t = 105 ms: the frame at 6 dt = 100 ms is before it,
+  // the frame at 7 dt = 116.7 ms the first after it.
+  std::vector<TouchEvent> ev = {{90, TouchKind::Down, 0, float(kRightX), 0.5f},
+                                {105, TouchKind::Move, 0, float(kRightX - 0.04), 0.5f}};  // 6 mm
+  std::size_t next = 0;
+  for (int f = 0; f <= 7; ++f) {
+    const double t = f * dt;
+    const std::size_t first = next;
+    while (next < ev.size() && ev[next].t_ms <= t) ++next;
+    s.reader->input(ev.data() + first, int(next - first));
+    s.reader->frame(t);
+    if (f == 6) {
+      EXPECT_FALSE(s.sim->grabbed()) << "frame " << f;
+    }
+    if (f == 7) {
+      EXPECT_TRUE(s.sim->grabbed()) << "frame " << f;
+    }
+  }
+}
+
+TEST(Reader, AtRestNothingIsBusyAndNothingAllocates) {
+  Session s;
+  Script g;
+  g.drag(0, 0, kRightX, kMidY, kLeftX, kMidY, 800);
+  g.tap(3000, 0.1, kMidY);
+  g.at(5000, TouchKind::Down, 0, kRightX, kMidY);  // a long press, then a drag
+  for (int k = 1; k <= 40; ++k) g.at(5800 + 16 * k, TouchKind::Move, 0, kRightX - 0.015 * k, kMidY);
+  g.at(5800 + 16 * 41, TouchKind::Up, 0, kRightX - 0.6, kMidY);
+  const long before = test::allocationCount();
+  s.run(g);
+  EXPECT_EQ(test::allocationCount() - before, 0);
+  EXPECT_FALSE(s.reader->busy());
+  EXPECT_LT(s.reader->nextDeadlineMs(), 0.0);
+  EXPECT_GT(s.reader->stats().turns_forward, 1);
+}
+
+}  // namespace
+}  // namespace folio::reader
