@@ -582,20 +582,20 @@ void BookMesh::writeBoards(const sim::Simulation& sim) {
 }
 
 void BookMesh::setRanges(const sim::Simulation& sim) {
-  const int L = sim.leftLeaves(), n = sim.hasActivePage() ? sim.activeLeaves() : 0;
   auto set = [&](Part part, bool present, int page) {
     DrawRange& r = ranges_[int(part)];
     r.index_count = present ? full_count_[int(part)] : 0;
-    r.page = page;
+    r.page = present ? page : -1;
   };
   const bool page = groups_[kPage].visible, left = groups_[kLeft].visible, right = groups_[kRight].visible;
-  set(Part::PageFront, page, page ? 2 * L : -1);
-  set(Part::PageBack, page, page ? 2 * (L + std::max(n, 1) - 1) + 1 : -1);
+  images_ = book::leafImages(sim.leftLeaves(), sim.activeLeaves(), sim.params().leaves, page);
+  set(Part::PageFront, page, images_.page_front);
+  set(Part::PageBack, page, images_.page_back);
   set(Part::PageRim, page, -1);
-  set(Part::LeftTop, left, left ? 2 * L - 1 : -1);
+  set(Part::LeftTop, left, images_.left_top);
   set(Part::LeftEdges, left, -1);
   set(Part::LeftBottom, left, -1);
-  set(Part::RightTop, right, right ? 2 * (L + n) : -1);
+  set(Part::RightTop, right, images_.right_top);
   set(Part::RightEdges, right, -1);
   set(Part::RightBottom, right, -1);
   set(Part::Boards, groups_[kBoards].visible, -1);

@@ -21,15 +21,11 @@
 // World frame as in view/camera.h (X across, Y up, Z along the binding, pages span Z in [0, H],
 // Z = 0 is the head of the page, nearer the top of the screen).
 //
-// Page-image convention. Leaves are numbered 0..N-1 from the front of the book; leaf k has
-// recto = image 2k and verso = image 2k+1. With L = leftLeaves() and n = activeLeaves():
-//  - LeftTop shows the verso of leaf L-1 (image 2L-1; range empty when L = 0);
-//  - the active page holds leaves L..L+n-1: PageFront (the side facing up while it lies on the
-//    right block) shows image 2L, PageBack image 2(L+n-1)+1;
-//  - RightTop shows the recto of its top leaf: image 2(L+n) (2L without an active page; empty
-//    when the right block is empty).
-// DrawRange::page carries these numbers; it is -1 for parts without an image. An image number
-// past the book's last page is the renderer's to handle (blank paper).
+// Page images. Which image each part shows is book/leaf_images.h's (the one place the leaf ->
+// image numbering lives), from leftLeaves(), activeLeaves() and the book's leaves:
+// DrawRange::page carries it for PageFront, PageBack, LeftTop and RightTop, and is -1 for parts
+// without an image; images() keeps the whole answer (the images a turn shows next too). An
+// image number past the book's last page is the renderer's to handle (blank paper).
 //
 // Texture coordinates. Image parts: uv = (0, 0) at the image's top-left (row 0 as stored), u to
 // the right, v down; v = z / H. u runs from the binding (0) to the fore-edge (1) on right-facing
@@ -51,6 +47,7 @@
 #include <span>
 #include <vector>
 
+#include "book/leaf_images.h"
 #include "sim/simulation.h"
 
 namespace folio::mesh {
@@ -64,13 +61,13 @@ struct Vertex {
 static_assert(sizeof(Vertex) == 32, "interleaved vertex layout is part of the API");
 
 enum class Part : std::uint8_t {
-  PageFront,   // active page, side facing up on the right block (image 2L)
-  PageBack,    // active page, other side (image 2(L+n-1)+1)
+  PageFront,   // active page, side facing up on the right block (recto of its first leaf)
+  PageBack,    // active page, other side (verso of its last leaf)
   PageRim,     // active page's four thin edges (stripes: n leaves)
-  LeftTop,     // left block's top leaf (image 2L-1)
+  LeftTop,     // left block's top leaf (its verso)
   LeftEdges,   // left block's fore-edge, head and tail (stripes: L leaves)
   LeftBottom,  // left block's underside and binding face (hidden on a table; plain paper)
-  RightTop,    // right block's top leaf
+  RightTop,    // right block's top leaf (its recto)
   RightEdges,
   RightBottom,
   Boards,      // hard cover: two boards and the spine strip; soft cover: the card under each
@@ -118,6 +115,9 @@ class BookMesh {
   // One range per Part, in Part order (ranges()[int(part)].part == part).
   std::span<const DrawRange> ranges() const { return ranges_; }
   const DrawRange& range(Part part) const { return ranges_[int(part)]; }
+  // The page images of this frame (book/leaf_images.h), with the active page counted when it is
+  // drawn (a validation sheet, which has no active page, is drawn as one leaf).
+  const book::LeafImages& images() const { return images_; }
 
   // Vertex runs rewritten by the last update() (at most one per group: page, left block, right
   // block, boards), ascending and disjoint; empty when nothing changed.
@@ -156,6 +156,7 @@ class BookMesh {
   std::vector<std::uint8_t> moved_;
   std::vector<std::uint16_t> indices_;
   std::array<DrawRange, kPartCount> ranges_{};
+  book::LeafImages images_;
   std::array<int, kPartCount> full_count_{};  // index count of each part when present
   std::array<GroupInfo, kGroups> groups_{};
   std::array<VertexSpan, kGroups> spans_{};

@@ -351,20 +351,8 @@ void Renderer::pagesInView(const mesh::BookMesh& mesh, int visible[4], int ahead
   visible[1] = shown(back);
   visible[2] = shown(left);
   visible[3] = shown(right);
-  // L leaves on the left, n in the hand (mesh/book_mesh.h's convention).
-  int l = 0, n = 0;
-  if (front.index_count > 0) {
-    l = front.page / 2;
-    n = std::max(1, (back.page - 1) / 2 - l + 1);
-  } else if (right.index_count > 0) {
-    l = right.page / 2;
-  } else if (left.index_count > 0) {
-    l = (left.page + 1) / 2;
-  }
-  ahead[0] = 2 * (l + n) + 1;  // a turn forward shows the right top's verso and the next recto
-  ahead[1] = 2 * (l + n) + 2;
-  ahead[2] = 2 * l - 2;        // a turn back: the left top's recto and the verso under it
-  ahead[3] = 2 * l - 3;
+  // What a turn shows next (book/leaf_images.h, through the mesh).
+  for (int k = 0; k < 4; ++k) ahead[k] = mesh.images().ahead[std::size_t(k)];
 }
 
 void Renderer::drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls) {
@@ -512,10 +500,7 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   pagesInView(mesh, visible, ahead);
   stats.uploads = cache_->prepare(visible, ahead, 1);
   // e^{-alpha t} for the pages in the hand: t = leaves held x one leaf.
-  const mesh::DrawRange& front = mesh.range(Part::PageFront);
-  const int held = front.index_count > 0
-                       ? std::max(1, (mesh.range(Part::PageBack).page - 1) / 2 - front.page / 2 + 1)
-                       : 1;
+  const int held = std::max(1, mesh.images().held);
   // The blocks' top leaves always use the paper's one-leaf T (what the translucency switch turns
   // off is the active page's transmission only).
   const float t1 = float(std::exp(-options_.translucency_alpha * options_.leaf_thickness_um));
