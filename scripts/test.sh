@@ -21,6 +21,7 @@
 #                               cover screenshots, the headless display, frame store, e-ink GLSL
 #                               and folio_headless end to end. CROSS_EXCLUDE='^$' runs everything.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
+#   FOLIO_ALLOW_SKIP=0          1: a skipped test (missing dependency) is not a failure (partial runs)
 #   Time limits in seconds (each command is killed with SIGKILL when over):
 #   CONFIGURE_LIMIT=300 BUILD_LIMIT=1200 TEST_LIMIT=900 DEPS_LIMIT=900
 set -uo pipefail
@@ -35,6 +36,8 @@ CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/Ei
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
 FUZZ_SECONDS=${FOLIO_FUZZ_SECONDS:-20}
+ALLOW_SKIP=${FOLIO_ALLOW_SKIP:-0}
+[ "$ALLOW_SKIP" != 1 ] || echo "test.sh: FOLIO_ALLOW_SKIP=1: skipped tests do not count as failures (partial run)"
 CONFIGURE_LIMIT=${CONFIGURE_LIMIT:-300}
 BUILD_LIMIT=${BUILD_LIMIT:-1200}
 TEST_LIMIT=${TEST_LIMIT:-900}
@@ -100,14 +103,22 @@ run_ctest() {
     local failed total
     failed=$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1/' <<<"$line")
     total=$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\2/' <<<"$line")
-    # Skipped tests (GTEST_SKIP, exit 77) count as neither passed nor failed.
+    # A skipped test (GTEST_SKIP, exit 77: a missing dependency such as EGL or poppler) is a
+    # failure here, unless FOLIO_ALLOW_SKIP=1 (developers' partial runs; printed in the summary).
     local skipped
-    skipped=$(sed -n '/^The following tests did not run:/,/^$/p' "$log" | grep -cE '\((Skipped|Disabled)\)$')
+    # (Disabled tests, gtest's DISABLED_ prefix, are off on purpose and are not counted.)
+    skipped=$(sed -n '/^The following tests did not run:/,/^$/p' "$log" | grep -cE '\(Skipped\)$')
     stage_skipped=$((stage_skipped + skipped))
     stage_passed=$((stage_passed + total - failed - skipped))
+    if [ "$skipped" -gt 0 ] && [ "$ALLOW_SKIP" != 1 ]; then
+      echo "!! $skipped test(s) skipped in $stage: a skip counts as a failure (FOLIO_ALLOW_SKIP=1 allows it)" | tee -a "$log"
+      sed -n '/^The following tests did not run:/,/^$/p' "$log" | grep -E '\(Skipped\)$' || true
+      stage_failed=$((stage_failed + skipped))
+    fi
     stage_failed=$((stage_failed + failed))
     # ctest can fail with all tests passing (e.g. a discovery error): count that as one failure.
     if [ "$rc" -ne 0 ] && [ "$failed" -eq 0 ]; then stage_failed=$((stage_failed + 1)); fi
+    if [ "$skipped" -gt 0 ] && [ "$ALLOW_SKIP" != 1 ] && [ "$rc" -eq 0 ]; then rc=1; fi
   elif [ "$rc" -eq 0 ]; then   # ctest prints no summary when no test is registered
     echo "(no tests registered for $stage)"
   else

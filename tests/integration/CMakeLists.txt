@@ -13,7 +13,8 @@
 #                     "qemu-aarch64-static -L /usr/aarch64-linux-gnu" (etc.) on a cross build.
 #                     Run the tool as:   $FOLIO_EMULATOR "$FOLIO_SIM" args...   (prefix unquoted)
 # Cross builds also get LP_NUM_THREADS=0 and MESA_SHADER_CACHE_DISABLE=true (Mesa under qemu-user).
-# Exit status 0 = pass, 77 = skipped, anything else = fail. Time limit 600 s per test; a script can be
+# Exit status 0 = pass, 77 = skipped (scripts/test.sh counts a skip as a failure), anything else =
+# fail. Time limit 600 s per test; a script can be
 # registered by hand with another limit: folio_integration_test(<name> <script> TIMEOUT <seconds>)
 # from tests/integration/extra.cmake (optional), but then it must not end in .sh or it is added twice.
 
@@ -66,9 +67,15 @@ endfunction()
 # One test per script, picked up automatically (the glob is re-checked at build time).
 file(GLOB folio_integration_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
 list(SORT folio_integration_scripts)
+# sample_book.sh regenerates the sample book with folio-typeset, a host tool (FreeType): it is not
+# registered where that tool is not built (cross builds), rather than registered and skipped (the
+# test command counts a skip as a failure).
 foreach(script IN LISTS folio_integration_scripts)
   get_filename_component(stem ${script} NAME_WLE)
   get_filename_component(file ${script} NAME)
+  if(stem STREQUAL "sample_book" AND NOT TARGET folio-typeset)
+    continue()
+  endif()
   folio_integration_test(${stem} ${file})
 endforeach()
 

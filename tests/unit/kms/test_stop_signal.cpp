@@ -54,10 +54,10 @@ TEST(StopSignal, MainLoopStopsAndTheDisplayIsRestored) {
   platform::clearStopRequest();
 }
 
+// Not built under qemu-user, which hangs when a forked child dies of a signal (CMakeLists.txt);
+// it runs on the host (and on a device).
+#ifndef FOLIO_TEST_UNDER_QEMU_USER
 TEST(StopSignalDeathTest, SecondSignalKills) {
-#ifdef FOLIO_TEST_UNDER_QEMU_USER
-  GTEST_SKIP() << "qemu-user hangs when a forked child dies of a signal (see CMakeLists.txt)";
-#endif
   // fork only: the "threadsafe" style re-executes the binary, which fails under qemu-user.
   GTEST_FLAG_SET(death_test_style, "fast");
   EXPECT_EXIT(
@@ -70,6 +70,7 @@ TEST(StopSignalDeathTest, SecondSignalKills) {
       },
       testing::KilledBySignal(SIGTERM), "");
 }
+#endif
 
 }  // namespace
 }  // namespace folio::test
