@@ -102,7 +102,7 @@ Options parseArgs(int argc, char** argv) {
     else if (a == "--swap-xy") o.transform.swap_xy = true;
     else if (a == "--invert-x") o.transform.invert_x = true;
     else if (a == "--invert-y") o.transform.invert_y = true;
-    else if (a == "--dpi") o.dpi = folio::tools::numberArg("folio", a, value(), 50, 2000);
+    else if (a == "--dpi") o.dpi = folio::tools::numberArg("folio", a, value(), 5, 2000);
     else if (a == "--state") o.state = value();
     else if (a == "--json") o.json = true;
     else if (a == "--frames-out") o.frames_out = value();

@@ -45,7 +45,20 @@ expect_error "no such book" "no-such-book" --book "$w/no-such-book" --headless -
 expect_error "missing gesture" "nope.gesture" --book "$src/assets/sample" --headless --gesture "$w/nope.gesture" --frames-out "$w/x"
 expect_error "bad size" "--size" --book "$src/assets/sample" --headless --gesture "$g" --frames-out "$w/x" --size 12x
 expect_error "bad camera" "--camera" --book "$src/assets/sample" --camera top
-expect_error "headless without frames" "--frames-out" --book "$src/assets/sample" --headless --gesture "$g"
+expect_error "two inputs" "exclude" --book "$src/assets/sample" --headless --gesture "$g" --input-replay "$g"
+expect_error "bad dpi" "--dpi" --book "$src/assets/sample" --headless --dpi 0
+
+# Headless without --frames-out replays and ends; with no input at all it stays at rest, like the
+# kiosk, until SIGTERM (then exit 0).
+run --book "$src/assets/sample" --headless --gesture "$g" --size 64x48 --quiet; rc=$?
+check "replay without --frames-out exits 0" "$rc == 0"
+${FOLIO_EMULATOR:-} "$FOLIO" --book "$src/assets/sample" --headless --size 64x48 --state "$w/rest.pos" 2>"$w/rest.err" &
+pid=$!
+for _ in $(seq 600); do grep -q '^folio: at rest' "$w/rest.err" && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done
+check "no input: comes to rest and says so" "$(grep -c '^folio: at rest' "$w/rest.err") == 1"
+check "no input: still running at rest" "$(kill -0 $pid 2>/dev/null && echo 1 || echo 0) == 1"
+kill -TERM $pid; wait $pid; rc=$?
+check "no input: SIGTERM ends it with status 0" "$rc == 0"
 expect_error "bad refresh count" "--refresh-every" --book "$src/assets/sample" --refresh-every -1
 
 # No display: EGL without a vendor library (headless) and no DRM card (KMS, none on this machine).
