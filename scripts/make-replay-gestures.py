@@ -88,6 +88,10 @@ def main():
     s.at(950 + 16 * n + 16, "up", 0, LEFT, MID)
     s.write("stack.gesture")
 
+    s = Script("Page keys (folio-touch's script line `T_MS key forward|back`): forward, forward, back.")
+    s.lines += ["0 key forward", "2500 key forward", "5000 key back"]
+    s.write("keys.gesture")
+
 
 if __name__ == "__main__":
     main()

@@ -68,4 +68,5 @@ replay peek single 0 0 1
 replay bookmark b 6 0 6
 replay swipe_away a 3 0 4
 replay stack b 5 0 5
+replay keys b 2 1 1
 finish
