@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: build folio on the host and render the bundled page-turn tour of the sample book
 # (assets/sample, gesture assets/sample/tour.gesture: a turn forward, a peek, a turn back) headless
-# through sim -> mesh -> render -> display, to PNG frames and a contact sheet under
+# through the reader -> sim -> mesh -> render -> display, to PNG frames and a contact sheet under
 # build/host/sample-frames/. Extra arguments go to folio (e.g. --size 1404x1872 --eink gray16).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -26,5 +26,7 @@ if [ ! -x "$folio" ]; then
 fi
 out=build/host/sample-frames
 rm -rf "$out"
+# The tour starts where the book opens (a state file of its own, new each run), not where an
+# earlier run left the reading position.
 exec "$folio" --book "$book" --headless --gesture "$gesture" --frames-out "$out" --size 936x702 \
-  --contact-sheet "$out/contact-sheet.png" "$@" </dev/null
+  --contact-sheet "$out/contact-sheet.png" --state "$out/tour.pos" "$@" </dev/null

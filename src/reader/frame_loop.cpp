@@ -60,6 +60,7 @@ FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refr
     renderer_.prefetch(mesh_, 1);  // a frame with nothing to draw gets the next pages ready
   }
   first_ = false;
+  moved_ = r.changed;
   return r;
 }
 

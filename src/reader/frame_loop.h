@@ -49,8 +49,9 @@ class FrameLoop {
   FrameResult frame(double now_ms, input::TouchSource& input, bool refresh = false);
 
   // The next frame would change something (the reader is busy, the first frame is not drawn
-  // yet). False: block until input, a timer (nextDeadlineMs) or a signal.
-  bool busy() const { return first_ || reader_.busy(); }
+  // yet, or the last frame moved: a still frame must follow a moving one, where the e-ink policy
+  // draws its rest update). False: block until input, a timer (nextDeadlineMs) or a signal.
+  bool busy() const { return first_ || moved_ || reader_.busy(); }
   double nextDeadlineMs() const { return reader_.nextDeadlineMs(); }
 
   // Work for a loop at rest: uploads one page texture a turn either way would show next.
@@ -67,6 +68,7 @@ class FrameLoop {
   FrameLoopOptions o_;
   std::optional<eink::UpdatePolicy> policy_;
   bool first_ = true;
+  bool moved_ = false;  // the last frame changed the mesh
   std::array<input::TouchEvent, kMaxEventsPerRead> events_{};
 };
 

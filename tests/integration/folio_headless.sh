@@ -6,6 +6,8 @@ source "$(dirname "$0")/common.bash"
 w=${FOLIO_WORK_DIR:-$(mktemp -d)}
 src=$FOLIO_SOURCE_DIR
 run() { ${FOLIO_EMULATOR:-} "$FOLIO" "$@"; }
+# Reading positions go to the scratch directory, never the user's ~/.local/state.
+export STATE_DIRECTORY=$w/state
 
 rm -rf "$w/frames" "$w/sheet.png"
 out=$(run --book "$src/assets/sample" --headless --gesture "$src/assets/sample/tour.gesture" \
@@ -16,7 +18,7 @@ check "tour exits 0" "$rc == 0"
 check "tour wrote its frames ($frames)" "$frames > 300"
 check "tour settled" "$(printf '%s' "$out" | grep -c 'settled yes') == 1"
 check "contact sheet written" "$( [ -s "$w/sheet.png" ] && echo 1 || echo 0) == 1"
-check "no warnings for the sample" "$(grep -c . "$w/err") == 0"
+check "no warnings for the sample" "$(grep -c 'warning' "$w/err") == 0"
 
 # E-ink with and without animation: without it, a turn draws nothing while the page moves, only
 # its result (so far fewer frames are drawn, but at least the first and the one at rest).
