@@ -58,3 +58,6 @@ endif()
 if(FOLIO_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# cmake --install and the .deb (cpack): the binaries, the kiosk unit, the sample book, the README.
+include(cmake/packaging.cmake)

@@ -16,12 +16,14 @@ host_pkgs=(cmake ninja-build pkg-config g++ clang libclang-rt-14-dev libeigen3-d
            libbenchmark-dev ccache valgrind time
            # display, rendering (Mesa's llvmpipe for headless EGL), images, the sample book's fonts
            libdrm-dev libgbm-dev libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
-           libpng-dev libjpeg62-turbo-dev libfreetype-dev fonts-dejavu-core poppler-utils)
+           libpng-dev libjpeg62-turbo-dev libfreetype-dev fonts-dejavu-core poppler-utils
+           # the kiosk unit's test (systemd-analyze verify); dpkg-deb for the .deb's test is in dpkg
+           systemd)
 cross_libs=(libgtest-dev libdrm-dev libgbm-dev libegl-dev libgles-dev libpng-dev libjpeg62-turbo-dev)
 cross_pkgs=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user qemu-user-static
             "${cross_libs[@]/%/:arm64}" "${cross_libs[@]/%/:armhf}")
 # Commands the build and test scripts call; checked after installing.
-host_cmds=(cmake ninja pkg-config g++ clang++ timeout)
+host_cmds=(cmake ninja pkg-config g++ clang++ timeout systemd-analyze cpack dpkg-deb)
 cross_cmds=(aarch64-linux-gnu-g++ arm-linux-gnueabihf-g++ qemu-aarch64-static qemu-arm-static)
 
 need=()

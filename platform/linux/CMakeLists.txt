@@ -27,3 +27,7 @@ if(TARGET folio_kms)
 endif()
 set_target_properties(folio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS folio)
+# folio-touch (decode, synth, record evemu recordings) is installed with folio when it is built.
+if(TARGET folio-touch)
+  install(TARGETS folio-touch)
+endif()

@@ -5,9 +5,10 @@
 # with these environment variables:
 #   FOLIO_SIM         absolute path of the built folio-sim
 #   FOLIO, FOLIO_BENCH, FOLIO_PACK   folio (the reader), folio-bench and folio-pack, when built
+#   FOLIO_TOUCH       folio-touch (evemu recordings: decode, synth, record), when built
 #   FOLIO_TYPESET     folio-typeset (host builds with FreeType)
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
-#   FOLIO_BINARY_DIR  the build tree
+#   FOLIO_BINARY_DIR  the build tree (FOLIO_BUILD_DIR: the same; package.sh runs cpack there)
 #   FOLIO_WORK_DIR    the scratch directory (= working directory)
 #   FOLIO_EMULATOR    command prefix to run target binaries: empty on a host build,
 #                     "qemu-aarch64-static -L /usr/aarch64-linux-gnu" (etc.) on a cross build.
@@ -43,9 +44,11 @@ function(folio_integration_test name script)
     "FOLIO_SIM=$<TARGET_FILE:folio-sim>"
     "FOLIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "FOLIO_BINARY_DIR=${PROJECT_BINARY_DIR}"
+    "FOLIO_BUILD_DIR=${PROJECT_BINARY_DIR}"
     "FOLIO_WORK_DIR=${work}"
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
-  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO folio-typeset:FOLIO_TYPESET)
+  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO folio-typeset:FOLIO_TYPESET
+             folio-touch:FOLIO_TOUCH)
     string(REPLACE ":" ";" pair ${pair})
     list(GET pair 0 tool)
     list(GET pair 1 var)
