@@ -74,11 +74,11 @@ void Reader::apply(const input::Intent& in) {
       break;
     case input::IntentKind::Release:
       hand_.lift(kHand);
-      holding_ = false;
+      holding_ = hold_made_page_ = false;
       break;
     case input::IntentKind::Cancel:
       hand_.cancel(kHand);
-      holding_ = false;
+      holding_ = hold_made_page_ = false;
       break;
     case input::IntentKind::Tap:
       if (in.x >= kForwardZone) startTurn(true, in.t_ms);
