@@ -276,7 +276,7 @@ void EvemuReader::parseDescription() {
   if (!have_name || !have_mask) {
     fail(std::string("no device description (") + (have_name ? "" : "N: ") +
          (have_name || have_mask ? "" : "and ") + (have_mask ? "" : "B: ") +
-         "lines) before this line: not an evemu recording, or a truncated one");
+         "lines): not an evemu recording, or a truncated one");
   }
   for (unsigned code = 0; code < ABS_CNT; ++code) {
     if (caps_.has(EV_ABS, code) && !abs_lines.test(code))

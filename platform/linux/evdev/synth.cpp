@@ -170,16 +170,18 @@ class Writer {
     emit(EV_ABS, ABS_MT_SLOT, s);
   }
 
-  void pointerEmulation() {
+  // BTN_TOUCH while anything touches (`palm`: a palm reported in this frame does too), and
+  // ABS_X/ABS_Y of the lowest slot down.
+  void pointerEmulation(bool palm = false) {
     int lowest = -1;
     for (int s = 0; s < input::kTouchSlots && lowest < 0; ++s)
       if (slots_[static_cast<std::size_t>(s)].down) lowest = s;
-    const bool touching = lowest >= 0;
+    const bool touching = lowest >= 0 || palm;
     if (caps_.has(EV_KEY, BTN_TOUCH) && touching != btn_touch_) {
       btn_touch_ = touching;
       emit(EV_KEY, BTN_TOUCH, touching);
     }
-    if (touching && caps_.has(EV_ABS, ABS_X) && caps_.has(EV_ABS, ABS_Y)) {
+    if (lowest >= 0 && caps_.has(EV_ABS, ABS_X) && caps_.has(EV_ABS, ABS_Y)) {
       const Slot& s = slots_[static_cast<std::size_t>(lowest)];
       emitAbs(ABS_X, s.x, st_x_);
       emitAbs(ABS_Y, s.y, st_y_);
@@ -271,10 +273,11 @@ class Writer {
         s.cancel_now = true;
       }
     }
-    bool any = false;
+    bool any = false, palm = false;
     for (int i = 0; i < input::kTouchSlots; ++i) {
       Slot& s = slots_[static_cast<std::size_t>(i)];
       if (!s.down && !s.cancel_now) continue;
+      palm = palm || s.cancel_now;
       if (caps_.has(EV_ABS, ABS_MT_TRACKING_ID)) emit(EV_ABS, ABS_MT_TRACKING_ID, i);
       emit(EV_ABS, ABS_MT_POSITION_X, s.x);
       emit(EV_ABS, ABS_MT_POSITION_Y, s.y);
@@ -284,7 +287,7 @@ class Writer {
       any = true;
     }
     if (!any) emit(EV_SYN, SYN_MT_REPORT, 0);  // the empty frame: nothing touches
-    pointerEmulation();
+    pointerEmulation(palm);
     syn();
   }
 

@@ -447,12 +447,15 @@ std::span<const TouchEvent> TouchDecoder::resync(const DeviceState& state, std::
   if (protocol_ == Protocol::MultitouchB) {
     for (int i = 0; i < num_slots_; ++i) {
       Slot& s = slots_[static_cast<std::size_t>(i)];
-      for (int a = 0; a < kMtAxisCount; ++a) {
-        if (!mt_has_[static_cast<std::size_t>(a)]) continue;
-        const std::int32_t v = state.slots[static_cast<std::size_t>(a)][static_cast<std::size_t>(i)];
-        if (a == kTid) setTrackingId(s, v);
-        else s.v[a] = v;
-      }
+      const auto value = [&](int a) { return state.slots[static_cast<std::size_t>(a)][static_cast<std::size_t>(i)]; };
+      // A contact that ended during the drop lifted where the kernel last saw it (its slot keeps
+      // those values); one replaced by a new id lifted where we last saw it.
+      const std::int32_t id = mt_has_[kTid] ? value(kTid) : s.v[kTid];
+      const bool replaced = id >= 0 && s.v[kTid] >= 0 && id != s.v[kTid];
+      if (replaced) setTrackingId(s, id);
+      for (int a = 1; a < kMtAxisCount; ++a)
+        if (mt_has_[static_cast<std::size_t>(a)]) s.v[a] = value(a);
+      if (!replaced) setTrackingId(s, id);
     }
     const std::int32_t cs = state.abs[ABS_MT_SLOT];
     cur_slot_ = cs >= 0 && cs < num_slots_ ? cs : -1;
