@@ -6,6 +6,7 @@
 #   FOLIO_SIM         absolute path of the built folio-sim
 #   FOLIO, FOLIO_BENCH, FOLIO_PACK   folio (the reader), folio-bench and folio-pack, when built
 #   FOLIO_TYPESET     folio-typeset (host builds with FreeType)
+#   FOLIO_TOUCH       folio-touch (evemu decode/synth/record), when built
 #   FOLIO_SOURCE_DIR  the source tree (assets/, tests/data/)
 #   FOLIO_BINARY_DIR  the build tree
 #   FOLIO_WORK_DIR    the scratch directory (= working directory)
@@ -45,7 +46,8 @@ function(folio_integration_test name script)
     "FOLIO_BINARY_DIR=${PROJECT_BINARY_DIR}"
     "FOLIO_WORK_DIR=${work}"
     "FOLIO_EMULATOR=${FOLIO_EMULATOR_CMD}")
-  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO folio-typeset:FOLIO_TYPESET)
+  foreach(pair folio-bench:FOLIO_BENCH folio-pack:FOLIO_PACK folio:FOLIO folio-typeset:FOLIO_TYPESET
+               folio-touch:FOLIO_TOUCH)
     string(REPLACE ":" ";" pair ${pair})
     list(GET pair 0 tool)
     list(GET pair 1 var)
