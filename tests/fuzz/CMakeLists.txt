@@ -82,3 +82,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_gesture.cpp)
     folio_fuzz_target(fuzz_gesture fuzz_gesture.cpp folio_input)
   endif()
 endif()
+# fuzz_evdev: the evemu reader and the evdev decoder (folio_evdev links only folio_touch and
+# folio_core, so no simulation templates are built for it).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_evdev.cpp AND TARGET folio_evdev)
+  folio_fuzz_target(fuzz_evdev fuzz_evdev.cpp folio_evdev)
+endif()

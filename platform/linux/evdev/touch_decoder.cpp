@@ -10,7 +10,7 @@ namespace {
 using input::TouchEvent;
 using input::TouchKind;
 
-constexpr int kTid = 0, kX = 1, kY = 2, kTool = 3, kPressure = 4, kDistance = 5, kMajor = 6;
+constexpr int kTid = 0, kX = 1, kY = 2, kTool = 3, kPressure = 4, kDistance = 5;  // kMtAxes[6]: ABS_MT_TOUCH_MAJOR
 // Protocol A: a contact that moved further than this (normalized, untransformed) between two
 // frames is taken for a lift and a new touch.
 constexpr double kMaxJump2 = 0.2 * 0.2;
