@@ -12,7 +12,7 @@
 namespace folio::test {
 namespace {
 
-TEST(ProtocolB, SeveralSlots) {
+TEST(EvdevProtocolB, SeveralSlots) {
   Events e;
   e.at(0).slot(0).tid(10).xy(100, 200).key(BTN_TOUCH, 1).st(100, 200).syn();
   e.at(10).slot(1).tid(11).xy(500, 600).syn();
@@ -32,7 +32,7 @@ TEST(ProtocolB, SeveralSlots) {
             "50 up 2 0.8 0.85\n");
 }
 
-TEST(ProtocolB, FirstFrameIsInTheDevicesCurrentSlot) {
+TEST(EvdevProtocolB, FirstFrameIsInTheDevicesCurrentSlot) {
   DeviceCaps caps = panelB();
   caps.abs[ABS_MT_SLOT].value = 3;  // EVIOCGABS(ABS_MT_SLOT).value / the recording's "# Value"
   Events e;
@@ -41,7 +41,7 @@ TEST(ProtocolB, FirstFrameIsInTheDevicesCurrentSlot) {
   EXPECT_EQ(decode(caps, e), "0 down 3 0.25 0.75\n8 up 3 0.25 0.75\n");
 }
 
-TEST(ProtocolB, SlotEndedWithoutSlotEvent) {
+TEST(EvdevProtocolB, SlotEndedWithoutSlotEvent) {
   Events e;
   e.at(0).slot(4).tid(1).xy(100, 100).syn();
   e.at(5).slot(1).tid(2).xy(200, 200).syn();
@@ -54,7 +54,7 @@ TEST(ProtocolB, SlotEndedWithoutSlotEvent) {
             "15 up 4 0.1 0.1\n");
 }
 
-TEST(ProtocolB, TrackingIdChangeIsUpThenDown) {
+TEST(EvdevProtocolB, TrackingIdChangeIsUpThenDown) {
   Events e;
   e.at(0).slot(0).tid(5).xy(100, 100).syn();
   e.at(10).xy(150, 150).tid(6).xy(800, 800).syn();  // N -> M without -1 in between
@@ -66,7 +66,7 @@ TEST(ProtocolB, TrackingIdChangeIsUpThenDown) {
             "20 up 0 0.8 0.8\n");
 }
 
-TEST(ProtocolB, DoubleMinusOneAndRepeatedIdAreDropped) {
+TEST(EvdevProtocolB, DoubleMinusOneAndRepeatedIdAreDropped) {
   Events e;
   e.at(0).slot(0).tid(-1).syn();
   e.at(5).tid(3).xy(300, 300).syn();
@@ -81,7 +81,7 @@ TEST(ProtocolB, DoubleMinusOneAndRepeatedIdAreDropped) {
             "25 move 0 0.41 0.4\n");
 }
 
-TEST(ProtocolB, SlotsOutOfRangeAreIgnored) {
+TEST(EvdevProtocolB, SlotsOutOfRangeAreIgnored) {
   Events e;
   e.at(0).slot(7).tid(9).xy(500, 500).syn();  // the panel has slots 0..4
   e.at(5).slot(-1).tid(10).xy(100, 100).syn();
@@ -90,7 +90,7 @@ TEST(ProtocolB, SlotsOutOfRangeAreIgnored) {
   EXPECT_EQ(decode(panelB(5), e), "10 down 2 0.2 0.2\n15 move 2 0.25 0.2\n");
 }
 
-TEST(ProtocolB, NeverTakesPositionsFromSingleTouchAxes) {
+TEST(EvdevProtocolB, NeverTakesPositionsFromSingleTouchAxes) {
   Events e;
   e.at(0).slot(0).tid(1).xy(100, 100).key(BTN_TOUCH, 1).st(900, 900).syn();
   e.at(10).st(800, 800).syn();
@@ -99,7 +99,7 @@ TEST(ProtocolB, NeverTakesPositionsFromSingleTouchAxes) {
   EXPECT_EQ(decode(panelB(), e), "0 down 0 0.1 0.1\n30 up 0 0.1 0.1\n");
 }
 
-TEST(ProtocolB, MoreContactsThanOutputSlotsWaitForAFreeOne) {
+TEST(EvdevProtocolB, MoreContactsThanOutputSlotsWaitForAFreeOne) {
   Events e;
   e.at(0);
   for (int s = 0; s < 11; ++s) e.slot(s).tid(100 + s).xy(50 * s, 500);
@@ -111,7 +111,7 @@ TEST(ProtocolB, MoreContactsThanOutputSlotsWaitForAFreeOne) {
             "10 up 3 0.15 0.5\n10 down 3 0.5 0.5\n");  // device slot 10 gets the freed output slot
 }
 
-TEST(ProtocolA, EmptyFramesLiftEverything) {
+TEST(EvdevProtocolA, EmptyFramesLiftEverything) {
   Events e;
   e.at(0).xy(100, 100).mt().xy(900, 900).mt().key(BTN_TOUCH, 1).syn();
   e.at(10).xy(110, 110).mt().xy(890, 890).mt().syn();
@@ -132,7 +132,7 @@ TEST(ProtocolA, EmptyFramesLiftEverything) {
             "50 up 0 0.5 0.5\n");
 }
 
-TEST(ProtocolA, BtnTouchZeroAloneLiftsEverything) {
+TEST(EvdevProtocolA, BtnTouchZeroAloneLiftsEverything) {
   Events e;
   e.at(0).tid(0).xy(100, 100).mt().tid(1).xy(900, 900).mt().key(BTN_TOUCH, 1).syn();
   e.at(10).key(BTN_TOUCH, 0).syn();
@@ -148,7 +148,7 @@ TEST(ProtocolA, BtnTouchZeroAloneLiftsEverything) {
             "30 up 0 0.3 0.3\n");
 }
 
-TEST(ProtocolA, TrackingIdsKeepContactsApart) {
+TEST(EvdevProtocolA, TrackingIdsKeepContactsApart) {
   Events e;
   e.at(0).tid(7).xy(100, 100).mt().tid(8).xy(120, 120).mt().syn();
   e.at(10).tid(8).xy(110, 110).mt().tid(7).xy(130, 130).mt().syn();  // they cross
@@ -161,7 +161,7 @@ TEST(ProtocolA, TrackingIdsKeepContactsApart) {
             "20 up 7 0.13 0.13\n");
 }
 
-TEST(ProtocolA, TouchMajorZeroJumpsAndKeyFrames) {
+TEST(EvdevProtocolA, TouchMajorZeroJumpsAndKeyFrames) {
   DeviceCaps caps = panelA();
   caps.set(EV_KEY, KEY_PAGEDOWN);
   Events e;
@@ -183,7 +183,7 @@ TEST(ProtocolA, TouchMajorZeroJumpsAndKeyFrames) {
             "50 cancel 0 0.9 0.9\n");
 }
 
-TEST(SingleTouch, BtnTouch) {
+TEST(EvdevSingleTouch, BtnTouch) {
   Events e;
   e.at(0).st(100, 200).key(BTN_TOUCH, 1).syn();
   e.at(10).abs(ABS_X, 150).syn();
@@ -192,7 +192,7 @@ TEST(SingleTouch, BtnTouch) {
   EXPECT_EQ(decode(panelSingle(), e), "0 down 0 0.1 0.2\n10 move 0 0.15 0.2\n20 up 0 0.15 0.2\n");
 }
 
-TEST(SingleTouch, AbsolutePointerWithBtnLeft) {
+TEST(EvdevSingleTouch, AbsolutePointerWithBtnLeft) {
   DeviceCaps caps = panelSingle(BTN_LEFT);  // QEMU's usb/virtio tablet
   caps.set(EV_KEY, BTN_RIGHT);
   caps.set(EV_REL, REL_WHEEL);
@@ -206,7 +206,7 @@ TEST(SingleTouch, AbsolutePointerWithBtnLeft) {
   EXPECT_EQ(decode(caps, e), "10 down 0 0.3 0.4\n20 move 0 0.35 0.4\n30 up 0 0.35 0.4\n");
 }
 
-TEST(Pen, HoverThenContactSingleTouch) {
+TEST(EvdevPen, HoverThenContactSingleTouch) {
   DeviceCaps caps = panelSingle();
   caps.set(EV_KEY, BTN_TOOL_PEN);
   axis(caps, ABS_PRESSURE, 0, 2047);
@@ -222,7 +222,7 @@ TEST(Pen, HoverThenContactSingleTouch) {
   EXPECT_EQ(decode(caps, e), "20 down 0 0.2 0.2\n30 move 0 0.25 0.2\n40 up 0 0.25 0.2\n");
 }
 
-TEST(Pen, HoverThenContactMultitouch) {
+TEST(EvdevPen, HoverThenContactMultitouch) {
   DeviceCaps caps = panelB();
   axis(caps, ABS_MT_PRESSURE, 0, 255);
   axis(caps, ABS_MT_DISTANCE, 0, 10);
@@ -237,7 +237,7 @@ TEST(Pen, HoverThenContactMultitouch) {
   EXPECT_EQ(decode(caps, e), "20 down 0 0.1 0.1\n30 up 0 0.1 0.1\n60 down 1 0.5 0.5\n");
 }
 
-TEST(Palm, NeverGrabsAndCancelsAContactThatBecomesOne) {
+TEST(EvdevPalm, NeverGrabsAndCancelsAContactThatBecomesOne) {
   Events e;
   e.at(0).slot(0).tid(1).abs(ABS_MT_TOOL_TYPE, MT_TOOL_PALM).xy(100, 100).syn();
   e.at(10).xy(150, 150).abs(ABS_MT_TOOL_TYPE, MT_TOOL_FINGER).syn();  // still that palm
@@ -249,7 +249,7 @@ TEST(Palm, NeverGrabsAndCancelsAContactThatBecomesOne) {
   EXPECT_EQ(decode(panelB(), e), "20 down 1 0.5 0.5\n30 cancel 1 0.5 0.5\n60 down 1 0.7 0.7\n");
 }
 
-TEST(PageKeys, PressOnlyNoAutorepeat) {
+TEST(EvdevPageKeys, PressOnlyNoAutorepeat) {
   Events e;
   e.at(0).key(KEY_PAGEDOWN, 1).syn();
   e.at(5).key(KEY_PAGEDOWN, 2).syn();  // autorepeat: a held key turns one leaf
@@ -263,7 +263,7 @@ TEST(PageKeys, PressOnlyNoAutorepeat) {
             "0 key forward\n20 key back\n30 key forward\n30 key back\n35 key back\n35 key forward\n");
 }
 
-TEST(PageKeys, AfterTheFramesTouches) {
+TEST(EvdevPageKeys, AfterTheFramesTouches) {
   DeviceCaps caps = panelB();
   caps.set(EV_KEY, KEY_NEXT);
   Events e;
@@ -271,7 +271,7 @@ TEST(PageKeys, AfterTheFramesTouches) {
   EXPECT_EQ(decode(caps, e), "0 down 0 0.1 0.1\n0 key forward\n");
 }
 
-TEST(Transform, AllEight) {
+TEST(EvdevTransform, AllEight) {
   DeviceCaps caps = panelB(10, 1000, 2000);  // x and y ranges differ: the swap takes them along
   Events e;
   e.at(0).slot(0).tid(1).xy(100, 1500).syn();
@@ -294,7 +294,7 @@ TEST(Transform, AllEight) {
   }
 }
 
-TEST(Timestamps, BackwardsAreClamped) {
+TEST(EvdevTimestamps, BackwardsAreClamped) {
   Events e;
   e.at(100).slot(0).tid(1).xy(100, 100).syn();
   e.at(50).xy(200, 200).syn();
@@ -304,7 +304,7 @@ TEST(Timestamps, BackwardsAreClamped) {
             "100 down 0 0.1 0.1\n100 move 0 0.2 0.2\n120 move 0 0.3 0.3\n120 up 0 0.3 0.3\n");
 }
 
-TEST(ExtremeAxes, NeverNaNNeverOutOfRange) {
+TEST(EvdevExtremeAxes, NeverNaNNeverOutOfRange) {
   DeviceCaps caps = panelB();
   caps.abs[ABS_MT_POSITION_X].minimum = INT_MIN;
   caps.abs[ABS_MT_POSITION_X].maximum = INT_MAX;
@@ -340,7 +340,7 @@ TEST(ExtremeAxes, NeverNaNNeverOutOfRange) {
   EXPECT_EQ(decode(upside, s), "0 down 0 0.5 1\n1 move 0 0.5 0\n");
 }
 
-TEST(SynDropped, ARecordingDiscardsToTheNextReportAndGoesOn) {
+TEST(EvdevSynDropped, ARecordingDiscardsToTheNextReportAndGoesOn) {
   TouchDecoder d(panelB(), {});
   Events e;
   e.at(0).slot(0).tid(1).xy(100, 100).syn();
@@ -357,7 +357,7 @@ TEST(SynDropped, ARecordingDiscardsToTheNextReportAndGoesOn) {
   EXPECT_EQ(text(out), "0 down 0 0.1 0.1\n20 move 0 0.2 0.2\n");
 }
 
-TEST(Decoder, NoAllocationPerEvent) {
+TEST(EvdevDecoder, NoAllocationPerEvent) {
   Events e;
   for (int i = 0; i < 200; ++i) {
     e.at(i).slot(i % 3).tid(i % 7 == 0 ? -1 : 1 + i % 3).xy(i * 3, 1000 - i * 2).syn();

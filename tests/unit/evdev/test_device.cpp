@@ -84,13 +84,13 @@ DeviceCaps accelerometer() {
   return c;
 }
 
-TEST(Device, InputEventLayoutOfThisPlatform) {
+TEST(EvdevDevice, InputEventLayoutOfThisPlatform) {
   // 24 bytes where long is 64-bit (aarch64, x86-64), 16 on 32-bit ARM: readEvents uses the
   // platform's struct and input_event_sec/usec, and so does the fake.
   EXPECT_EQ(sizeof(input_event), sizeof(long) == 8 ? 24u : 16u);
 }
 
-TEST(Device, DiscoveryTakesTouchAndPageKeyDevicesOnly) {
+TEST(EvdevDevice, DiscoveryTakesTouchAndPageKeyDevicesOnly) {
   Rig r;
   r.sys.add("/dev/input/event0", keyboard());
   r.sys.add("/dev/input/event1", mouse());
@@ -117,7 +117,7 @@ TEST(Device, DiscoveryTakesTouchAndPageKeyDevicesOnly) {
   EXPECT_EQ(r.pump(), "5 down 0 0.1 0.2\n");
 }
 
-TEST(Device, NoDeviceYetIsAWarningNotAnError) {
+TEST(EvdevDevice, NoDeviceYetIsAWarningNotAnError) {
   Rig r;
   r.open();
   ASSERT_EQ(r.warnings.size(), 1u);
@@ -129,7 +129,7 @@ TEST(Device, NoDeviceYetIsAWarningNotAnError) {
   EXPECT_EQ(r.fds(), 2);
 }
 
-TEST(Device, AnExplicitPathMustBeATouchOrPageKeyDevice) {
+TEST(EvdevDevice, AnExplicitPathMustBeATouchOrPageKeyDevice) {
   Rig r;
   r.sys.add("/dev/input/event1", mouse());
   r.sys.add("/dev/input/event3", touchpad());
@@ -150,7 +150,7 @@ TEST(Device, AnExplicitPathMustBeATouchOrPageKeyDevice) {
   EXPECT_EQ(r.fds(), 2);
 }
 
-TEST(Device, FirstFrameSlotAndContactsAlreadyDownComeFromTheIoctls) {
+TEST(EvdevDevice, FirstFrameSlotAndContactsAlreadyDownComeFromTheIoctls) {
   Rig r;
   auto d = r.sys.add("/dev/input/event0", panelB());
   // Before we open: a finger rests in slot 2 and the kernel's current slot is 2.
@@ -168,7 +168,7 @@ TEST(Device, FirstFrameSlotAndContactsAlreadyDownComeFromTheIoctls) {
   EXPECT_EQ(r.pump(), "10 move 2 0.45 0.6\n");
 }
 
-TEST(Device, SynDroppedMidDragWhileASecondFingerHoldsAPage) {
+TEST(EvdevDevice, SynDroppedMidDragWhileASecondFingerHoldsAPage) {
   Rig r;
   auto d = r.sys.add("/dev/input/event0", panelB());
   r.open();
@@ -209,7 +209,7 @@ TEST(Device, SynDroppedMidDragWhileASecondFingerHoldsAPage) {
   EXPECT_EQ(r.pump(), "40 move 0 0.11 0.1\n50 up 0 0.11 0.1\n");
 }
 
-TEST(Device, SynDroppedWithAReplacedTrackingId) {
+TEST(EvdevDevice, SynDroppedWithAReplacedTrackingId) {
   Rig r;
   auto d = r.sys.add("/dev/input/event0", panelB());
   r.open();
@@ -225,7 +225,7 @@ TEST(Device, SynDroppedWithAReplacedTrackingId) {
   EXPECT_EQ(r.pump(), "10 up 1 0.5 0.5\n10 down 1 0.3 0.3\n");
 }
 
-TEST(Device, EnodevCancelsThenTheDeviceComesBack) {
+TEST(EvdevDevice, EnodevCancelsThenTheDeviceComesBack) {
   Rig r;
   auto d = r.sys.add("/dev/input/event0", panelB());
   r.open();
@@ -265,7 +265,7 @@ TEST(Device, EnodevCancelsThenTheDeviceComesBack) {
   EXPECT_EQ(r.pump(), "40 move 0 0.35 0.3\n");
 }
 
-TEST(Device, RevokedFdIsCancelledAndReopenedOnAttribChange) {
+TEST(EvdevDevice, RevokedFdIsCancelledAndReopenedOnAttribChange) {
   Rig r;
   auto d = r.sys.add("/dev/input/event5", panelSingle());
   r.open("/dev/input/event5");
@@ -283,7 +283,7 @@ TEST(Device, RevokedFdIsCancelledAndReopenedOnAttribChange) {
   EXPECT_EQ(r.fds(), 2);
 }
 
-TEST(Device, RealtimeStampsAreConvertedWhenTheClockIsRefused) {
+TEST(EvdevDevice, RealtimeStampsAreConvertedWhenTheClockIsRefused) {
   Rig r;
   auto d = r.sys.add("/dev/input/event0", panelB());
   d->refuse_clock = true;
@@ -324,7 +324,7 @@ TEST(Device, RealtimeStampsAreConvertedWhenTheClockIsRefused) {
   EXPECT_EQ(r.pump(), "120 move 0 0.2 0.1\n120 move 0 0.3 0.1\n");
 }
 
-TEST(Device, ReadsInBatchesUntilEmpty) {
+TEST(EvdevDevice, ReadsInBatchesUntilEmpty) {
   Rig r;
   auto d = r.sys.add("/dev/input/event0", panelB());
   r.open();
@@ -337,7 +337,7 @@ TEST(Device, ReadsInBatchesUntilEmpty) {
   EXPECT_NE(out.find("0 move 0 0.3 0\n"), std::string::npos);
 }
 
-TEST(Device, TwoPanelsShareTheOutputSlots) {
+TEST(EvdevDevice, TwoPanelsShareTheOutputSlots) {
   Rig r;
   auto a = r.sys.add("/dev/input/event0", panelB());
   auto b = r.sys.add("/dev/input/event1", panelSingle());
@@ -353,7 +353,7 @@ TEST(Device, TwoPanelsShareTheOutputSlots) {
   EXPECT_EQ(r.pump(), "0 up 0 0.1 0.1\n0 up 1 0.9 0\n");
 }
 
-TEST(Device, WithoutInotifyItWarnsAndStillReads) {
+TEST(EvdevDevice, WithoutInotifyItWarnsAndStillReads) {
   Rig r;
   r.sys.inotify_ok = false;
   auto d = r.sys.add("/dev/input/event0", panelB());

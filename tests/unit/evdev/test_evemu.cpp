@@ -43,7 +43,7 @@ std::string errorOf(const std::string& text, const std::string& name = "t.evemu"
   return "no error";
 }
 
-TEST(Evemu, ReadsDescriptionValuesAndEvents) {
+TEST(EvdevEvemu, ReadsDescriptionValuesAndEvents) {
   const std::string rec = std::string(kHeader) +
                           "################################\n"
                            "E: 0.000001 0003 0039 0007\t# EV_ABS / ABS_MT_TRACKING_ID   7\n"
@@ -76,7 +76,7 @@ TEST(Evemu, ReadsDescriptionValuesAndEvents) {
   EXPECT_EQ(text(decodeRecording(rec, "t.evemu", {}).events), "0 down 1 0.5 0.5\n20 up 1 0.5 0.5\n");
 }
 
-TEST(Evemu, DescribeOutputAndOldFormats) {
+TEST(EvdevEvemu, DescribeOutputAndOldFormats) {
   // evemu-describe (no events), 1.1-style A: lines without resolution, no "# EVEMU" line.
   const std::string text =
       "N: old panel\n"
@@ -103,7 +103,7 @@ TEST(Evemu, DescribeOutputAndOldFormats) {
   EXPECT_EQ(r.caps.vendor, 0x0eef);
 }
 
-TEST(Evemu, WrittenDescriptionReadsBack) {
+TEST(EvdevEvemu, WrittenDescriptionReadsBack) {
   DeviceCaps c = panelB(7, 1403, 1871);
   c.abs[ABS_MT_SLOT].value = 4;
   c.abs[ABS_MT_POSITION_X].resolution = 12;
@@ -125,7 +125,7 @@ TEST(Evemu, WrittenDescriptionReadsBack) {
   EXPECT_EQ(back.abs[ABS_MT_SLOT].value, 4);
 }
 
-TEST(Evemu, TruncatedOrGarbledFilesNameFileAndLine) {
+TEST(EvdevEvemu, TruncatedOrGarbledFilesNameFileAndLine) {
   const std::string h = kHeader;
   const std::string ok = "E: 0.000001 0003 0039 0007\nE: 0.000001 0000 0000 0000\n";
   EXPECT_EQ(errorOf(h + ok), "no error");

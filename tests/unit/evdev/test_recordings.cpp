@@ -39,9 +39,9 @@ const Recording kRecordings[] = {
     {"qemu-usb-tablet.scroll-up-down.evemu", Protocol::Single, 0, 0, nullptr},
 };
 
-class PublicRecording : public ::testing::TestWithParam<Recording> {};
+class EvdevPublicRecording : public ::testing::TestWithParam<Recording> {};
 
-TEST_P(PublicRecording, DecodesToSaneContacts) {
+TEST_P(EvdevPublicRecording, DecodesToSaneContacts) {
   const Recording& want = GetParam();
   const std::string path = std::string(FOLIO_SOURCE_DIR) + "/tests/data/evemu/" + want.file;
   const auto r = decodeRecording(ini::readTextFile(path), path, {});
@@ -82,7 +82,7 @@ TEST_P(PublicRecording, DecodesToSaneContacts) {
   EXPECT_EQ(parsed.size(), r.events.size());
 }
 
-INSTANTIATE_TEST_SUITE_P(Evemu, PublicRecording, ::testing::ValuesIn(kRecordings),
+INSTANTIATE_TEST_SUITE_P(Recordings, EvdevPublicRecording, ::testing::ValuesIn(kRecordings),
                          [](const ::testing::TestParamInfo<Recording>& p) {
                            std::string name;
                            for (const char* c = p.param.file; *c && *c != '.'; ++c)
@@ -90,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(Evemu, PublicRecording, ::testing::ValuesIn(kRecordings
                            return name + "_" + std::to_string(p.index);
                          });
 
-TEST(PublicRecording, TransformsMirrorTheSameContacts) {
+TEST(EvdevRecordingTransform, MirrorsTheSameContacts) {
   const std::string path = std::string(FOLIO_SOURCE_DIR) + "/tests/data/evemu/atmel-maxtouch.2-fingers-touch-release.evemu";
   const std::string text_in = ini::readTextFile(path);
   const auto plain = decodeRecording(text_in, path, {});

@@ -69,22 +69,22 @@ std::vector<input::TouchEvent> roundTrip(const DeviceCaps& caps, Protocol p, con
   return decodeRecording(rec, "synth.evemu", t).events;
 }
 
-TEST(Synth, RoundTripProtocolB) {
+TEST(EvdevSynth, RoundTripProtocolB) {
   const auto g = parseTouchScript(kTwoFingers, "g.gesture");
   expectSame(g, roundTrip(rangePanel(1000, 800, Protocol::MultitouchB), Protocol::MultitouchB, g), 1.0 / 800);
 }
 
-TEST(Synth, RoundTripProtocolA) {
+TEST(EvdevSynth, RoundTripProtocolA) {
   const auto g = parseTouchScript(kTwoFingers, "g.gesture");
   expectSame(g, roundTrip(rangePanel(1000, 800, Protocol::MultitouchA), Protocol::MultitouchA, g), 1.0 / 800);
 }
 
-TEST(Synth, RoundTripSingleTouch) {
+TEST(EvdevSynth, RoundTripSingleTouch) {
   const auto g = parseTouchScript(kOneFinger, "g.gesture");
   expectSame(g, roundTrip(rangePanel(4095, 4095, Protocol::Single), Protocol::Single, g), 1.0 / 4095);
 }
 
-TEST(Synth, RoundTripThroughEveryTransform) {
+TEST(EvdevSynth, RoundTripThroughEveryTransform) {
   const auto g = parseTouchScript(kTwoFingers, "g.gesture");
   for (int bits = 0; bits < 8; ++bits) {
     PanelTransform t;
@@ -96,7 +96,7 @@ TEST(Synth, RoundTripThroughEveryTransform) {
   }
 }
 
-TEST(Synth, RoundTripOnARealPanelsDescription) {
+TEST(EvdevSynth, RoundTripOnARealPanelsDescription) {
   const std::string path = std::string(FOLIO_SOURCE_DIR) + "/tests/data/evemu/atmel-maxtouch.2-fingers-touch-release.evemu";
   const DeviceCaps caps = platform::evdev::readEvemuDescription(path);
   const auto g = parseTouchScript(
@@ -105,7 +105,7 @@ TEST(Synth, RoundTripOnARealPanelsDescription) {
   expectSame(g, roundTrip(caps, Protocol::MultitouchA, g), 1.0 / 479);
 }
 
-TEST(Synth, WritesWhatTheKernelWould) {
+TEST(EvdevSynth, WritesWhatTheKernelWould) {
   const auto g = parseTouchScript("0 down 0 0.5 0.5\n10 move 0 0.5 0.6\n20 up 0 0.5 0.6\n", "g.gesture");
   const std::string rec = synthesize(rangePanel(100, 100, Protocol::MultitouchB), Protocol::MultitouchB, {}, g, "g");
   const std::string events = rec.substr(rec.find("E: "));
@@ -134,7 +134,7 @@ std::string synthError(const DeviceCaps& caps, Protocol p, const char* gesture) 
   return "no error";
 }
 
-TEST(Synth, WhatAPanelCannotExpressNamesTheLine) {
+TEST(EvdevSynth, WhatAPanelCannotExpressNamesTheLine) {
   EXPECT_EQ(synthError(rangePanel(10, 10, Protocol::Single), Protocol::Single,
                        "0 down 0 0.1 0.1\n5 down 1 0.2 0.2\n"),
             "g.gesture:2: protocol single has one contact: slot 1 goes down while slot 0 is down");
@@ -163,7 +163,7 @@ std::string scriptError(const char* text) {
   return "no error";
 }
 
-TEST(TouchScript, KeyAndCancelLines) {
+TEST(EvdevTouchScript, KeyAndCancelLines) {
   const auto s = parseTouchScript("0 down 3 0.5 0.5 # a comment\n1 key forward\n2 cancel 3 0.5 0.5\n3 down 3 0 1\n",
                                   "s.txt");
   ASSERT_EQ(s.size(), 4u);
