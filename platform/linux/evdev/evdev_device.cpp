@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "platform/linux/evdev/evemu.h"
 #include "platform/linux/evdev/touch_decoder.h"
 
 namespace folio::platform::evdev {
@@ -141,6 +142,47 @@ std::vector<std::string> listEventDevices(EvdevSys& sys, const std::string& dir)
   std::vector<std::string> paths;
   for (const auto& [k, n] : found) paths.push_back(dir + "/" + n);
   return paths;
+}
+
+int recordDevice(EvdevSys& sys, int fd, const std::string& path, const std::function<bool()>& stop,
+                 const std::function<void(const std::string&)>& write) {
+  DeviceCaps caps;
+  int r = queryCaps(sys, fd, caps);
+  if (r < 0) return r;
+  int clock = CLOCK_MONOTONIC;
+  const bool monotonic = sys.ioctl(fd, EVIOCSCLOCKID, &clock) >= 0;
+  DeviceState state;
+  if (queryState(sys, fd, caps, state) >= 0)
+    for (unsigned code = 0; code < ABS_CNT; ++code) caps.abs[code].value = state.abs[code];
+  std::string head = evemuDescription(caps);
+  head += "# Recorded by folio-touch record from " + path + (monotonic ? "" : " (clock: CLOCK_REALTIME)") + "\n";
+  head += "################################\n#      Waiting for events      #\n################################\n";
+  write(head);
+  std::string frame;  // handed on whole at its SYN_REPORT: a recording never ends inside a frame
+  bool started = false;
+  std::int64_t t0 = 0;
+  RawEvent batch[kBatch];
+  while (!stop()) {
+    const int w = sys.waitReadable(fd, -1);
+    if (w == -EINTR) continue;  // a signal: stop() decides
+    if (w < 0) return w;
+    const int n = readEvents(sys, fd, batch, kBatch);
+    if (n < 0) return n;
+    for (int i = 0; i < n; ++i) {
+      RawEvent e = batch[i];
+      if (!started) {
+        t0 = e.t_us;
+        started = true;
+      }
+      e.t_us = e.t_us >= t0 ? e.t_us - t0 : 0;
+      appendEvemuEvent(frame, e);
+      if (e.type == EV_SYN && e.code == SYN_REPORT) {
+        write(frame);
+        frame.clear();
+      }
+    }
+  }
+  return 0;
 }
 
 namespace {

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ class EvdevSys {
   virtual int inotifyAddWatch(int fd, const std::string& dir, std::uint32_t mask) = 0;
   // clock_gettime in microseconds.
   virtual std::int64_t nowUs(clockid_t clock) = 0;
+  // poll(2) for POLLIN on one fd: 1 readable, 0 timed out, -errno (-EINTR: a signal).
+  virtual int waitReadable(int fd, int timeout_ms) = 0;
 };
 
 EvdevSys& linuxEvdevSys();
@@ -43,5 +46,12 @@ int queryState(EvdevSys& sys, int fd, const DeviceCaps& caps, DeviceState& state
 // Reads up to `max` struct input_event (24 bytes on 64-bit, 16 on 32-bit ARM) in one read(2):
 // how many, 0 when none is ready (EAGAIN), or -errno (-ENODEV once the device is gone).
 int readEvents(EvdevSys& sys, int fd, RawEvent* out, int max);
+
+// folio-touch record: the evemu recording of the open device `fd` (its description, with the
+// current axis values, then its events with times from the first one), handed to `write` in
+// pieces, whole frames only, until stop() says so or the device fails. 0, or the -errno that
+// ended it (-ENODEV: unplugged).
+int recordDevice(EvdevSys& sys, int fd, const std::string& path, const std::function<bool()>& stop,
+                 const std::function<void(const std::string&)>& write);
 
 }  // namespace folio::platform::evdev

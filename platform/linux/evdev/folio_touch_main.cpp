@@ -2,7 +2,6 @@
 //   decode FILE     a recording -> the contacts as a gesture script
 //   synth GESTURE   a gesture script -> a recording of a panel (the inverse, for tests)
 //   record          a live device -> an evemu recording (so users can send theirs)
-#include <poll.h>
 #include <signal.h>
 
 #include <cerrno>
@@ -163,60 +162,26 @@ int record(const std::vector<std::string>& args) {
   const int fd = sys.open(device);
   if (fd < 0) throw InputError(device, 0, std::string("cannot open: ") + std::strerror(-fd));
   DeviceCaps caps;
-  int r = queryCaps(sys, fd, caps);
+  const int r = queryCaps(sys, fd, caps);
   if (r < 0) throw InputError(device, 0, std::string("not an evdev device: ") + std::strerror(-r));
-  int clock = CLOCK_MONOTONIC;
-  const bool monotonic = sys.ioctl(fd, EVIOCSCLOCKID, &clock) >= 0;
-  DeviceState state;
-  if (queryState(sys, fd, caps, state) >= 0)
-    for (unsigned code = 0; code < ABS_CNT; ++code) caps.abs[code].value = state.abs[code];
 
   struct sigaction sa {};
   sa.sa_handler = onSignal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);  // no SA_RESTART: poll returns EINTR
   sigaction(SIGTERM, &sa, nullptr);
-
-  std::string head = evemuDescription(caps);
-  head += "# Recorded by folio-touch record from " + device + (monotonic ? "" : " (clock: CLOCK_REALTIME)") + "\n";
-  head += "################################\n#      Waiting for events      #\n################################\n";
-  std::fwrite(head.data(), 1, head.size(), stdout);
-  std::fflush(stdout);
   std::fprintf(stderr, "%s: recording %s \"%s\" (protocol %s); Ctrl-C ends\n", kTool, device.c_str(),
                caps.name.c_str(), protocolName(protocolOf(caps)));
-
-  std::string frame;  // written whole at its SYN_REPORT, so a recording never ends inside a frame
-  bool started = false;
-  std::int64_t t0 = 0;
-  RawEvent batch[64];
+  const int end = recordDevice(
+      sys, fd, device, [] { return g_stop != 0; },
+      [](const std::string& piece) {
+        std::fwrite(piece.data(), 1, piece.size(), stdout);
+        std::fflush(stdout);
+      });
   int status = 0;
-  while (!g_stop) {
-    pollfd p{fd, POLLIN, 0};
-    const int pr = ::poll(&p, 1, -1);
-    if (pr < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    const int n = readEvents(sys, fd, batch, 64);
-    if (n < 0) {
-      std::fprintf(stderr, "%s: %s: %s; recording ends\n", kTool, device.c_str(), std::strerror(-n));
-      status = 1;
-      break;
-    }
-    for (int i = 0; i < n; ++i) {
-      RawEvent e = batch[i];
-      if (!started) {
-        t0 = e.t_us;
-        started = true;
-      }
-      e.t_us = e.t_us >= t0 ? e.t_us - t0 : 0;
-      appendEvemuEvent(frame, e);
-      if (e.type == EV_SYN && e.code == SYN_REPORT) {
-        std::fwrite(frame.data(), 1, frame.size(), stdout);
-        frame.clear();
-      }
-    }
-    std::fflush(stdout);
+  if (end < 0) {
+    std::fprintf(stderr, "%s: %s: %s; recording ends\n", kTool, device.c_str(), std::strerror(-end));
+    status = 1;
   }
   sys.close(fd);
   return status;

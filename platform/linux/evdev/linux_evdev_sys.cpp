@@ -1,6 +1,7 @@
 // The real system calls behind EvdevSys: a line each.
 #include <dirent.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/inotify.h>
 #include <sys/ioctl.h>
 #include <unistd.h>
@@ -49,6 +50,11 @@ class LinuxEvdevSys final : public EvdevSys {
     timespec ts{};
     ::clock_gettime(clock, &ts);
     return std::int64_t(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
+  }
+  int waitReadable(int fd, int timeout_ms) override {
+    pollfd p{fd, POLLIN, 0};
+    const int r = ::poll(&p, 1, timeout_ms);
+    return r >= 0 ? r : -errno;
   }
 };
 

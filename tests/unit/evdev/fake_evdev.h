@@ -254,6 +254,12 @@ class FakeEvdev final : public platform::evdev::EvdevSys {
     watched = dir;
     return 1;
   }
+  int waitReadable(int fd, int) override {  // never blocks: 0 means "nothing yet"
+    if (fd == kInotifyFd) return inotify_bytes.empty() ? 0 : 1;
+    FakeDevice* d = byFd(fd);
+    if (!d) return -EBADF;
+    return d->dead || !d->queue.empty() ? 1 : 0;
+  }
   std::int64_t nowUs(clockid_t clock) override {
     return clock == CLOCK_REALTIME ? mono_us + real_offset_us : mono_us;
   }

@@ -10,6 +10,7 @@
 #include "evdev_test_util.h"
 #include "fake_evdev.h"
 #include "platform/linux/evdev/evdev_device.h"
+#include "platform/linux/evdev/recording.h"
 
 namespace folio::test {
 namespace {
@@ -363,6 +364,36 @@ TEST(EvdevDevice, WithoutInotifyItWarnsAndStillReads) {
   EXPECT_EQ(r.fds(), 1);
   r.frame(*d, {{ABS_MT_TRACKING_ID, 1}, {ABS_MT_POSITION_X, 100}, {ABS_MT_POSITION_Y, 100}});
   EXPECT_EQ(r.pump(), "0 down 0 0.1 0.1\n");
+}
+
+TEST(EvdevDevice, RecordWritesWholeFramesThatDecodeBack) {
+  FakeEvdev sys;
+  auto d = sys.add("/dev/input/event0", panelB());
+  sys.lose(*d, EV_ABS, ABS_MT_SLOT, 2);  // the kernel's current slot: the description's Value
+  const int fd = sys.open(d->path);
+  ASSERT_GE(fd, 0);
+  sys.mono_us += 1'000'000;
+  sys.emit(*d, EV_ABS, ABS_MT_TRACKING_ID, 1);
+  sys.emit(*d, EV_ABS, ABS_MT_POSITION_X, 250);
+  sys.emit(*d, EV_ABS, ABS_MT_POSITION_Y, 500);
+  sys.emit(*d, EV_SYN, SYN_REPORT, 0);
+  sys.mono_us += 12'500;
+  sys.emit(*d, EV_ABS, ABS_MT_TRACKING_ID, -1);
+  sys.emit(*d, EV_SYN, SYN_REPORT, 0);
+  sys.emit(*d, EV_ABS, ABS_MT_POSITION_X, 300);  // a frame cut by the end of the recording
+  std::string out;
+  const int r = platform::evdev::recordDevice(
+      sys, fd, d->path, [&] { return d->queue.empty(); }, [&](const std::string& s) { out += s; });
+  EXPECT_EQ(r, 0);
+  EXPECT_NE(out.find("# Recorded by folio-touch record from /dev/input/event0\n"), std::string::npos);
+  EXPECT_NE(out.find("E: 0.012500 0000 0000 0000"), std::string::npos) << out;
+  const auto decoded = platform::evdev::decodeRecording(out, "rec.evemu", {});
+  EXPECT_EQ(text(decoded.events), "0 down 2 0.25 0.5\n12.5 up 2 0.25 0.5\n");
+
+  sys.unplug(*d);
+  EXPECT_EQ(platform::evdev::recordDevice(
+                sys, fd, d->path, [] { return false; }, [](const std::string&) {}),
+            -ENODEV);
 }
 
 }  // namespace
