@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "evdev_test_util.h"
 #include "fake_evdev.h"
+#include "support/alloc_counter.h"
 #include "platform/linux/evdev/evdev_device.h"
 #include "platform/linux/evdev/recording.h"
 
@@ -364,6 +365,20 @@ TEST(EvdevDevice, WithoutInotifyItWarnsAndStillReads) {
   EXPECT_EQ(r.fds(), 1);
   r.frame(*d, {{ABS_MT_TRACKING_ID, 1}, {ABS_MT_POSITION_X, 100}, {ABS_MT_POSITION_Y, 100}});
   EXPECT_EQ(r.pump(), "0 down 0 0.1 0.1\n");
+}
+
+TEST(EvdevDevice, PumpAndReadAllocateNothing) {
+  Rig r;
+  auto d = r.sys.add("/dev/input/event0", panelB());
+  r.open();
+  r.frame(*d, {{ABS_MT_TRACKING_ID, 1}, {ABS_MT_POSITION_X, 0}, {ABS_MT_POSITION_Y, 0}});
+  for (int i = 1; i <= 200; ++i) r.frame(*d, {{ABS_MT_SLOT, i % 2}, {ABS_MT_TRACKING_ID, i % 5 ? 1 + i % 2 : -1}, {ABS_MT_POSITION_X, i}});
+  input::TouchEvent buf[512];
+  const long before = allocationCount();
+  r.source->pump();
+  const int n = r.source->read(1e300, buf, 512);
+  EXPECT_EQ(allocationCount() - before, 0);
+  EXPECT_GT(n, 200);
 }
 
 TEST(EvdevDevice, RecordWritesWholeFramesThatDecodeBack) {

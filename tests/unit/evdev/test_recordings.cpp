@@ -7,10 +7,12 @@
 #include <cmath>
 #include <map>
 
+#include "core/error.h"
 #include "core/ini.h"
 #include "evdev_test_util.h"
 #include "input/gesture_script.h"
 #include "platform/linux/evdev/recording.h"
+#include "platform/linux/evdev/touch_input.h"
 
 namespace folio::test {
 namespace {
@@ -101,6 +103,30 @@ TEST(EvdevRecordingTransform, MirrorsTheSameContacts) {
   for (std::size_t i = 0; i < plain.events.size(); ++i) {
     EXPECT_FLOAT_EQ(turned.events[i].x, 1.0f - plain.events[i].y);
     EXPECT_FLOAT_EQ(turned.events[i].y, plain.events[i].x);
+  }
+}
+
+TEST(EvdevOpenRecording, ReplaysTheDecodedEventsInVirtualTime) {
+  const std::string path = std::string(FOLIO_SOURCE_DIR) + "/tests/data/evemu/ep0430m09.2-fingers-touch-release.evemu";
+  PanelTransform t;
+  t.invert_y = true;
+  auto replay = platform::openRecording(path, t);
+  const auto want = decodeRecording(ini::readTextFile(path), path, t).events;
+  ASSERT_EQ(replay->events().size(), want.size());
+  EXPECT_EQ(text(replay->events()), text(want));
+  EXPECT_EQ(replay->lastEventMs(), want.back().t_ms);
+  input::TouchEvent buf[64];
+  EXPECT_EQ(replay->read(0.0, buf, 64), 2);  // both fingers land in the first frame (t = 0)
+  EXPECT_EQ(buf[1].kind, TouchKind::Down);
+  int n = 0;
+  while (!replay->finished()) n += replay->read(1e9, buf, 64);
+  EXPECT_EQ(n + 2, static_cast<int>(want.size()));
+  try {
+    platform::openRecording(path + ".missing", t);
+    FAIL() << "no error for a missing file";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_EQ(e.file(), path + ".missing");
   }
 }
 
