@@ -46,13 +46,13 @@ std::string errorOf(const std::string& text, const std::string& name = "t.evemu"
 TEST(EvdevEvemu, ReadsDescriptionValuesAndEvents) {
   const std::string rec = std::string(kHeader) +
                           "################################\n"
-                           "E: 0.000001 0003 0039 0007\t# EV_ABS / ABS_MT_TRACKING_ID   7\n"
-                           "E: 0.000001 0003 0035 0050\t# EV_ABS / ABS_MT_POSITION_X    50\n"
-                           "E: 0.000001 0003 0036 0100\n"
-                           "E: 0.000001 0000 0000 0000\t# ------------ SYN_REPORT (0) ---------- +0ms\n"
-                           "\n"
-                           "E: 0.020001 0003 0039 -001\n"
-                           "E: 0.020001 0000 0000 0000\n";
+                          "E: 0.000001 0003 0039 0007\t# EV_ABS / ABS_MT_TRACKING_ID   7\n"
+                          "E: 0.000001 0003 0035 0050\t# EV_ABS / ABS_MT_POSITION_X    50\n"
+                          "E: 0.000001 0003 0036 0100\n"
+                          "E: 0.000001 0000 0000 0000\t# ------------ SYN_REPORT (0) ---------- +0ms\n"
+                          "\n"
+                          "E: 0.020001 0003 0039 -001\n"
+                          "E: 0.020001 0000 0000 0000\n";
   EvemuReader reader(rec, "t.evemu");
   const DeviceCaps& c = reader.caps();
   EXPECT_EQ(c.name, "tiny");
