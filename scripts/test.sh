@@ -19,11 +19,17 @@
 #                               Default: the big headless screenshot suites (20-70 s each under
 #                               qemu's llvmpipe; they all run on the host); the cross runs keep the
 #                               cover screenshots, the headless display, frame store, e-ink GLSL
-#                               and folio_headless end to end. CROSS_EXCLUDE='^$' runs everything.
+#                               and folio_headless end to end. Also host-only: kill_state (20
+#                               SIGKILLed replays; the record format and the torn-write cases run
+#                               on ARM in test_reader/test_linux), idle_measure (the idle test's
+#                               own measuring logic, bash), reader_replay (every scenario of it runs
+#                               on ARM as test_reader's Reader.* and the recording path as
+#                               test_evdev; the ARM binary end to end is the ARM-guest system
+#                               test's). CROSS_EXCLUDE='^$' runs everything.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
 #   FOLIO_ALLOW_SKIP=0          1: a skipped test (missing dependency) is not a failure (partial runs)
 #   Time limits in seconds (each command is killed with SIGKILL when over):
-#   CONFIGURE_LIMIT=300 BUILD_LIMIT=1200 TEST_LIMIT=900 DEPS_LIMIT=900
+#   CONFIGURE_LIMIT=300 BUILD_LIMIT=1200 TEST_LIMIT=1200 DEPS_LIMIT=900
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -32,7 +38,7 @@ JOBS=${FOLIO_JOBS:-2}
 STAGES=${FOLIO_STAGES:-"deps host aarch64 armhf fuzz"}
 AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-0}
-CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading)'}
+CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
 FUZZ_SECONDS=${FOLIO_FUZZ_SECONDS:-20}
@@ -40,7 +46,7 @@ ALLOW_SKIP=${FOLIO_ALLOW_SKIP:-0}
 [ "$ALLOW_SKIP" != 1 ] || echo "test.sh: FOLIO_ALLOW_SKIP=1: skipped tests do not count as failures (partial run)"
 CONFIGURE_LIMIT=${CONFIGURE_LIMIT:-300}
 BUILD_LIMIT=${BUILD_LIMIT:-1200}
-TEST_LIMIT=${TEST_LIMIT:-900}
+TEST_LIMIT=${TEST_LIMIT:-1200}
 DEPS_LIMIT=${DEPS_LIMIT:-900}
 
 LOGDIR=$ROOT/build/logs

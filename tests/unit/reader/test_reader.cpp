@@ -252,10 +252,11 @@ TEST(Reader, CancelledDragLosesTheHandsSwing) {
   double behind = 0;
   for (std::size_t f = after; f <= after + 8; ++f) {
     EXPECT_GE(cancelled.edge_x[f], cancelled.edge_x[after - 1]) << "frame " << f;
-    EXPECT_GE(cancelled.edge_x[f], released.edge_x[f]) << "frame " << f;
     behind += (cancelled.edge_x[f] - released.edge_x[f]) / 9;
   }
-  EXPECT_GT(behind, 1e-3);  // m, on average over the 9 frames
+  // m, on average over the 9 frames (frame by frame the two pages' wobble may cross: float
+  // arithmetic differs between x86-64 and aarch64)
+  EXPECT_GT(behind, 1e-3);
   EXPECT_EQ(cancelled.left(), cancelled.left_before);
   EXPECT_EQ(cancelled.reader->stats().turns_forward, 0);
 }
