@@ -77,7 +77,8 @@ const char* kUsage =
     "    --state FILE          the reading position (default: $STATE_DIRECTORY, $XDG_STATE_HOME/folio,\n"
     "                          ~/.local/state/folio; one file per book)\n"
     "    --json                replays: one JSON line of results at the end\n"
-    "    --max-seconds S       replays: stop after S simulated seconds (default 30)\n"
+    "    --max-seconds S       replays: stop at most S simulated seconds after the last event\n"
+    "                          (default 30)\n"
     "    --quiet\n";
 
 [[noreturn]] void usageError(const std::string& what) { folio::tools::usageError("folio", what); }
@@ -272,7 +273,9 @@ int run(const Options& o) {
   // After every frame: save the position at rest after a turn, keep statistics, write frames.
   const bool keep_stats = replay != nullptr;
   const double dt_ms = folder.scene.sim.dt * 1e3;
-  const long max_frames = long(std::ceil(o.max_seconds * 1e3 / dt_ms));
+  // A replay ends at rest after its last event, or at most --max-seconds after it.
+  const double last_ms = replay ? std::max(0.0, replay->lastEventMs()) : 0.0;
+  const long max_frames = long(std::ceil((last_ms + o.max_seconds * 1e3) / dt_ms)) + 1;
   std::vector<double> render_ms, step_ms, draw_calls;
   if (keep_stats) {
     render_ms.reserve(std::size_t(max_frames));
