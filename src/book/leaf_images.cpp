@@ -22,4 +22,20 @@ LeafImages leafImages(int left_leaves, int active_leaves, int total_leaves, bool
   return r;
 }
 
+TransitImages gripChangeLeaf(int left_leaves_after, int grip_before, int grip_after, bool from_left,
+                             int total_leaves) {
+  TransitImages r;
+  if (grip_before == grip_after || grip_before < 1 || grip_after < 1) return r;
+  const int larger = std::max(grip_before, grip_after);
+  // The left block's leaves while the larger grip was (or is) in the hand: a grip given back to
+  // the left block made it grow by the difference.
+  const int left = left_leaves_after - (from_left ? std::max(0, grip_before - grip_after) : 0);
+  const int leaf = gripEdgeLeaf(left, larger, from_left);
+  if (leaf < 0 || leaf >= total_leaves) return r;
+  r.leaf = leaf;
+  r.recto = rectoImage(leaf);
+  r.verso = versoImage(leaf);
+  return r;
+}
+
 }  // namespace folio::book

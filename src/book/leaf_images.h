@@ -11,6 +11,10 @@
 //  - the right block's top shows the recto of its top leaf: image 2(L+n), 2L without an active
 //    page (none when the right block is empty, L+n = N).
 // -1 means "no image": the surface does not exist.
+//
+// Finger bookmarking and a long press change the grip one leaf at a time: the leaf that joins
+// or leaves it is the grip's leaf next to the block it came from (gripChangeLeaf), the one shown
+// travelling between the block and the hand.
 #include <array>
 
 namespace folio::book {
@@ -34,5 +38,27 @@ struct LeafImages {
 // has_active_page, an active page of active_leaves (at least 1 is assumed: a page in the hand
 // always holds a leaf). Counts out of range are not corrected: the numbers follow the rule above.
 LeafImages leafImages(int left_leaves, int active_leaves, int total_leaves, bool has_active_page);
+
+// The leaf of a grip of `grip` leaves (leaves left_leaves .. left_leaves + grip - 1) that lies
+// against the block the grip came from: its last leaf when taken from the right block, its first
+// when taken from the left one.
+constexpr int gripEdgeLeaf(int left_leaves, int grip, bool from_left) {
+  return from_left ? left_leaves : left_leaves + (grip > 1 ? grip : 1) - 1;
+}
+
+// A leaf that moves between the grip and its block, with its two images (-1: none).
+struct TransitImages {
+  int leaf = -1;
+  int recto = -1;  // the side facing up while the leaf lies on the right block
+  int verso = -1;
+};
+
+// The leaf that leaves or joins the grip when it changes from grip_before to grip_after leaves
+// (both >= 1), left_leaves_after being the left block's leaves after the change (taking leaves
+// from the left block shrinks it, giving them back grows it): the edge leaf of the larger grip.
+// A change of several leaves at once gives the deepest of them (nearest the block). leaf = -1
+// when nothing changed or the leaf would lie outside a book of total_leaves leaves.
+TransitImages gripChangeLeaf(int left_leaves_after, int grip_before, int grip_after, bool from_left,
+                             int total_leaves);
 
 }  // namespace folio::book

@@ -147,6 +147,10 @@ BookMesh::BookMesh(const sim::Simulation& sim)
   groups_[kBoards].vertex_count = cover_ == 2 ? 3 * prismVertices(2)
                                   : soft_cover_ ? prismVertices(chain_[0]) + prismVertices(chain_[1]) + prismVertices(2)
                                                 : 0;
+  // The travelling leaf: a page of its own (book scenes only), whose nodes come in a TransitLeaf.
+  if (nx * ny > TransitLeaf::kMaxNodes)
+    throw std::length_error("BookMesh: page grid larger than a TransitLeaf holds");
+  groups_[kTransit].vertex_count = midline_ >= 4 ? groups_[kPage].vertex_count : 0;
   int first = 0;
   for (auto& g : groups_) {
     g.first_vertex = first;
@@ -172,6 +176,7 @@ BookMesh::BookMesh(const sim::Simulation& sim)
   writeBlock(sim, sim::Side::Left);
   writeBlock(sim, sim::Side::Right);
   writeBoards(sim);
+  writeTransit(sim);
   setRanges(sim);
   previous_ = vertices_;
   shown_ = vertices_;
@@ -194,50 +199,53 @@ void BookMesh::buildIndices() {
   auto begin = [&](Part p) { ranges_[int(p)].part = p; ranges_[int(p)].first_index = int(indices_.size()); };
   auto end = [&](Part p) { full_count_[int(p)] = int(indices_.size()) - ranges_[int(p)].first_index; };
 
-  // Active page: front grid (outward +Y while it lies on the right block), back grid, rim.
-  const int P = groups_[kPage].first_vertex;
-  auto front = [&](int i, int j) { return P + i * ny + j; };
-  auto back = [&](int i, int j) { return P + nxy + i * ny + j; };
-  begin(Part::PageFront);
-  for (int i = 0; i < qx_; ++i)
+  // A thin page (the active page, the travelling leaf) at vertex P: front grid (outward +Y
+  // while it lies on the right block), back grid, rim.
+  auto sheet = [&](int P, Part front_part, Part back_part, Part rim_part) {
+    auto front = [&](int i, int j) { return P + i * ny + j; };
+    auto back = [&](int i, int j) { return P + nxy + i * ny + j; };
+    begin(front_part);
+    for (int i = 0; i < qx_; ++i)
+      for (int j = 0; j < qy_; ++j) {
+        t.tri(front(i, j), front(i, j + 1), front(i + 1, j + 1));
+        t.tri(front(i, j), front(i + 1, j + 1), front(i + 1, j));
+      }
+    end(front_part);
+    begin(back_part);
+    for (int i = 0; i < qx_; ++i)
+      for (int j = 0; j < qy_; ++j) {
+        t.tri(back(i, j), back(i + 1, j + 1), back(i, j + 1));
+        t.tri(back(i, j), back(i + 1, j), back(i + 1, j + 1));
+      }
+    end(back_part);
+    // Rim vertices come in (front, back) pairs: binding side (i = 0) and fore-edge (i = QX) by
+    // j, head (j = 0) and tail (j = QY) by i.
+    const int rim = P + 2 * nxy;
+    auto rimF = [&](int side, int k) {
+      const int base = side < 2 ? rim + side * 2 * ny : rim + 4 * ny + (side - 2) * 2 * nx;
+      return base + 2 * k;
+    };
+    begin(rim_part);
     for (int j = 0; j < qy_; ++j) {
-      t.tri(front(i, j), front(i, j + 1), front(i + 1, j + 1));
-      t.tri(front(i, j), front(i + 1, j + 1), front(i + 1, j));
+      // Fore-edge, outward +X on the right block: F_j, F_j+1, B_j+1 / F_j, B_j+1, B_j.
+      const int f0 = rimF(1, j), f1 = rimF(1, j + 1);
+      t.tri(f0, f1, f1 + 1);
+      t.tri(f0, f1 + 1, f0 + 1);
+      const int g0 = rimF(0, j), g1 = rimF(0, j + 1);  // binding side, outward -X
+      t.tri(g0, g1 + 1, g1);
+      t.tri(g0, g0 + 1, g1 + 1);
     }
-  end(Part::PageFront);
-  begin(Part::PageBack);
-  for (int i = 0; i < qx_; ++i)
-    for (int j = 0; j < qy_; ++j) {
-      t.tri(back(i, j), back(i + 1, j + 1), back(i, j + 1));
-      t.tri(back(i, j), back(i + 1, j), back(i + 1, j + 1));
+    for (int i = 0; i < qx_; ++i) {
+      const int h0 = rimF(2, i), h1 = rimF(2, i + 1);  // head, outward -Z
+      t.tri(h0, h1, h1 + 1);
+      t.tri(h0, h1 + 1, h0 + 1);
+      const int k0 = rimF(3, i), k1 = rimF(3, i + 1);  // tail, outward +Z
+      t.tri(k0, k1 + 1, k1);
+      t.tri(k0, k0 + 1, k1 + 1);
     }
-  end(Part::PageBack);
-  // Rim vertices come in (front, back) pairs: binding side (i = 0) and fore-edge (i = QX) by j,
-  // head (j = 0) and tail (j = QY) by i.
-  const int rim = P + 2 * nxy;
-  auto rimF = [&](int side, int k) {
-    const int base = side < 2 ? rim + side * 2 * ny : rim + 4 * ny + (side - 2) * 2 * nx;
-    return base + 2 * k;
+    end(rim_part);
   };
-  begin(Part::PageRim);
-  for (int j = 0; j < qy_; ++j) {
-    // Fore-edge, outward +X on the right block: F_j, F_j+1, B_j+1 / F_j, B_j+1, B_j.
-    const int f0 = rimF(1, j), f1 = rimF(1, j + 1);
-    t.tri(f0, f1, f1 + 1);
-    t.tri(f0, f1 + 1, f0 + 1);
-    const int g0 = rimF(0, j), g1 = rimF(0, j + 1);  // binding side, outward -X
-    t.tri(g0, g1 + 1, g1);
-    t.tri(g0, g0 + 1, g1 + 1);
-  }
-  for (int i = 0; i < qx_; ++i) {
-    const int h0 = rimF(2, i), h1 = rimF(2, i + 1);  // head, outward -Z
-    t.tri(h0, h1, h1 + 1);
-    t.tri(h0, h1 + 1, h0 + 1);
-    const int k0 = rimF(3, i), k1 = rimF(3, i + 1);  // tail, outward +Z
-    t.tri(k0, k1 + 1, k1);
-    t.tri(k0, k0 + 1, k1 + 1);
-  }
-  end(Part::PageRim);
+  sheet(groups_[kPage].first_vertex, Part::PageFront, Part::PageBack, Part::PageRim);
 
   // Blocks. Ring of the profile, counter-clockwise seen from +Z for the right block:
   // bottom B0 -> Bm, fore-edge Bm -> Tm, top Tm -> T0, binding face T0 -> B0.
@@ -302,6 +310,16 @@ void BookMesh::buildIndices() {
     prismIndices(t, v, 2);
   }
   end(Part::Boards);
+
+  // The travelling leaf: the same topology as the active page (empty for a validation sheet).
+  if (groups_[kTransit].vertex_count > 0) {
+    sheet(groups_[kTransit].first_vertex, Part::TransitFront, Part::TransitBack, Part::TransitRim);
+  } else {
+    for (Part p : {Part::TransitFront, Part::TransitBack, Part::TransitRim}) {
+      begin(p);
+      end(p);
+    }
+  }
 }
 
 // ---------------------------------------------------------------- geometry (every frame)
@@ -311,11 +329,7 @@ void BookMesh::writePage(const sim::Simulation& sim) {
   const bool was = g.visible;
   g.visible = sim.hasActivePage() || sim.midlineCount() == 0;
   if (!g.visible) return;
-  const sim::SimParams& p = sim.params();
-  const int nx = qx_ + 1, ny = qy_ + 1, nxy = nx * ny;
-  const int leaves = std::max(sim.activeLeaves(), 1);
-  const float half = 0.5f * float(leaves) * float(p.leaf_thickness);
-  const float width = float(p.width);
+  const int nx = qx_ + 1, ny = qy_ + 1;
   bool finite = true;
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j) {
@@ -327,6 +341,41 @@ void BookMesh::writePage(const sim::Simulation& sim) {
     g.visible = was;
     return;
   }
+  writeSheet(g, sim.params(), std::max(sim.activeLeaves(), 1), 0.0f);
+}
+
+void BookMesh::setTransit(const TransitLeaf& leaf) {
+  transit_.active = leaf.active && groups_[kTransit].vertex_count > 0;
+  if (!transit_.active) return;
+  const std::size_t n = std::size_t((qx_ + 1) * (qy_ + 1));
+  std::copy_n(leaf.nodes.begin(), n, transit_.nodes.begin());
+  transit_.offset = leaf.offset;
+  transit_.recto_image = leaf.recto_image;
+  transit_.verso_image = leaf.verso_image;
+}
+
+void BookMesh::writeTransit(const sim::Simulation& sim) {
+  GroupInfo& g = groups_[kTransit];
+  const bool was = g.visible;
+  g.visible = transit_.active;
+  if (!g.visible) return;
+  const std::size_t n = std::size_t((qx_ + 1) * (qy_ + 1));
+  bool finite = std::isfinite(transit_.offset);
+  for (std::size_t k = 0; k < n; ++k) {
+    nodes_[k] = transit_.nodes[k];
+    finite = finite && nodes_[k].allFinite();
+  }
+  if (!finite) {  // as the page: the last good frame
+    g.visible = was;
+    return;
+  }
+  writeSheet(g, sim.params(), 1, transit_.offset);
+}
+
+void BookMesh::writeSheet(GroupInfo& g, const sim::SimParams& p, int leaves, float offset) {
+  const int nx = qx_ + 1, ny = qy_ + 1, nxy = nx * ny;
+  const float half = 0.5f * float(leaves) * float(p.leaf_thickness);
+  const float width = float(p.width);
   auto node = [&](int i, int j) -> const V3& { return nodes_[std::size_t(i * ny + j)]; };
   // Vertex normals from central differences (one-sided at the border); dv x du faces up on
   // the right block (du = +X, dv = +Z).
@@ -338,8 +387,8 @@ void BookMesh::writePage(const sim::Simulation& sim) {
       const float len = n.norm();
       n = len > 0.0f ? V3(n / len) : V3(0.0f, 1.0f, 0.0f);
       normals_[std::size_t(i * ny + j)] = n;
-      top_[std::size_t(i * ny + j)] = node(i, j) + half * n;
-      bottom_[std::size_t(i * ny + j)] = node(i, j) - half * n;
+      top_[std::size_t(i * ny + j)] = node(i, j) + (offset + half) * n;
+      bottom_[std::size_t(i * ny + j)] = node(i, j) + (offset - half) * n;
     }
   // Each row from the binding to the fore-edge is as long as the page, on both sheets.
   for (int j = 0; j < ny; ++j) {
@@ -599,6 +648,10 @@ void BookMesh::setRanges(const sim::Simulation& sim) {
   set(Part::RightEdges, right, -1);
   set(Part::RightBottom, right, -1);
   set(Part::Boards, groups_[kBoards].visible, -1);
+  const bool transit = groups_[kTransit].visible;
+  set(Part::TransitFront, transit, transit_.recto_image);
+  set(Part::TransitBack, transit, transit_.verso_image);
+  set(Part::TransitRim, transit, -1);
 }
 
 bool BookMesh::update(const sim::Simulation& sim) {
@@ -609,6 +662,7 @@ bool BookMesh::update(const sim::Simulation& sim) {
   writeBlock(sim, sim::Side::Left);
   writeBlock(sim, sim::Side::Right);
   writeBoards(sim);
+  writeTransit(sim);
   setRanges(sim);
 
   // Vertex spans: exact, for the upload.

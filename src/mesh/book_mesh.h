@@ -5,6 +5,10 @@
 //  - Active page: its nodes offset by +-n*t/2 (n = activeLeaves(), t = leaf thickness) along the
 //    vertex normals, the two sheets joined by a closed rim. Each row of nodes from the binding to
 //    the fore-edge is length-adapted to the page width (the soft isometry may stretch it).
+//  - Travelling leaf (setTransit, mesh/transit_leaf.h): while the grip changes by a leaf, that
+//    leaf is drawn as one more page of one leaf's thickness (+-t/2 round its own nodes, moved
+//    by its offset along the normals), built exactly as the active page. Absent otherwise, and
+//    then it costs nothing but an empty range.
 //  - Page blocks: the midline polyline is the block's BOTTOM (the sim keeps it on the table or
 //    the boards); the top is the midline offset by T = blockThickness(side) along the node
 //    normals, glued to the binding edge at the block's share of it (as sim topSurface() does).
@@ -23,19 +27,20 @@
 //
 // Page images. Which image each part shows is book/leaf_images.h's (the one place the leaf ->
 // image numbering lives), from leftLeaves(), activeLeaves() and the book's leaves:
-// DrawRange::page carries it for PageFront, PageBack, LeftTop and RightTop, and is -1 for parts
-// without an image; images() keeps the whole answer (the images a turn shows next too). An
-// image number past the book's last page is the renderer's to handle (blank paper).
+// DrawRange::page carries it for PageFront, PageBack, LeftTop and RightTop (and the travelling
+// leaf's own recto and verso, as its TransitLeaf names them, for TransitFront and TransitBack),
+// and is -1 for parts without an image; images() keeps the whole answer (the images a turn shows
+// next too). An image number past the book's last page is the renderer's to handle (blank paper).
 //
 // Texture coordinates. Image parts: uv = (0, 0) at the image's top-left (row 0 as stored), u to
 // the right, v down; v = z / H. u runs from the binding (0) to the fore-edge (1) on right-facing
-// sides (PageFront, RightTop) and from the fore-edge (0) to the binding (1) on left-facing ones
-// (PageBack, LeftTop). Edge parts (LeftEdges, RightEdges, PageRim): u runs along the edge
-// (0..1: z / H on the fore-edge, the profile's arc length / W on head and tail), v across the
-// thickness from 0 (bottom leaf) to the number of leaves of that part (top leaf), so
-// fract(v) stripes once per leaf. v reaches a few hundred: sample it with highp (or use
-// fract in the vertex shader's precision) on GLES2. Boards and block bottoms: uv = position in
-// metres (x or z along the face, for a tiled cloth/board texture).
+// sides (PageFront, TransitFront, RightTop) and from the fore-edge (0) to the binding (1) on
+// left-facing ones (PageBack, TransitBack, LeftTop). Edge parts (LeftEdges, RightEdges, PageRim,
+// TransitRim): u runs along the edge (0..1: z / H on the fore-edge, the profile's arc length / W
+// on head and tail), v across the thickness from 0 (bottom leaf) to the number of leaves of that
+// part (top leaf), so fract(v) stripes once per leaf. v reaches a few hundred: sample it with
+// highp (or use fract in the vertex shader's precision) on GLES2. Boards and block bottoms: uv =
+// position in metres (x or z along the face, for a tiled cloth/board texture).
 //
 // Buffers are sized once in the constructor from the grid, the midline count and the cover; the
 // topology never changes, so the index buffer is static (upload once). Parts that do not exist
@@ -48,6 +53,7 @@
 #include <vector>
 
 #include "book/leaf_images.h"
+#include "mesh/transit_leaf.h"
 #include "sim/simulation.h"
 
 namespace folio::mesh {
@@ -72,8 +78,11 @@ enum class Part : std::uint8_t {
   RightBottom,
   Boards,      // hard cover: two boards and the spine strip; soft cover: the card under each
                // block and the spine strip (empty without a cover)
+  TransitFront,  // a leaf travelling between a block and the grip (TransitLeaf): its recto
+  TransitBack,   // its verso
+  TransitRim,    // its four thin edges (one leaf)
 };
-inline constexpr int kPartCount = 10;
+inline constexpr int kPartCount = 13;
 
 struct DrawRange {
   Part part;
@@ -102,9 +111,14 @@ class BookMesh {
   // every vertex and changedBox() the whole book (the first upload).
   explicit BookMesh(const sim::Simulation& sim);
 
-  // Rebuilds the vertices from the simulation's current nodes. Returns true when anything the
-  // renderer shows changed (vertex data or ranges); false for a book at rest. Allocates nothing.
-  // Non-finite nodes (a failed step) leave that part as it was last drawn.
+  // The leaf travelling between a block and the grip for the next update() (copied; an inactive
+  // one only clears it). Book scenes only: a validation sheet never shows one.
+  void setTransit(const TransitLeaf& leaf);
+
+  // Rebuilds the vertices from the simulation's current nodes (and the travelling leaf's, as
+  // last set). Returns true when anything the renderer shows changed (vertex data or ranges);
+  // false for a book at rest. Allocates nothing. Non-finite nodes (a failed step) leave that part
+  // as it was last drawn.
   bool update(const sim::Simulation& sim);
 
   const Vertex* vertices() const { return vertices_.data(); }
@@ -120,7 +134,7 @@ class BookMesh {
   const book::LeafImages& images() const { return images_; }
 
   // Vertex runs rewritten by the last update() (at most one per group: page, left block, right
-  // block, boards), ascending and disjoint; empty when nothing changed.
+  // block, boards, travelling leaf), ascending and disjoint; empty when nothing changed.
   std::span<const VertexSpan> changedSpans() const { return {spans_.data(), std::size_t(span_count_)}; }
   // World-space box of what changed on screen in the last update(): every triangle with a corner
   // that moved, where it was drawn and where it is now (a page that vanished damages where it
@@ -133,7 +147,7 @@ class BookMesh {
   const Eigen::AlignedBox3f& bookBox() const { return book_box_; }
 
  private:
-  enum Group { kPage, kLeft, kRight, kBoards, kGroups };
+  enum Group { kPage, kLeft, kRight, kBoards, kTransit, kGroups };
   struct GroupInfo {
     int first_vertex = 0, vertex_count = 0;
     bool visible = false;
@@ -142,6 +156,8 @@ class BookMesh {
 
   void buildIndices();
   void writePage(const sim::Simulation& sim);
+  void writeTransit(const sim::Simulation& sim);
+  void writeSheet(GroupInfo& g, const sim::SimParams& p, int leaves, float offset);
   void writeBlock(const sim::Simulation& sim, sim::Side side);
   void writeBoards(const sim::Simulation& sim);
   void setRanges(const sim::Simulation& sim);
@@ -156,6 +172,7 @@ class BookMesh {
   std::vector<std::uint8_t> moved_;
   std::vector<std::uint16_t> indices_;
   std::array<DrawRange, kPartCount> ranges_{};
+  TransitLeaf transit_;  // as last set (only `active` when it is not)
   book::LeafImages images_;
   std::array<int, kPartCount> full_count_{};  // index count of each part when present
   std::array<GroupInfo, kGroups> groups_{};

@@ -31,6 +31,7 @@ FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refr
     if (n < kMaxEventsPerRead) break;
   }
   r.info = reader_.frame(now_ms);
+  mesh_.setTransit(reader_.transitLeaf());  // a leaf on its way between a block and the grip
   r.changed = mesh_.update(sim_);
   r.step_ms = msSince(t0);
   if (r.changed) {

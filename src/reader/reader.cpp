@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "book/leaf_images.h"
+
 namespace folio::reader {
 namespace {
 
@@ -59,6 +61,7 @@ sim::StepInfo Reader::frame(double now_ms) {
     save_pending_ = true;
   }
   sim_at_rest_ = info.at_rest;
+  updateTransit(now_ms);
   return info;
 }
 
@@ -67,7 +70,11 @@ void Reader::apply(const input::Intent& in) {
     case input::IntentKind::Grab:
       turn_.active = false;  // a finger takes over a synthesized turn where it is
       holding_ = true;
-      hand_.press(kHand, in.x, in.y);
+      {
+        const bool had_page = sim_.hasActivePage();
+        hand_.press(kHand, in.x, in.y);
+        notePage(had_page);
+      }
       break;
     case input::IntentKind::Drag:
       if (holding_) hand_.drag(kHand, in.x, in.y);
@@ -99,13 +106,16 @@ void Reader::apply(const input::Intent& in) {
       if (!sim_.hasActivePage()) {
         const std::optional<sim::Side> side = hand_.blockAt(in.x, in.y);
         if (!side || !sim_.beginActivePage(*side, 1)) break;
+        notePage(false);
         hold_made_page_ = true;
         holding_ = true;
       }
       if (!hold_made_page_) break;  // a press on a page that was already falling: no stack
       const sim::Side src = sim_.activeSource();
       const int available = sim_.activeLeaves() + (src == sim::Side::Left ? sim_.leftLeaves() : sim_.rightLeaves());
+      const int before = sim_.activeLeaves();
       sim_.setActiveLeaves(std::clamp(in.leaves, 1, available));
+      gripChanged(before, in.t_ms);
       gestures_.limitGrowth(available);  // a finger resting on a thin block stops the timer
       break;
     }
@@ -138,6 +148,7 @@ void Reader::changeGrip(const input::Intent& swipe) {
     sim_.setActiveLeaves(n + 1);  // false at the end of the block: the grip stays
   else if (n > 1)
     sim_.setActiveLeaves(n - 1);
+  gripChanged(n, swipe.t_ms);
   stats_.grip_max = std::max(stats_.grip_max, sim_.activeLeaves());
 }
 
@@ -156,11 +167,76 @@ void Reader::startTurn(bool forward, double now_ms) {
   const Eigen::Vector2f from = screenOf({sign * kTurnGrip * w, top, 0.5f * h});
   const Eigen::Vector2f to = screenOf({-sign * kTurnGrip * w, top, 0.5f * h});
   if (!from.allFinite() || !to.allFinite()) return;
-  if (!hand_.press(kHand, from.x(), from.y())) {
+  const bool had_page = sim_.hasActivePage();
+  const bool pressed = hand_.press(kHand, from.x(), from.y());
+  notePage(had_page);
+  if (!pressed) {
     hand_.lift(kHand);
     return;
   }
   turn_ = {true, now_ms, from, to};
+}
+
+void Reader::notePage(bool had_page) {
+  // A page just made active still lies where the simulation laid it on its block, the top of
+  // the block it came from: the geometry every leaf of that block lies in (a leaf's thickness
+  // lower for each leaf below). Saved before the first step moves it.
+  if (had_page || !sim_.hasActivePage()) return;
+  const int nx = sim_.gridX() + 1, ny = sim_.gridY() + 1;
+  transit_ = {};
+  transit_leaf_.active = false;
+  lying_valid_ = nx * ny <= mesh::TransitLeaf::kMaxNodes;
+  if (!lying_valid_) return;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) lying_[std::size_t(i * ny + j)] = sim_.pageNode(i, j).cast<float>();
+  lying_leaves_ = sim_.activeLeaves();
+}
+
+void Reader::gripChanged(int before, double t_ms) {
+  const int after = sim_.activeLeaves();
+  if (after == before || !lying_valid_ || !sim_.hasActivePage()) return;
+  const bool from_left = sim_.activeSource() == sim::Side::Left;
+  const book::TransitImages leaf =
+      book::gripChangeLeaf(sim_.leftLeaves(), before, after, from_left, sim_.params().leaves);
+  if (leaf.leaf < 0) return;
+  // One leaf on the way at a time: a change before the last one has arrived replaces it (that
+  // leaf is where the simulation has it already, in the grip or in its block).
+  transit_ = {true, after > before, leaf.leaf, t_ms, after > before ? 0.0f : 1.0f};
+  transit_grip_ = std::max(before, after);
+  transit_leaf_.recto_image = leaf.recto;
+  transit_leaf_.verso_image = leaf.verso;
+}
+
+void Reader::updateTransit(double now_ms) {
+  transit_leaf_.active = false;
+  if (!transit_.active) return;
+  const double u = o_.transit_ms > 0.0 ? (now_ms - transit_.start_ms) / o_.transit_ms : 1.0;
+  if (!(u < 1.0) || !sim_.hasActivePage()) {  // arrived, or the grip has merged into a block
+    transit_.active = false;
+    return;
+  }
+  const float x = float(std::clamp(u, 0.0, 1.0));
+  const float eased = x * x * (3.0f - 2.0f * x);  // leaves and arrives at rest
+  transit_.rise = transit_.adding ? eased : 1.0f - eased;
+  const float r = transit_.rise;
+  const int nx = sim_.gridX() + 1, ny = sim_.gridY() + 1;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t k = std::size_t(i * ny + j);
+      const Eigen::Vector3f held = sim_.pageNode(i, j).cast<float>();
+      transit_leaf_.nodes[k] = lying_[k] + r * (held - lying_[k]);
+    }
+  // Where the leaf sits among the grip's leaves, whose nodes are the grip's mid-surface: below
+  // transit_grip_ - 1 others, counted from the side away from its block (along the front normal
+  // for the right block, against it for the left). Lying, the grip was lying_leaves_ thick;
+  // held, it is as thick as now.
+  const float t = float(sim_.params().leaf_thickness);
+  const float away = sim_.activeSource() == sim::Side::Left ? -1.0f : 1.0f;
+  const float depth = float(transit_grip_ - 1);
+  const float lying = away * t * (0.5f * float(lying_leaves_ - 1) - depth);
+  const float held = away * t * (0.5f * float(sim_.activeLeaves() - 1) - depth);
+  transit_leaf_.offset = lying + r * (held - lying);
+  transit_leaf_.active = true;
 }
 
 void Reader::animateTurn(double now_ms) {
@@ -178,7 +254,7 @@ void Reader::animateTurn(double now_ms) {
 
 bool Reader::busy() const {
   return !sim_at_rest_ || turn_.active || queued_ != 0 || gestures_.nextDeadlineMs() >= 0.0 ||
-         sim_.hasActivePage();
+         sim_.hasActivePage() || transit_.active;
 }
 
 double Reader::nextDeadlineMs() const { return gestures_.nextDeadlineMs(); }

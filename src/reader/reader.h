@@ -11,6 +11,9 @@
 //    finger toward the binding (as drawn on screen) adds the next leaf of the same block to the
 //    grip, each swipe away gives one back (never below one); the grip falls as one stack;
 //  - stack grab: a long press grows the grip one leaf per grow interval before the drag.
+// A leaf added to the grip or given back changes the simulation at once; its picture travels
+// for transit_ms between where it lies on its block (the active page's geometry as it was laid
+// there when lifted) and the grip in hand, node by node (transitLeaf(), for the mesh).
 // It owns the turn lifecycle (turn_lifecycle.h), counts leaves turned, and says when the
 // position is to be saved: once the book has come to rest after a turn changed it, never while a
 // page moves. Portable: no OS calls; allocation-free per frame.
@@ -20,6 +23,7 @@
 #include "input/gesture_driver.h"
 #include "input/gestures.h"
 #include "input/touch_event.h"
+#include "mesh/transit_leaf.h"
 #include "reader/turn_lifecycle.h"
 #include "sim/simulation.h"
 #include "view/camera.h"
@@ -29,6 +33,17 @@ namespace folio::reader {
 struct ReaderOptions {
   input::GestureOptions gestures;  // the screen (pixels, dpi) and the thresholds
   double turn_ms = 800.0;          // a synthesized turn's drag from fore-edge to fore-edge
+  double transit_ms = 250.0;       // a leaf joining or leaving the grip travels this long (eased;
+                                   // 0: it is not shown travelling)
+};
+
+// The leaf on its way between its block and the grip (see Reader::transit()).
+struct TransitInfo {
+  bool active = false;
+  bool adding = false;    // rising from the block into the grip (else going back down)
+  int leaf = -1;          // which leaf (book/leaf_images.h numbering)
+  double start_ms = 0.0;  // when the grip changed
+  float rise = 0.0f;      // 0: where it lies on the block .. 1: in the grip (this frame)
 };
 
 struct ReaderStats {
@@ -71,6 +86,11 @@ class Reader {
   }
   const input::GestureRecognizer& gestures() const { return gestures_; }
 
+  // The leaf travelling between its block and the grip after the last frame(): what the mesh
+  // draws (BookMesh::setTransit; inactive when none), and the same in words.
+  const mesh::TransitLeaf& transitLeaf() const { return transit_leaf_; }
+  const TransitInfo& transit() const { return transit_; }
+
  private:
   void apply(const input::Intent& intent);
   void startTurn(bool forward, double now_ms);
@@ -78,6 +98,9 @@ class Reader {
   void changeGrip(const input::Intent& swipe);
   bool swipeTowardBinding(const input::Intent& swipe) const;
   Eigen::Vector2f screenOf(const Eigen::Vector3f& world) const;
+  void notePage(bool had_page);
+  void gripChanged(int before, double t_ms);
+  void updateTransit(double now_ms);
 
   sim::Simulation& sim_;
   view::Camera camera_;
@@ -106,6 +129,15 @@ class Reader {
   bool sim_at_rest_ = false;
   bool save_pending_ = false;
   int last_saved_ = -1;
+
+  // Finger bookmarking's travelling leaf: the active page's nodes as laid on its block (saved
+  // when it became active, holding lying_leaves_), the transit in progress, and this frame's.
+  std::array<Eigen::Vector3f, mesh::TransitLeaf::kMaxNodes> lying_{};
+  int lying_leaves_ = 1;
+  bool lying_valid_ = false;
+  int transit_grip_ = 0;  // the larger grip of the change: the leaf is its (grip)th from the far side
+  TransitInfo transit_;
+  mesh::TransitLeaf transit_leaf_;
 
   std::array<input::Intent, input::GestureRecognizer::kMaxIntentsPerCall> intents_{};
 };

@@ -26,12 +26,20 @@ const Eigen::Vector3f kCard(0.42f, 0.50f, 0.60f);   // soft cover: blue-gray car
 
 int materialOf(Part p) {
   switch (p) {
-    case Part::PageFront: case Part::PageBack: return shaders::kMaterialTranslucentPage;
+    case Part::PageFront: case Part::PageBack: case Part::TransitFront: case Part::TransitBack:
+      return shaders::kMaterialTranslucentPage;
     case Part::LeftTop: case Part::RightTop: return shaders::kMaterialPage;
-    case Part::PageRim: case Part::LeftEdges: case Part::RightEdges: return shaders::kMaterialStripes;
+    case Part::PageRim: case Part::LeftEdges: case Part::RightEdges: case Part::TransitRim:
+      return shaders::kMaterialStripes;
     case Part::Boards: case Part::LeftBottom: case Part::RightBottom: return shaders::kMaterialPlain;
   }
   return shaders::kMaterialPlain;
+}
+
+// Parts that are in the hand or on the way to it: drawn over a block top they touch.
+bool inHand(Part p) {
+  return p == Part::PageFront || p == Part::PageBack || p == Part::PageRim || p == Part::TransitFront ||
+         p == Part::TransitBack || p == Part::TransitRim;
 }
 
 GLuint texture2d(GLint filter, GLint wrap) {
@@ -197,7 +205,7 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
 
   block_top_ = blockTops(mesh);
   // Pages for the opening, and the ones a turn either way shows next.
-  int visible[4], ahead[4];
+  int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   cache_->prepare(visible, ahead, 4);
   if (glGetError() != GL_NO_ERROR) throw RenderError("renderer: GL error during set-up");
@@ -282,7 +290,8 @@ void Renderer::upload(const mesh::BookMesh& mesh) {
     if (s.count > 0)
       glBufferSubData(GL_ARRAY_BUFFER, GLintptr(s.first * sizeof(mesh::Vertex)),
                       GLsizeiptr(s.count * sizeof(mesh::Vertex)), mesh.vertices() + s.first);
-  if (!mesh.changedSpans().empty()) shadow_stale_ = true;
+  // A part that only vanished (a travelling leaf that arrived) changes no vertex but its shadow.
+  if (!mesh.changedSpans().empty() || !mesh.changedBox().isEmpty()) shadow_stale_ = true;
   // The mesh's changed box holds the triangles that moved; a triangle whose normals turned
   // without moving changes its shading too. Every triangle with a vertex whose position or
   // normal differs from what was shown adds where it was and where it is now.
@@ -327,7 +336,9 @@ Eigen::Vector2f Renderer::blockTops(const mesh::BookMesh& mesh) {
 }
 
 Rect Renderer::damage(const mesh::BookMesh& mesh, const view::Camera& camera) const {
-  if (mesh.changedSpans().empty() || changed_reach_.isEmpty()) return {};
+  // Nothing changed in the last update (then upload() was not called either), or nothing on
+  // screen. A part that vanished changes no vertex, only the box.
+  if ((mesh.changedSpans().empty() && mesh.changedBox().isEmpty()) || changed_reach_.isEmpty()) return {};
   const Eigen::AlignedBox3f& box = changed_reach_;
   // The changed box's shadow on the table plane (y = 0) from the point light.
   Eigen::AlignedBox3f reach = box;
@@ -341,7 +352,7 @@ Rect Renderer::damage(const mesh::BookMesh& mesh, const view::Camera& camera) co
                           options_.height, eink::DamageOptions{2, 8});
 }
 
-void Renderer::pagesInView(const mesh::BookMesh& mesh, int visible[4], int ahead[4]) const {
+void Renderer::pagesInView(const mesh::BookMesh& mesh, int visible[kVisiblePages], int ahead[4]) const {
   const mesh::DrawRange& front = mesh.range(Part::PageFront);
   const mesh::DrawRange& back = mesh.range(Part::PageBack);
   const mesh::DrawRange& left = mesh.range(Part::LeftTop);
@@ -351,6 +362,8 @@ void Renderer::pagesInView(const mesh::BookMesh& mesh, int visible[4], int ahead
   visible[1] = shown(back);
   visible[2] = shown(left);
   visible[3] = shown(right);
+  visible[4] = shown(mesh.range(Part::TransitFront));  // a leaf between a block and the hand
+  visible[5] = shown(mesh.range(Part::TransitBack));
   // What a turn shows next (book/leaf_images.h, through the mesh).
   for (int k = 0; k < 4; ++k) ahead[k] = mesh.images().ahead[std::size_t(k)];
 }
@@ -443,6 +456,7 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
   bool set[shaders::kSceneMaterials] = {};
   int current = -1;
   const int front_page = mesh.range(Part::PageFront).page, back_page = mesh.range(Part::PageBack).page;
+  const int transit_front = mesh.range(Part::TransitFront).page, transit_back = mesh.range(Part::TransitBack).page;
   for (const mesh::DrawRange& r : mesh.ranges()) {
     if (r.index_count <= 0) continue;
     const int m = materialOf(r.part);
@@ -458,16 +472,23 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
                                   : r.part == Part::Boards       ? (options_.soft_cover ? kCard : kBoard)
                                                                  : kPaper;
     glUniform3fv(u.tint, 1, tint.data());
-    glUniform1f(u.transmit, active_side ? transmit_ : 0.0f);
-    glUniform1f(u.diffuse, active_side ? 1.0f - transmit_ : m == shaders::kMaterialPage ? block_diffuse_ : 1.0f);
+    // The travelling leaf is one leaf thick, the grip as many as it holds.
+    const bool transit = r.part == Part::TransitFront || r.part == Part::TransitBack;
+    const float transmit = transit ? transmit_leaf_ : transmit_;
+    glUniform1f(u.transmit, active_side ? transmit : 0.0f);
+    glUniform1f(u.diffuse, active_side ? 1.0f - transmit : m == shaders::kMaterialPage ? block_diffuse_ : 1.0f);
     if (m <= shaders::kMaterialPage) {
-      const int other = r.part == Part::PageFront ? back_page : r.part == Part::PageBack ? front_page : r.page;
+      const int other = r.part == Part::PageFront      ? back_page
+                        : r.part == Part::PageBack     ? front_page
+                        : r.part == Part::TransitFront ? transit_back
+                        : r.part == Part::TransitBack  ? transit_front
+                                                       : r.page;
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_2D, cache_->texture(r.page));
       glActiveTexture(GL_TEXTURE1);
       glBindTexture(GL_TEXTURE_2D, cache_->texture(other));
     }
-    const bool in_hand = r.part == Part::PageFront || r.part == Part::PageBack || r.part == Part::PageRim;
+    const bool in_hand = inHand(r.part);
     if (in_hand) {
       glEnable(GL_POLYGON_OFFSET_FILL);
       glPolygonOffset(0.0f, -page_offset);
@@ -479,7 +500,7 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
 }
 
 int Renderer::prefetch(const mesh::BookMesh& mesh, int budget) {
-  int visible[4], ahead[4];
+  int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   return cache_->prepare(visible, ahead, budget);
 }
@@ -496,7 +517,7 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
     return stats;
   }
 
-  int visible[4], ahead[4];
+  int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   stats.uploads = cache_->prepare(visible, ahead, 1);
   // e^{-alpha t} for the pages in the hand: t = leaves held x one leaf.
@@ -508,6 +529,7 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   transmit_ = options_.translucency
                   ? float(std::exp(-options_.translucency_alpha * options_.leaf_thickness_um * held))
                   : 0.0f;
+  transmit_leaf_ = options_.translucency ? t1 : 0.0f;
 
   if (options_.shadows && shadow_stale_) {
     drawShadowPass(mesh, stats.draw_calls);

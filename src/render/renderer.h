@@ -2,6 +2,10 @@
 // The book on screen: draws a mesh::BookMesh through a view::Camera into the framebuffer bound
 // when draw() is called (the display's), GLES2 only.
 //
+// The parts in the hand (the active page, and a leaf travelling between a block and the grip)
+// share the page's shading: translucent sides (the travelling leaf one leaf thick), striped rim,
+// shadows cast, depth ties with a block top they lie on won.
+//
 // Per frame: a shadow pass from the point light (only when the mesh changed), the scene pass
 // (seed Eq. 15-17 with the environment light and the shadow map; shaders.cpp), and — for e-ink
 // output or a target without a depth buffer — a last full-screen pass from an offscreen buffer
@@ -109,7 +113,9 @@ class Renderer {
   void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
   void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls);
   void setFrameUniforms(int material, const view::Camera& camera);
-  void pagesInView(const mesh::BookMesh& mesh, int visible[4], int ahead[4]) const;
+  // Images shown this frame: the page's two sides, the blocks' tops, the travelling leaf's two.
+  static constexpr int kVisiblePages = 6;
+  void pagesInView(const mesh::BookMesh& mesh, int visible[kVisiblePages], int ahead[4]) const;
 
   RendererOptions options_;
   std::unique_ptr<TextureCache> cache_;
@@ -126,7 +132,7 @@ class Renderer {
   bool packed_ = false, offscreen_ = false, shadow_stale_ = true;
   Eigen::Vector3f light_pos_ = Eigen::Vector3f::Zero();
   Eigen::Matrix4f light_view_proj_ = Eigen::Matrix4f::Identity();
-  float shadow_bias_ = 0.002f, transmit_ = 0.0f, block_diffuse_ = 1.0f;
+  float shadow_bias_ = 0.002f, transmit_ = 0.0f, transmit_leaf_ = 0.0f, block_diffuse_ = 1.0f;
   int page_tex_w_ = 0, page_tex_h_ = 0;
   GLint depth_bits_ = 24;
   int off_depth_bytes_ = 2;

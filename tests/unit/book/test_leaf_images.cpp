@@ -139,5 +139,68 @@ TEST(LeafImages, EverySurfaceOfEveryStateIsConsistent) {
       }
 }
 
+// Finger bookmarking from the right block: the grip (leaves L..L+n-1) gains or gives back its
+// last leaf, the right block's top leaf before it was added; the left block does not change.
+TEST(LeafImages, GripChangeFromTheRight) {
+  EXPECT_EQ(gripEdgeLeaf(4, 1, false), 4);
+  EXPECT_EQ(gripEdgeLeaf(4, 3, false), 6);
+  // 1 -> 2 with L = 4: leaf 5 joins (it was the right block's top, showing image 10).
+  const TransitImages add = gripChangeLeaf(4, 1, 2, false, 8);
+  EXPECT_EQ(add.leaf, 5);
+  EXPECT_EQ(add.recto, 10);
+  EXPECT_EQ(add.verso, 11);
+  EXPECT_EQ(add.recto, leafImages(4, 1, 8, true).right_top);
+  EXPECT_EQ(add.verso, leafImages(4, 2, 8, true).page_back);
+  // 3 -> 2: leaf 6 goes back and becomes the right block's top.
+  const TransitImages back = gripChangeLeaf(4, 3, 2, false, 8);
+  EXPECT_EQ(back.leaf, 6);
+  EXPECT_EQ(back.recto, leafImages(4, 2, 8, true).right_top);
+  EXPECT_EQ(back.verso, leafImages(4, 3, 8, true).page_back);
+}
+
+// From the left block: the grip gains or gives back its first leaf, and the left block shrinks
+// or grows by it.
+TEST(LeafImages, GripChangeFromTheLeft) {
+  EXPECT_EQ(gripEdgeLeaf(3, 2, true), 3);
+  // A page of leaf 4 taken from the left (L = 4 after it was lifted); 1 -> 2 takes leaf 3, L = 3.
+  const TransitImages add = gripChangeLeaf(3, 1, 2, true, 8);
+  EXPECT_EQ(add.leaf, 3);
+  EXPECT_EQ(add.verso, 7);
+  EXPECT_EQ(add.verso, leafImages(4, 1, 8, true).left_top);  // it lay on top of the left block
+  EXPECT_EQ(add.recto, leafImages(3, 2, 8, true).page_front);
+  // 2 -> 1 gives leaf 3 back: L = 3 -> 4.
+  const TransitImages back = gripChangeLeaf(4, 2, 1, true, 8);
+  EXPECT_EQ(back.leaf, 3);
+  EXPECT_EQ(back.verso, leafImages(4, 1, 8, true).left_top);
+}
+
+TEST(LeafImages, GripChangeEdgeCases) {
+  EXPECT_EQ(gripChangeLeaf(4, 2, 2, false, 8).leaf, -1);  // nothing changed
+  EXPECT_EQ(gripChangeLeaf(4, 0, 1, false, 8).leaf, -1);  // no grip
+  EXPECT_EQ(gripChangeLeaf(3, 4, 5, false, 8).leaf, 7);  // the book's last leaf
+  // Several leaves at once (a long press whose steps fell due together): the deepest, next to
+  // the block.
+  EXPECT_EQ(gripChangeLeaf(2, 1, 4, false, 8).leaf, 5);
+  EXPECT_EQ(gripChangeLeaf(1, 1, 3, true, 8).leaf, 1);
+  EXPECT_EQ(gripChangeLeaf(3, 3, 1, true, 8).leaf, 1);
+  // Outside the book: none.
+  EXPECT_EQ(gripChangeLeaf(6, 2, 3, false, 8).leaf, -1);
+  EXPECT_EQ(gripChangeLeaf(-1, 1, 2, true, 8).recto, -1);
+  // Every one-leaf change of every grip from either side names a leaf of the larger grip that
+  // lies against the block, and adding then removing names the same leaf.
+  for (int N = 1; N <= 6; ++N)
+    for (int L = 0; L <= N; ++L)
+      for (int n = 1; L + n + 1 <= N; ++n) {
+        const TransitImages r_add = gripChangeLeaf(L, n, n + 1, false, N);
+        EXPECT_EQ(r_add.leaf, L + n);
+        EXPECT_EQ(gripChangeLeaf(L, n + 1, n, false, N).leaf, r_add.leaf);
+        if (L >= 1) {
+          const TransitImages l_add = gripChangeLeaf(L - 1, n, n + 1, true, N);
+          EXPECT_EQ(l_add.leaf, L - 1);
+          EXPECT_EQ(gripChangeLeaf(L, n + 1, n, true, N).leaf, l_add.leaf);
+        }
+      }
+}
+
 }  // namespace
 }  // namespace folio::book

@@ -285,13 +285,18 @@ TEST_F(MeshSampleBook, TexturesCoverPagesAndStripeEdgesPerLeaf) {
   EXPECT_EQ(m.range(Part::LeftTop).page, 2 * L - 1);
   EXPECT_EQ(m.range(Part::RightTop).page, 2 * L + 2);
   EXPECT_EQ(m.range(Part::Boards).page, -1);
-  // Parts in Part order, contiguous, inside the index buffer.
+  // Parts in Part order, ascending and disjoint, inside the index buffer; the parts drawn here
+  // are contiguous (the absent travelling leaf's come last).
   int next = 0;
   for (int k = 0; k < mesh::kPartCount; ++k) {
     EXPECT_EQ(int(m.ranges()[k].part), k);
-    EXPECT_EQ(m.ranges()[k].first_index, next);
-    next += m.ranges()[k].index_count;
+    if (k <= int(Part::Boards)) {
+      EXPECT_EQ(m.ranges()[k].first_index, next);
+    }
+    EXPECT_GE(m.ranges()[k].first_index, next);
+    next = m.ranges()[k].first_index + m.ranges()[k].index_count;
   }
+  EXPECT_EQ(m.range(Part::TransitFront).index_count, 0);
   EXPECT_LE(next, m.indexCount());
   for (int k = 0; k < m.indexCount(); ++k) ASSERT_LT(int(m.indices()[k]), m.vertexCount());
 }

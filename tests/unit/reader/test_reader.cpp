@@ -54,6 +54,10 @@ struct Session {
   bool saved_while_moving = false;
   std::vector<double> speeds;  // the page's fastest node after each frame (m/s)
   std::vector<double> edge_x;  // X of the fore-edge's middle node after each frame (m)
+  // The travelling leaf after each frame: what the reader says, the time, and the height of its
+  // fore-edge's middle node and of the page's (m; 0 without one).
+  std::vector<TransitInfo> transits;
+  std::vector<double> times, transit_edge_y, page_edge_y;
 
   Session() {
     sim = sim::createSimulation(book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/assets/sample/book.ini"));
@@ -66,6 +70,10 @@ struct Session {
     saved.reserve(64);
     speeds.reserve(8192);
     edge_x.reserve(8192);
+    transits.reserve(8192);
+    times.reserve(8192);
+    transit_edge_y.reserve(8192);
+    page_edge_y.reserve(8192);
   }
   // Frames at 60 Hz with the events due by each, until the events are done and the reader is
   // no longer busy (at most max_s after the last event).
@@ -79,6 +87,11 @@ struct Session {
       reader->input(s.ev.data() + first, int(next - first));
       speeds.push_back(reader->frame(t).page_speed);
       edge_x.push_back(sim->hasActivePage() ? sim->pageNode(sim->gridX(), sim->gridY() / 2).x() : 0.0);
+      const int edge = sim->gridX() * (sim->gridY() + 1) + sim->gridY() / 2;
+      transits.push_back(reader->transit());
+      times.push_back(t);
+      transit_edge_y.push_back(reader->transitLeaf().active ? reader->transitLeaf().nodes[std::size_t(edge)].y() : 0.0);
+      page_edge_y.push_back(sim->hasActivePage() ? sim->pageNode(sim->gridX(), sim->gridY() / 2).y() : 0.0);
       ++frames;
       int leaves = 0;
       if (reader->takePositionToSave(leaves)) {
@@ -201,6 +214,87 @@ TEST(Reader, SwipeAwayGivesOneBack) {
   EXPECT_EQ(s.reader->stats().grip_max, 4);
   EXPECT_EQ(s.reader->stats().turns_forward, 3);
   EXPECT_EQ(s.left(), s.left_before + 3);
+}
+
+// The leaves a swipe adds or gives back travel, one at a time, for about 250 ms: first frame to
+// last of each transit, which way it goes, which leaf it is, where it starts and ends.
+TEST(Reader, SwipesSendALeafBetweenTheBlockAndTheGrip) {
+  Session s;
+  bookmark(s, 2, 1);  // two toward the binding (leaves L+1, L+2 join), one away (L+2 goes back)
+  EXPECT_EQ(s.reader->stats().grip_max, 3);
+  EXPECT_EQ(s.left(), s.left_before + 2);
+  struct Run {
+    std::size_t first, last;  // frames
+  };
+  std::vector<Run> runs;
+  for (std::size_t f = 0; f < s.transits.size(); ++f) {
+    const bool on = s.transits[f].active;
+    const bool was = f > 0 && s.transits[f - 1].active &&
+                     s.transits[f - 1].start_ms == s.transits[f].start_ms;
+    if (on && !was) runs.push_back({f, f});
+    if (on) runs.back().last = f;
+  }
+  ASSERT_EQ(runs.size(), 3u);
+  const int L = s.left_before;
+  const bool adding[3] = {true, true, false};
+  const int leaf[3] = {L + 1, L + 2, L + 2};
+  const double swipe_end[3] = {766, 1166, 1566};  // the second finger's lifts
+  const double dt = s.sim->params().dt * 1e3;
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    const TransitInfo& a = s.transits[runs[std::size_t(k)].first];
+    EXPECT_EQ(a.adding, adding[k]);
+    EXPECT_EQ(a.leaf, leaf[k]);
+    // It starts with the swipe (recognized by its end) and is over within about 300 ms.
+    EXPECT_GE(a.start_ms, swipe_end[k] - 200);
+    EXPECT_LE(a.start_ms, swipe_end[k]);
+    EXPECT_LE(s.times[runs[std::size_t(k)].first] - a.start_ms, dt);
+    const double shown = s.times[runs[std::size_t(k)].last] - a.start_ms;
+    EXPECT_GT(shown, 200.0);
+    EXPECT_LT(shown, 300.0);
+    EXPECT_FALSE(s.transits[runs[std::size_t(k)].last + 1].active);
+    // Eased, one way: rising into the grip, or going back down to the block.
+    for (std::size_t f = runs[std::size_t(k)].first; f < runs[std::size_t(k)].last; ++f) {
+      if (adding[k]) {
+        EXPECT_LT(s.transits[f].rise, s.transits[f + 1].rise) << "frame " << f;
+      } else {
+        EXPECT_GT(s.transits[f].rise, s.transits[f + 1].rise) << "frame " << f;
+      }
+    }
+    // The leaf lying on the right block is at the block's top; in the grip it is where the page
+    // is (the page is held well above the block, lifted by the first finger).
+    const std::size_t lying_end = adding[k] ? runs[std::size_t(k)].first : runs[std::size_t(k)].last;
+    const std::size_t held_end = adding[k] ? runs[std::size_t(k)].last : runs[std::size_t(k)].first;
+    const double block_top = s.sim->tableHeight() + s.sim->blockThickness(sim::Side::Right);
+    EXPECT_NEAR(s.transit_edge_y[lying_end], block_top, 2e-3);
+    EXPECT_NEAR(s.transit_edge_y[held_end], s.page_edge_y[held_end], 2e-3);
+    EXPECT_GT(s.page_edge_y[held_end] - block_top, 0.01);
+  }
+  // After the last one the grip falls and turns; nothing travels any more, and the reader came
+  // to rest.
+  EXPECT_FALSE(s.transits.back().active);
+  EXPECT_FALSE(s.reader->transitLeaf().active);
+  EXPECT_FALSE(s.reader->busy());
+}
+
+// A long press grows the grip while the page still lies on its block: each leaf's travel starts
+// and ends where it lies (the grip lies there too).
+TEST(Reader, StackGrabLeavesTravelWhereTheyLie) {
+  Session s;
+  Script g;
+  g.at(0, TouchKind::Down, 0, kRightX, kMidY);
+  g.at(450, TouchKind::Move, 0, kRightX + 0.0005, kMidY);
+  g.at(750, TouchKind::Up, 0, kRightX + 0.0005, kMidY);  // 1 leaf at 500 ms, then 3 by 700 ms
+  s.run(g);
+  int frames_on = 0;
+  for (std::size_t f = 0; f < s.transits.size(); ++f)
+    if (s.transits[f].active) {
+      ++frames_on;
+      EXPECT_TRUE(s.transits[f].adding);
+      EXPECT_LT(std::abs(s.transit_edge_y[f] - s.page_edge_y[f]), 2e-3) << "frame " << f;
+    }
+  EXPECT_GT(frames_on, 10);
+  EXPECT_EQ(s.reader->stats().grip_max, 3);
 }
 
 TEST(Reader, StackGrabGrowsWhileHeld) {

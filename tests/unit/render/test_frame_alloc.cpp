@@ -1,5 +1,7 @@
-// The frame path allocates nothing on the heap (operator new, counted by tests/support/alloc_counter): simulation step, mesh update, GPU upload of the changed spans, damage, and a
-// partial draw, once the pages in view are resident.
+// The frame path allocates nothing on the heap (operator new, counted by
+// tests/support/alloc_counter): simulation step, mesh update (with a travelling leaf every other
+// frame), GPU upload of the changed spans, damage, and a partial draw, once the pages in view are
+// resident.
 #include <gtest/gtest.h>
 
 #include <GLES2/gl2.h>
@@ -48,10 +50,21 @@ TEST(RenderFrame, AllocatesNothing) {
   const sim::SimParams& p = sim->params();
   const int node = p.grid_x * (p.grid_y + 1) + p.grid_y / 2;
   long in_sim = 0, in_render = 0;
+  // A leaf travelling between the block and the page every other frame (finger bookmarking's
+  // transit): where the page lay, rising.
+  mesh::TransitLeaf leaf;
+  leaf.recto_image = 10;
+  leaf.verso_image = 11;
+  const int ny = p.grid_y + 1;
+  for (int i = 0; i <= p.grid_x; ++i)
+    for (int j = 0; j < ny; ++j) leaf.nodes[std::size_t(i * ny + j)] = sim->pageNode(i, j).cast<float>();
   auto frame = [&](int f, Output out) {
     const long a = folio::test::allocationCount();
     sim->setGrab(0, node, test::turnArc(p, 0.01 * f, 0.5 * p.height));
     sim->step();
+    leaf.active = f % 2 == 1;
+    leaf.offset = -1e-6f * float(f);
+    mesh.setTransit(leaf);
     const bool changed = mesh.update(*sim);
     const long b = folio::test::allocationCount();
     if (changed) renderer.upload(mesh);
