@@ -11,7 +11,7 @@ export STATE_DIRECTORY=$w/state
 
 rm -rf "$w/frames" "$w/sheet.png"
 out=$(run --book "$src/assets/sample" --headless --gesture "$src/assets/sample/tour.gesture" \
-  --frames-out "$w/frames" --size 320x240 --contact-sheet "$w/sheet.png" 2>"$w/err"); rc=$?
+  --frames-out "$w/frames" --size 160x120 --contact-sheet "$w/sheet.png" 2>"$w/err"); rc=$?
 echo "$out"
 frames=$(ls "$w/frames" 2>/dev/null | grep -c '^frame_.*\.png$')
 check "tour exits 0" "$rc == 0"
@@ -24,8 +24,8 @@ check "no warnings for the sample" "$(grep -c 'warning' "$w/err") == 0"
 # its result (so far fewer frames are drawn, but at least the first and the one at rest).
 drawn() { printf '%s' "$1" | grep -o '([0-9]* drawn)' | grep -o '[0-9]*'; }
 g=$src/assets/sample/turn.gesture
-anim=$(run --book "$src/assets/sample" --headless --gesture "$g" --frames-out "$w/eink-anim" --size 160x120 --eink mono 2>&1)
-still=$(run --book "$src/assets/sample" --headless --gesture "$g" --frames-out "$w/eink-still" --size 160x120 \
+anim=$(run --book "$src/assets/sample" --headless --gesture "$g" --size 160x120 --eink mono 2>&1)
+still=$(run --book "$src/assets/sample" --headless --gesture "$g" --size 160x120 \
   --eink mono --no-animation --refresh-every 2 2>&1); rc=$?
 check "e-ink without animation exits 0" "$rc == 0"
 check "e-ink without animation draws fewer frames ($(drawn "$still") vs $(drawn "$anim"))" \
