@@ -11,7 +11,9 @@ source "$(dirname "$0")/common.bash"
 
 # ---- knobs ------------------------------------------------------------------------------------
 recording=${FOLIO_KILL_RECORDING:-$FOLIO_SOURCE_DIR/tests/data/replay/forward3.events}
-kills=20
+# 20 kills on the host (~45 s). Under qemu-user one session takes ~50 s of wall time instead of
+# ~1.5 s, so 20 kills would take ~15 min: cross builds default to 5 (FOLIO_KILL_COUNT overrides).
+if [ -n "${FOLIO_EMULATOR:-}" ]; then kills=${FOLIO_KILL_COUNT:-5}; else kills=${FOLIO_KILL_COUNT:-20}; fi
 seed=20261217
 size=64x48
 # At 64x48 px and the default 300 dpi the screen is 5 mm wide and a drag across it stays under
@@ -187,5 +189,7 @@ for i in $(seq 1 "$kills"); do
 done
 echo "kills while running: $alive_kills, between two saves: $mid_kills"
 check "at least half the kills hit a running folio ($alive_kills)" "$alive_kills * 2 >= $kills"
-check "at least one kill fell between two saves ($mid_kills)" "$mid_kills >= 1"
+if [ "$kills" -ge 10 ]; then
+  check "at least one kill fell between two saves ($mid_kills)" "$mid_kills >= 1"
+fi
 finish
