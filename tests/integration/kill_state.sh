@@ -134,16 +134,27 @@ read -r base_leaf _ _ <<<"$(restored "$w/base.pos")"
 
 # ---- 2. the reference: the same session from the baseline, not killed -----------------------------
 cp "$w/base.pos" "$w/ref.pos"
+# Timed: its wall time, and when its first save appeared (start-up, EGL and the first frames,
+# is most of a run under qemu-user: kills before that only test the baseline).
 t0=$(now_ms)
-out=$(session_run "$w/ref.pos" "$w/ref.err"); rc=$?
+session_run "$w/ref.pos" "$w/ref.err" > "$w/ref.out" &
+pid=$!
+t_first=
+while kill -0 "$pid" 2>/dev/null; do
+  [ -z "$t_first" ] && grep -q '^folio: position saved' "$w/ref.err" && t_first=$(($(now_ms) - t0))
+  sleep 0.05
+done
+wait "$pid"; rc=$?
 t_ref=$(($(now_ms) - t0))
+[ -z "$t_first" ] && grep -q '^folio: position saved' "$w/ref.err" && t_first=$t_ref
+out=$(cat "$w/ref.out")
 echo "$out" | tail -n 1
 turns=$(( $(json turns_forward) + $(json turns_back) ))
 ref_after=$(json left_leaves_after)
 ref_saves=($(saves_in "$w/ref.err"))
 read -r ref_restored ref_file ref_warn <<<"$(restored "$w/ref.pos")"
 positions=("$base_leaf" "${ref_saves[@]}")   # the session's positions, in order
-echo "reference: ${t_ref} ms wall, $turns leaves turned, positions ${positions[*]}"
+echo "reference: ${t_ref} ms wall, first save after ${t_first:-?} ms, $turns leaves turned, positions ${positions[*]}"
 check "reference session exits 0" "$rc == 0"
 check "reference session turns several leaves ($turns)" "$turns >= 2"
 check "reference session saved after each turn (${#ref_saves[@]} saves)" "${#ref_saves[@]} >= 2"
@@ -155,13 +166,15 @@ check "restore gives no warning ($ref_warn)" "${ref_warn:-1} == 0"
 [ "$fails" -eq 0 ] || finish
 
 # ---- 3. the kills -------------------------------------------------------------------------------
-# Kill i lands at a random point of the i-th of `kills` equal strata of 1.1 x the reference's
-# wall time (start-up included; the last strata may fall after the end: a finished run).
+# Kill i lands at a random point of the i-th of `kills` equal strata of the span from half the
+# time to the reference's first save to 1.1 x its wall time (so some kills hit the start-up,
+# most the turns, and the last may fall after the end: a finished run).
 RANDOM=$seed
+lo=$(( ${t_first:-0} / 2 )) hi=$(( t_ref * 11 / 10 ))
 alive_kills=0 mid_kills=0
 printf '%-4s %8s %-6s %-12s %s\n' kill at_ms alive saves_seen restored
 for i in $(seq 1 "$kills"); do
-  at_ms=$(( t_ref * 11 * (i - 1) / (10 * kills) + t_ref * 11 * (RANDOM % 1000) / (10000 * kills) ))
+  at_ms=$(( lo + (hi - lo) * (i - 1) / kills + (hi - lo) * (RANDOM % 1000) / (1000 * kills) ))
   state=$w/kill_$i.pos err=$w/kill_$i.err
   cp "$w/base.pos" "$state"
   run --book "$book" --headless "$input_opt" "$session" --state "$state" --size "$size" --dpi "$dpi" \
