@@ -48,6 +48,10 @@ echo "over ${window_s} s at rest: CPU ${rest_cpu_ns} ns (${rest_cpu_source}; uti
 check "CPU at rest below 1 ms (${rest_cpu_ns} ns)" "$rest_cpu_ns < $cpu_limit_ns"
 check "at most $vcsw_limit voluntary context switch ($rest_vcsw)" "$rest_vcsw <= $vcsw_limit"
 check "no thread came or went at rest ($rest_threads)" "$([ "$rest_threads" = same ] && echo 1 || echo 0) == 1"
+if [ "$fails" -gt 0 ]; then  # which thread did it, and what folio said
+  thread_deltas "$rest_table_before" "$rest_table_after"
+  echo "  folio's stderr so far:"; sed 's/^/    | /' "$w/idle.err"
+fi
 
 kill -TERM "$pid"
 stopped=0
@@ -65,4 +69,5 @@ cleanup
 check "SIGTERM: exit 0 within ${stop_limit_s} s (status $rc)" "$([ "$rc" = 0 ] && echo 1 || echo 0) == 1"
 check "no warnings ($(grep -v '^folio: at rest' "$w/idle.err" | head -n 1))" \
   "$(grep -vc '^folio: at rest' "$w/idle.err") == 0"
+[ "$fails" -eq 0 ] || { echo "  folio's stderr:"; sed 's/^/    | /' "$w/idle.err"; }
 finish
