@@ -8,7 +8,9 @@ source "$(dirname "$0")/proc_stats.bash"
 [ "${FOLIO_SKIP_IDLE:-0}" = 1 ] && { echo "skip: FOLIO_SKIP_IDLE=1"; exit 77; }
 
 rest_wait_s=60        # until "at rest" (EGL start-up and the first frame under qemu-user are slow)
-window_s=5            # the measured window at rest
+window_s=5            # the measured window at rest ...
+settle_s=0.5          # ... from this long after the line: folio's last steps into poll() and
+                      # Mesa's own threads finishing what the first frame queued are not "at rest"
 cpu_limit_ns=1000000  # 1 ms
 vcsw_limit=1
 stop_limit_s=5
@@ -39,6 +41,7 @@ until grep -q '^folio: at rest' "$w/idle.err"; do
   sleep 0.1; waited=$((waited + 1))
 done
 echo "at rest after ~$((waited / 10)) s"
+sleep "$settle_s"
 
 if ! measure_rest "$pid" "$window_s"; then
   echo "FAIL folio ended while at rest; stderr:"; cat "$w/idle.err"; exit 1
