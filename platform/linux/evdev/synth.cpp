@@ -7,22 +7,13 @@
 
 #include "core/error.h"
 #include "platform/linux/evdev/evemu.h"
+#include "platform/linux/evdev/touch_decoder.h"
 
 namespace folio::platform::evdev {
 namespace {
 
 using input::TouchEvent;
 using input::TouchKind;
-
-int rank(TouchKind k) {
-  switch (k) {
-    case TouchKind::Up:
-    case TouchKind::Cancel: return 0;
-    case TouchKind::Move: return 1;
-    case TouchKind::Down: return 2;
-    default: return 3;
-  }
-}
 
 bool isKey(TouchKind k) { return k == TouchKind::KeyForward || k == TouchKind::KeyBack; }
 
@@ -127,7 +118,7 @@ class Writer {
     const TouchEvent& t = e.event;
     if (micros(t.t_ms) != micros(last.t_ms) || isKey(t.kind) || isKey(last.kind)) return false;
     if (protocol_ == Protocol::Single) return false;
-    const int r = rank(t.kind), lr = rank(last.kind);
+    const int r = frameOrder(t.kind), lr = frameOrder(last.kind);
     if (!(lr < r || (lr == r && last.slot < t.slot))) return false;
     for (const ScriptEvent& f : frame) {
       if (f.event.slot != t.slot) continue;

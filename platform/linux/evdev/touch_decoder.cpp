@@ -21,16 +21,6 @@ int mtAxisIndex(unsigned code) {
   return -1;
 }
 
-int rank(TouchKind k) {
-  switch (k) {
-    case TouchKind::Up:
-    case TouchKind::Cancel: return 0;
-    case TouchKind::Move: return 1;
-    case TouchKind::Down: return 2;
-    default: return 3;
-  }
-}
-
 }  // namespace
 
 TouchDecoder::TouchDecoder(const DeviceCaps& caps, const PanelTransform& transform)
@@ -107,11 +97,11 @@ void TouchDecoder::orderAndStamp(double t_ms) {
   // Stable insertion sort by (Up/Cancel, Move, Down, keys) then slot; at most ~56 events.
   for (int i = 1; i < out_count_; ++i) {
     const TouchEvent e = out_[static_cast<std::size_t>(i)];
-    const int r = rank(e.kind), s = r == 3 ? 0 : e.slot;
+    const int r = frameOrder(e.kind), s = r == 3 ? 0 : e.slot;
     int j = i - 1;
     while (j >= 0) {
       const TouchEvent& p = out_[static_cast<std::size_t>(j)];
-      const int pr = rank(p.kind), ps = pr == 3 ? 0 : p.slot;
+      const int pr = frameOrder(p.kind), ps = pr == 3 ? 0 : p.slot;
       if (pr < r || (pr == r && ps <= s)) break;
       out_[static_cast<std::size_t>(j + 1)] = p;
       --j;

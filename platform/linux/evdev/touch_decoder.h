@@ -47,6 +47,19 @@
 
 namespace folio::platform::evdev {
 
+// Where an event goes within one decoded frame: lifts and cancels first, then moves, then downs,
+// then page keys (so a slot freed and taken again in one frame reads as up, then down). The
+// decoder emits frames in this order and synth groups a script's events into frames by it.
+inline int frameOrder(input::TouchKind k) {
+  switch (k) {
+    case input::TouchKind::Up:
+    case input::TouchKind::Cancel: return 0;
+    case input::TouchKind::Move: return 1;
+    case input::TouchKind::Down: return 2;
+    default: return 3;
+  }
+}
+
 class TouchDecoder {
  public:
   TouchDecoder(const DeviceCaps& caps, const PanelTransform& transform);
