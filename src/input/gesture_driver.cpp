@@ -88,11 +88,6 @@ bool GestureDriver::press(int slot, float sx, float sy) {
   return true;
 }
 
-bool GestureDriver::holds(int slot) const {
-  return slot >= 0 && slot < kSlots && fingers_[slot].down && fingers_[slot].grab >= 0 &&
-         sim_.hasActivePage();
-}
-
 void GestureDriver::drag(int slot, float sx, float sy) {
   if (slot < 0 || slot >= kSlots || !std::isfinite(sx) || !std::isfinite(sy)) return;
   Finger& f = fingers_[slot];

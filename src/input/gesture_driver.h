@@ -29,7 +29,6 @@ class GestureDriver {
   // The default camera for a simulation's book and a screen aspect (width / height).
   static view::Camera defaultCamera(const sim::Simulation& sim, float screen_aspect);
   BookFootprint footprint() const;
-  const view::Camera& camera() const { return camera_; }
 
   // The hand itself, one finger per slot (0..kSlots-1). press: grabs the active page, or makes
   // one of the top leaf of the block under the point first; false when nothing was grabbed.
@@ -37,7 +36,6 @@ class GestureDriver {
   void drag(int slot, float sx, float sy);
   void lift(int slot);    // lets go: the page keeps the hand's velocity
   void cancel(int slot);  // lets go without the velocity (sim::Simulation::cancelGrab)
-  bool holds(int slot) const;
   // The block under a screen point (its top face), if any.
   std::optional<sim::Side> blockAt(float sx, float sy) const;
 

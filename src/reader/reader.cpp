@@ -265,7 +265,6 @@ bool Reader::takePositionToSave(int& left_leaves) {
   save_pending_ = false;
   if (sim_.leftLeaves() == last_saved_) return false;
   last_saved_ = left_leaves = sim_.leftLeaves();
-  ++stats_.saves;
   return true;
 }
 

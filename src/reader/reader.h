@@ -51,7 +51,6 @@ struct ReaderStats {
   int turns_forward = 0;      // leaves turned forward (right block to left)
   int turns_back = 0;         // leaves turned back
   int grip_max = 0;           // the largest grip in hand (leaves)
-  int saves = 0;              // positions handed out to be saved
 };
 
 class Reader {
@@ -77,8 +76,6 @@ class Reader {
   // A position to save, handed out once per change: the left block's leaves at rest.
   bool takePositionToSave(int& left_leaves);
 
-  TurnPhase phase() const { return turns_.phase(sim_, holding_); }
-  int grip() const { return sim_.activeLeaves(); }
   ReaderStats stats() const {
     ReaderStats s = stats_;
     s.contacts = gestures_.contacts();

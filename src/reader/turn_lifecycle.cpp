@@ -24,9 +24,4 @@ sim::StepInfo TurnLifecycle::step(sim::Simulation& sim, bool held) {
   return info;
 }
 
-TurnPhase TurnLifecycle::phase(const sim::Simulation& sim, bool held) const {
-  if (!sim.hasActivePage()) return TurnPhase::AtRest;
-  return held || sim.grabbed() ? TurnPhase::Held : TurnPhase::Falling;
-}
-
 }  // namespace folio::reader

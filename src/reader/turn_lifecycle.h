@@ -9,8 +9,6 @@
 
 namespace folio::reader {
 
-enum class TurnPhase { AtRest, Held, Falling };
-
 class TurnLifecycle {
  public:
   // A released page whose fore-edge has lain on a block for kMergeTime, moving slower than
@@ -25,7 +23,6 @@ class TurnLifecycle {
   // counts as held by itself. Returns the step's info with `merged` set when the page merged.
   sim::StepInfo step(sim::Simulation& sim, bool held = false);
 
-  TurnPhase phase(const sim::Simulation& sim, bool held = false) const;
   // The side the last merge put the page on (valid after a step that returned merged).
   sim::Side lastMergeSide() const { return last_side_; }
 

@@ -12,8 +12,8 @@
 #include "book/book_file.h"
 #include "input/gesture_driver.h"
 #include "mesh/book_mesh.h"
-#include "sim/simulation.h"
 #include "reader/turn_lifecycle.h"
+#include "sim/simulation.h"
 
 namespace {
 

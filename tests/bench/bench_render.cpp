@@ -21,9 +21,9 @@
 #include "input/gesture_script.h"
 #include "mesh/book_mesh.h"
 #include "platform/headless/headless_display.h"
+#include "reader/turn_lifecycle.h"
 #include "render/renderer.h"
 #include "sim/simulation.h"
-#include "reader/turn_lifecycle.h"
 
 namespace {
 

@@ -269,15 +269,7 @@ void TouchDecoder::emitB() {
     if (s.out < 0) continue;
     float x, y;
     normalize(s.v[kX], s.v[kY], x, y);
-    if (!slotContact(s)) {  // e.g. a pen lifted to hover
-      push(TouchKind::Up, s.out, x, y);
-      release(s.out);
-      s.out = -1;
-    } else if (x != s.ox || y != s.oy) {
-      push(TouchKind::Move, s.out, x, y);
-      s.ox = x;
-      s.oy = y;
-    }
+    follow(s.out, s.ox, s.oy, slotContact(s), x, y);  // not touching: e.g. a pen lifted to hover
   }
   for (int i = 0; i < num_slots_; ++i) {
     Slot& s = slots_[static_cast<std::size_t>(i)];
@@ -404,15 +396,7 @@ void TouchDecoder::emitSingle() {
   normalize(st_.x, st_.y, x, y);
   const bool active = singleContact();
   if (st_.out >= 0) {
-    if (!active) {
-      push(TouchKind::Up, st_.out, x, y);
-      release(st_.out);
-      st_.out = -1;
-    } else if (x != st_.ox || y != st_.oy) {
-      push(TouchKind::Move, st_.out, x, y);
-      st_.ox = x;
-      st_.oy = y;
-    }
+    follow(st_.out, st_.ox, st_.oy, active, x, y);
   } else if (active) {
     const int o = alloc(0);
     if (o < 0) return;
@@ -420,6 +404,18 @@ void TouchDecoder::emitSingle() {
     st_.ox = x;
     st_.oy = y;
     push(TouchKind::Down, o, x, y);
+  }
+}
+
+void TouchDecoder::follow(int& out, float& ox, float& oy, bool touching, float x, float y) {
+  if (!touching) {
+    push(TouchKind::Up, out, x, y);
+    release(out);
+    out = -1;
+  } else if (x != ox || y != oy) {
+    push(TouchKind::Move, out, x, y);
+    ox = x;
+    oy = y;
   }
 }
 

@@ -123,6 +123,9 @@ class TouchDecoder {
   void emitB();
   void emitA();
   void emitSingle();
+  // An emitted contact (out >= 0, last at ox, oy) this frame: Up when it no longer touches,
+  // else Move when it moved.
+  void follow(int& out, float& ox, float& oy, bool touching, float x, float y);
   void flushKeys();
   void orderAndStamp(double t_ms);
 

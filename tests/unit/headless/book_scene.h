@@ -19,11 +19,11 @@
 #include "image/image.h"
 #include "mesh/book_mesh.h"
 #include "platform/headless/headless_display.h"
+#include "reader/turn_lifecycle.h"
 #include "render/renderer.h"
 #include "sim/simulation.h"
 #include "support/scenes.h"
 #include "view/camera.h"
-#include "reader/turn_lifecycle.h"
 
 namespace folio::test {
 

@@ -5,9 +5,9 @@
 
 #include "book/book_file.h"
 #include "input/gesture_driver.h"
+#include "reader/turn_lifecycle.h"
 #include "sim/simulation.h"
 #include "support/alloc_counter.h"
-#include "reader/turn_lifecycle.h"
 
 namespace folio {
 namespace {

@@ -7,10 +7,10 @@
 #include <set>
 
 #include "mesh/book_mesh.h"
+#include "reader/turn_lifecycle.h"
 #include "sim/simulation.h"
 #include "support/scenes.h"
 #include "unit/mesh/mesh_checks.h"
-#include "reader/turn_lifecycle.h"
 
 namespace folio {
 namespace {

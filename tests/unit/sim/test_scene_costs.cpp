@@ -2,9 +2,9 @@
 // page solves the 2D blocks alone, and only a hard cover has board nodes.
 #include <gtest/gtest.h>
 
+#include "reader/turn_lifecycle.h"
 #include "sim/book_sim.h"
 #include "support/scenes.h"
-#include "reader/turn_lifecycle.h"
 
 namespace folio::sim {
 namespace {

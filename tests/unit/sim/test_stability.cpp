@@ -36,9 +36,9 @@
 #include <utility>
 #include <vector>
 
+#include "reader/turn_lifecycle.h"
 #include "sim/book_sim.h"
 #include "support/scenes.h"
-#include "reader/turn_lifecycle.h"
 
 namespace folio::sim {
 namespace {
