@@ -5,6 +5,8 @@
 #   aarch64  configure + build + ctest, preset aarch64 (tests run under qemu-aarch64-static)
 #   armhf    configure + build (+ unit tests under qemu-arm-static), preset armhf
 #   fuzz     configure + build + ctest, preset fuzz (clang libFuzzer targets, 20 s each)
+#   system   tests/system/run.sh: an emulated arm64 device (qemu-system-aarch64) boots, installs
+#            folio's arm64 .deb (from the aarch64 stage's build) and is driven by touch
 # Every stage runs even if an earlier one failed; the exit status is non-zero if any stage failed.
 # The last line is "N passed, N failed": ctest results summed over the stages, where a step that
 # failed without producing ctest results (configure, build, a ctest run killed by its time limit)
@@ -27,6 +29,7 @@
 #                               test_evdev; the ARM binary end to end is the ARM-guest system
 #                               test's). CROSS_EXCLUDE='^$' runs everything.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
+#   SYSTEM_LIMIT=1500           seconds for the whole system test (its own steps have their own limits)
 #   FOLIO_ALLOW_SKIP=0          1: a skipped test (missing dependency) is not a failure (partial runs)
 #   Time limits in seconds (each command is killed with SIGKILL when over):
 #   CONFIGURE_LIMIT=300 BUILD_LIMIT=1200 TEST_LIMIT=1200 DEPS_LIMIT=900
@@ -48,6 +51,7 @@ CONFIGURE_LIMIT=${CONFIGURE_LIMIT:-300}
 BUILD_LIMIT=${BUILD_LIMIT:-1200}
 TEST_LIMIT=${TEST_LIMIT:-1200}
 DEPS_LIMIT=${DEPS_LIMIT:-900}
+SYSTEM_LIMIT=${SYSTEM_LIMIT:-1500}
 
 LOGDIR=$ROOT/build/logs
 mkdir -p "$LOGDIR"
@@ -212,6 +216,28 @@ fi
 
 if stage_enabled fuzz; then
   build_stage fuzz test
+fi
+
+if stage_enabled system; then
+  # The system test prints one line per scenario step and ends with "system: N passed, N failed"
+  # (a step it could not run, a missing qemu or package among them, is a failed step).
+  start=$SECONDS; stage_passed=0; stage_failed=0; stage_skipped=0; cpu_now; stage_cpu0=$CPU_NOW
+  banner "stage system: tests/system/run.sh   ($(date +%T))"
+  log=$LOGDIR/system.log
+  : >"$log"
+  run_step "$SYSTEM_LIMIT" "$log" bash tests/system/run.sh
+  rc=$?
+  line=$(grep -E '^system: [0-9]+ passed, [0-9]+ failed' "$log" | tail -n1)
+  if [ -n "$line" ]; then
+    stage_passed=$(sed -E 's/^system: ([0-9]+) passed.*/\1/' <<<"$line")
+    stage_failed=$(sed -E 's/.* ([0-9]+) failed.*/\1/' <<<"$line")
+  fi
+  if [ "$rc" -ne 0 ] && [ "$stage_failed" -eq 0 ]; then stage_failed=1; fi
+  if [ "$rc" -eq 0 ] && [ "$stage_failed" -eq 0 ] && [ -n "$line" ]; then
+    finish_stage system PASS "$start"
+  else
+    finish_stage system FAIL "$start" "exit $rc"
+  fi
 fi
 
 cpu_now
