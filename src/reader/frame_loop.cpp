@@ -1,5 +1,6 @@
 #include "reader/frame_loop.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace folio::reader {
@@ -23,6 +24,7 @@ FrameLoop::FrameLoop(Reader& reader, sim::Simulation& sim, mesh::BookMesh& mesh,
 FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refresh) {
   FrameResult r;
   const auto t0 = Clock::now();
+  const bool was_busy = busy();  // before this frame's input: a touch after a rest is not "behind"
   // Input immediately before the step: an event's effect shows in the first frame after it.
   for (;;) {
     const int n = input.read(now_ms, events_.data(), kMaxEventsPerRead);
@@ -30,7 +32,21 @@ FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refr
     r.events += n;
     if (n < kMaxEventsPerRead) break;
   }
-  r.info = reader_.frame(now_ms);
+  // Steps to catch up: one per step time since the last frame, when that frame left the book
+  // moving (after a rest the first frame takes one step, whatever time passed).
+  int steps = 1;
+  if (o_.max_steps_per_frame > 1 && was_busy && !first_) {
+    const double behind = (now_ms - last_frame_ms_) / o_.step_ms;
+    steps = behind >= 1.5 ? std::min(o_.max_steps_per_frame, int(behind + 0.5)) : 1;
+  }
+  bool merged = false;
+  for (int k = steps - 1; k >= 0; --k) {
+    r.info = reader_.frame(now_ms - k * o_.step_ms);
+    merged = merged || r.info.merged;
+  }
+  r.info.merged = merged;
+  r.steps = steps;
+  last_frame_ms_ = now_ms;
   mesh_.setTransit(reader_.transitLeaf());  // a leaf on its way between a block and the grip
   r.changed = mesh_.update(sim_);
   r.step_ms = msSince(t0);

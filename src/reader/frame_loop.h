@@ -21,11 +21,18 @@ struct FrameLoopOptions {
   bool eink = false;                // the e-ink path (eink::UpdatePolicy decides what is drawn)
   eink::PolicyOptions policy;       // used when eink
   render::Output eink_output = render::Output::Gray16;  // Gray16 or Mono
+  // A device too slow for one step per frame time (llvmpipe on an A53, an emulated device)
+  // steps the reader and simulation up to this many times in one frame, one step per frame
+  // time that passed since the last frame, so a turn takes the same time as on a fast device;
+  // what is later than that is dropped. 1: one step a frame (replays in virtual time).
+  int max_steps_per_frame = 1;
+  double step_ms = 1000.0 / 60.0;  // the simulation's time step, with max_steps_per_frame > 1
 };
 
 // What one frame did.
 struct FrameResult {
-  sim::StepInfo info;
+  sim::StepInfo info;      // of the frame's last step (merged: any of its steps merged)
+  int steps = 0;           // reader + simulation steps in this frame
   int events = 0;          // touch events read for this frame
   bool changed = false;    // the mesh changed
   bool drawn = false;      // something was drawn and presented
@@ -45,7 +52,7 @@ class FrameLoop {
             Display& display, const view::Camera& camera, const FrameLoopOptions& options);
 
   // One frame at now_ms (ms; the touch source's clock). refresh: the user asked for a full
-  // e-ink refresh.
+  // e-ink refresh. Steps once, or (max_steps_per_frame) once per step_ms since the last frame.
   FrameResult frame(double now_ms, input::TouchSource& input, bool refresh = false);
 
   // The next frame would change something (the reader is busy, the first frame is not drawn
@@ -69,6 +76,7 @@ class FrameLoop {
   std::optional<eink::UpdatePolicy> policy_;
   bool first_ = true;
   bool moved_ = false;  // the last frame changed the mesh
+  double last_frame_ms_ = 0.0;
   std::array<input::TouchEvent, kMaxEventsPerRead> events_{};
 };
 

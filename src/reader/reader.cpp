@@ -37,10 +37,11 @@ void Reader::input(const input::TouchEvent* events, int count) {
 }
 
 sim::StepInfo Reader::frame(double now_ms) {
+  frame_ms_ = now_ms;
   const int n = gestures_.advance(now_ms, intents_.data());
   for (int k = 0; k < n; ++k) apply(intents_[std::size_t(k)]);
 
-  animateTurn(now_ms);
+  animateTurn();
   if (queued_ != 0 && !sim_.hasActivePage() && !holding_) {
     const bool forward = queued_ > 0;
     queued_ += forward ? -1 : 1;
@@ -53,6 +54,7 @@ sim::StepInfo Reader::frame(double now_ms) {
     if (holding_ || sim_.grabbed()) stats_.grip_max = std::max(stats_.grip_max, page_leaves_);
   }
   const sim::StepInfo info = turns_.step(sim_, holding_);
+  ++steps_;
   if (info.merged) {
     hold_made_page_ = false;
     const sim::Side side = turns_.lastMergeSide();
@@ -152,7 +154,7 @@ void Reader::changeGrip(const input::Intent& swipe) {
   stats_.grip_max = std::max(stats_.grip_max, sim_.activeLeaves());
 }
 
-void Reader::startTurn(bool forward, double now_ms) {
+void Reader::startTurn(bool forward, double t_ms) {
   if (holding_) return;  // a finger has the book: a tap elsewhere does not turn under it
   if (sim_.hasActivePage() || turn_.active) {
     // A page is still falling (or being turned): turn next, once it has landed.
@@ -174,7 +176,8 @@ void Reader::startTurn(bool forward, double now_ms) {
     hand_.lift(kHand);
     return;
   }
-  turn_ = {true, now_ms, from, to};
+  // Started at t_ms, up to a frame before this one: that lateness counts as elapsed.
+  turn_ = {true, simMs() - std::max(0.0, frame_ms_ - t_ms), from, to};
 }
 
 void Reader::notePage(bool had_page) {
@@ -239,11 +242,11 @@ void Reader::updateTransit(double now_ms) {
   transit_leaf_.active = true;
 }
 
-void Reader::animateTurn(double now_ms) {
+void Reader::animateTurn() {
   if (!turn_.active) return;
   // At a steady pace and let go while moving, as a thumb turns a page: the page, which lags the
   // hand, keeps the swing that carries it over.
-  const float s = float(std::clamp((now_ms - turn_.t0_ms) / o_.turn_ms, 0.0, 1.0));
+  const float s = float(std::clamp((simMs() - turn_.t0_ms) / o_.turn_ms, 0.0, 1.0));
   const Eigen::Vector2f p = turn_.from + s * (turn_.to - turn_.from);
   hand_.drag(kHand, p.x(), p.y());
   if (s >= 1.0f) {
@@ -251,6 +254,8 @@ void Reader::animateTurn(double now_ms) {
     turn_.active = false;
   }
 }
+
+double Reader::simMs() const { return double(steps_) * (sim_.params().dt * 1e3); }
 
 bool Reader::busy() const {
   return !sim_at_rest_ || turn_.active || queued_ != 0 || gestures_.nextDeadlineMs() >= 0.0 ||

@@ -62,8 +62,8 @@ class Reader {
 
   // Touch events for the coming frame (t_ms <= that frame's time, oldest first).
   void input(const input::TouchEvent* events, int count);
-  // One frame at now_ms: fires the timers due by now, moves a synthesized turn on, then steps
-  // the simulation once. The returned info has `merged` set when a page merged this frame.
+  // One frame at now_ms: fires the timers due by now, moves a synthesized turn on (one step
+  // of its own clock), then steps the simulation once. The returned info has `merged` set when a page merged this frame.
   sim::StepInfo frame(double now_ms);
 
   // True while the next frame would change something: the simulation moves, a turn is being
@@ -90,8 +90,8 @@ class Reader {
 
  private:
   void apply(const input::Intent& intent);
-  void startTurn(bool forward, double now_ms);
-  void animateTurn(double now_ms);
+  void startTurn(bool forward, double t_ms);
+  void animateTurn();
   void changeGrip(const input::Intent& swipe);
   bool swipeTowardBinding(const input::Intent& swipe) const;
   Eigen::Vector2f screenOf(const Eigen::Vector3f& world) const;
@@ -111,14 +111,19 @@ class Reader {
   bool holding_ = false;
   bool hold_made_page_ = false;  // the long press made the active page (before any grab)
 
-  // A synthesized turn (tap, page key): the hand drags from `from` to `to` on screen.
+  // A synthesized turn (tap, page key): the hand drags from `from` to `to` on screen, on the
+  // simulation's clock (steps x dt), not the wall clock: a device too slow to simulate in real
+  // time shows the same turn slower, where a wall-clock drag would outrun the page and drop it.
   struct SyntheticTurn {
     bool active = false;
-    double t0_ms = 0.0;
+    double t0_ms = 0.0;  // on simMs()
     Eigen::Vector2f from = Eigen::Vector2f::Zero(), to = Eigen::Vector2f::Zero();
   };
   SyntheticTurn turn_;
   int queued_ = 0;  // > 0 forward, < 0 back: turns waiting for the falling page
+  long steps_ = 0;         // simulation steps taken: the synthesized turn's clock (simMs)
+  double frame_ms_ = 0.0;  // this frame's now_ms
+  double simMs() const;
 
   // Where the active page came from and how many leaves it held, for counting turns.
   sim::Side page_source_ = sim::Side::Right;
