@@ -200,10 +200,12 @@ int run(const Options& o) {
   const std::string state_path =
       folio::platform::positionFilePath(folder.dir, identity, o.state, [](const char* n) { return std::getenv(n); });
   folio::platform::PositionFile position(state_path, identity, warn);
+  bool from_saved = false;
   if (const auto saved = position.load()) {
-    if (saved->left_leaves >= 0 && saved->left_leaves <= book.leaves)
+    if (saved->left_leaves >= 0 && saved->left_leaves <= book.leaves) {
       book.open_at_leaf = saved->left_leaves;
-    else
+      from_saved = true;
+    } else
       warn(state_path + ": saved leaf " + std::to_string(saved->left_leaves) + " is outside the book (0.." +
            std::to_string(book.leaves) + "); opening at leaf " + std::to_string(book.open_at_leaf));
   }
@@ -228,6 +230,10 @@ int run(const Options& o) {
   if (!o.headless && !replay) device = folio::platform::DeviceTouchSource::open(o.touch, o.transform, warn);
 
   const int w = display->width(), h = display->height();
+  // What a person (or the device's system test) checks first on the console.
+  std::cerr << "folio: " << (o.headless ? "headless" : "display") << " " << w << "x" << h << ", "
+            << book.leaves << " leaves, open at leaf " << book.open_at_leaf
+            << (from_saved ? " (saved position " + state_path + ")" : std::string(" (the book's start)")) << "\n";
   const float aspect = float(w) / float(h);
   auto sim = folio::sim::createSimulation(folder.scene);
   const int left_before = sim->leftLeaves();
@@ -248,6 +254,7 @@ int run(const Options& o) {
   for (const auto& p : folder.pages)
     ro.pages.push_back({p.path, p.state == folio::book::PageImage::State::Missing ||
                                     p.state == folio::book::PageImage::State::Unreadable});
+  ro.shadow_size = 0;  // from the display
   ro.eink = o.eink != "off";
   ro.soft_cover = folder.scene.cover.type == folio::book::CoverType::Soft;
   ro.warn = [](const std::string& line) { std::cerr << "folio: " << line << "\n"; };
@@ -267,6 +274,10 @@ int run(const Options& o) {
   fo.policy.rest_levels = o.eink == "mono" ? folio::eink::Levels::kMono : folio::eink::Levels::kGray16;
   fo.policy.full_refresh_every = o.refresh_every;
   fo.policy.animate = o.animate;
+  // Live, a slow device catches up with the clock, up to 0.1 s of simulation a frame; replays
+  // run in virtual time, one step a frame.
+  fo.step_ms = folder.scene.sim.dt * 1e3;
+  fo.max_steps_per_frame = replay ? 1 : std::max(1, int(100.0 / fo.step_ms));
   fo.eink_output = o.eink == "mono" ? folio::render::Output::Mono : folio::render::Output::Gray16;
   folio::reader::FrameLoop loop(reader, *sim, mesh, renderer, *display, camera, fo);
 

@@ -87,9 +87,16 @@ int pageTextureSize(int width, int height, double page_width, double page_height
   return std::clamp(nearestPowerOfTwo(px), 256, 2048);
 }
 
+int shadowMapSize(int width, int height) {
+  int s = 256;
+  while (s < std::max(width, height) && s < 1024) s *= 2;
+  return s;
+}
+
 Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) : options_(options) {
   if (options_.width < 1 || options_.height < 1)
     throw RenderError("renderer: framebuffer size must be positive");
+  if (options_.shadow_size <= 0) options_.shadow_size = shadowMapSize(options_.width, options_.height);
   if (!options_.warn)
     options_.warn = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   GLint target_fbo = 0, depth_bits = 0, max_tex = 0;

@@ -42,7 +42,7 @@ struct RendererOptions {
   std::vector<PageSource> pages;        // by image number (2k recto, 2k+1 verso of leaf k)
   int cache_slots = 10;                 // page textures resident at once (>= 4)
   int page_texture_size = 0;            // longest side; 0: from the display (pageTextureSize)
-  int shadow_size = 1024;               // shadow map, square
+  int shadow_size = 1024;               // shadow map, square; 0: from the display (shadowMapSize)
   bool shadows = true;
   bool translucency = true;             // off: the active page opaque, k_t = 0, k_d = 1 - F
   bool eink = false;                    // draw() will be asked for Gray16 / Mono
@@ -67,6 +67,10 @@ struct FrameStats {
 // Side of the page textures for a display: the page's height on screen through the default
 // camera, rounded to the nearer power of two, clamped to [256, 2048].
 int pageTextureSize(int width, int height, double page_width, double page_height);
+// The shadow map a display needs: the power of two at or above its longest side, 256..1024. A
+// finer map than the screen buys nothing, and on a small or slow display (llvmpipe on an ARM
+// core) the shadow pass would cost more than the picture.
+int shadowMapSize(int width, int height);
 
 class Renderer {
  public:
