@@ -1,0 +1,80 @@
+/* insn_count: a QEMU TCG plugin (qemu-user 7.2, plugin API version 1) that counts the guest
+ * instructions a program executes, exactly: every translated block adds its instruction count
+ * to one counter each time it runs (an inline add, no callback). Written for
+ * scripts/device-cost.sh; Debian ships no qemu-plugin.h, so the few API functions it uses are
+ * declared here as in QEMU's include/qemu/qemu-plugin.h (docs/devel/tcg-plugins.rst).
+ *
+ *   qemu-aarch64 -L /usr/aarch64-linux-gnu -plugin ./insn_count.so,out=FILE PROGRAM ARGS
+ *     FILE gets "insns N"; with ...,hot=1 also one line per block start address:
+ *     "tb VADDR INSNS EXECUTIONS" (blocks retranslated at one address are summed).
+ * Single-threaded guests only (the counters are not atomic). */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef uint64_t qemu_plugin_id_t;
+typedef struct qemu_info_t qemu_info_t;
+struct qemu_plugin_tb;
+enum qemu_plugin_op { QEMU_PLUGIN_INLINE_ADD_U64 };
+typedef void (*qemu_plugin_vcpu_tb_trans_cb_t)(qemu_plugin_id_t id, struct qemu_plugin_tb* tb);
+typedef void (*qemu_plugin_udata_cb_t)(qemu_plugin_id_t id, void* userdata);
+void qemu_plugin_register_vcpu_tb_trans_cb(qemu_plugin_id_t id, qemu_plugin_vcpu_tb_trans_cb_t cb);
+size_t qemu_plugin_tb_n_insns(const struct qemu_plugin_tb* tb);
+uint64_t qemu_plugin_tb_vaddr(const struct qemu_plugin_tb* tb);
+void qemu_plugin_register_vcpu_tb_exec_inline(struct qemu_plugin_tb* tb, enum qemu_plugin_op op, void* ptr,
+                                              uint64_t imm);
+void qemu_plugin_register_atexit_cb(qemu_plugin_id_t id, qemu_plugin_udata_cb_t cb, void* userdata);
+
+__attribute__((visibility("default"))) int qemu_plugin_version = 1;
+
+static uint64_t total;
+static const char* out_path;
+static int hot;
+/* hot=1: one counter per translation, each allocated on its own (inline ops keep its address) */
+struct block { uint64_t vaddr, n, count; };
+static struct block** blocks;
+static size_t nblocks, cap;
+
+static void on_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
+  (void)id;
+  const size_t n = qemu_plugin_tb_n_insns(tb);
+  qemu_plugin_register_vcpu_tb_exec_inline(tb, QEMU_PLUGIN_INLINE_ADD_U64, &total, n);
+  if (!hot) return;
+  if (nblocks == cap) {
+    cap = cap ? cap * 2 : 4096;
+    blocks = realloc(blocks, cap * sizeof *blocks);
+    if (!blocks) abort();
+  }
+  struct block* b = calloc(1, sizeof *b);
+  if (!b) abort();
+  b->vaddr = qemu_plugin_tb_vaddr(tb);
+  b->n = n;
+  blocks[nblocks++] = b;
+  qemu_plugin_register_vcpu_tb_exec_inline(tb, QEMU_PLUGIN_INLINE_ADD_U64, &b->count, 1);
+}
+
+static void at_exit(qemu_plugin_id_t id, void* p) {
+  (void)id;
+  (void)p;
+  FILE* f = out_path ? fopen(out_path, "w") : NULL;
+  if (!f) f = stderr;
+  fprintf(f, "insns %llu\n", (unsigned long long)total);
+  for (size_t i = 0; i < nblocks; ++i)
+    if (blocks[i]->count)
+      fprintf(f, "tb %llx %llu %llu\n", (unsigned long long)blocks[i]->vaddr, (unsigned long long)blocks[i]->n,
+              (unsigned long long)blocks[i]->count);
+  if (f != stderr) fclose(f);
+}
+
+__attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t* info,
+                                                               int argc, char** argv) {
+  (void)info;
+  for (int i = 0; i < argc; ++i) {
+    if (strncmp(argv[i], "out=", 4) == 0) out_path = argv[i] + 4;
+    else if (strcmp(argv[i], "hot=1") == 0) hot = 1;
+  }
+  qemu_plugin_register_vcpu_tb_trans_cb(id, on_trans);
+  qemu_plugin_register_atexit_cb(id, at_exit, NULL);
+  return 0;
+}
