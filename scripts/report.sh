@@ -7,9 +7,18 @@
 # build); peak
 # RSS of folio-sim; the stripped size of the aarch64 release binary (when the cross compiler is
 # installed). Then report/report.md and the README's report section are rewritten.
-# Knobs: REPORT_DIR (default report), REPORT_SKIP_AARCH64=1, REPORT_SKIP_CALLGRIND=1.
+# Then the "Device cost" section (scripts/device-cost.sh: aarch64/armhf instruction counts under
+# qemu-user, Cortex-A53/A9 estimates from llvm-mca, x86 callgrind) is added to report/report.md.
+#   scripts/report.sh device     only the Device cost section (the rest of report/ stays as it is)
+# Knobs: REPORT_DIR (default report), REPORT_SKIP_AARCH64=1, REPORT_SKIP_CALLGRIND=1,
+# REPORT_SKIP_DEVICE=1 (and scripts/device-cost.sh's own).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+case "${1:-}" in
+  device) exec scripts/device-cost.sh ;;
+  "") ;;
+  *) echo "usage: scripts/report.sh [device]" >&2; exit 2 ;;
+esac
 root=$PWD
 out=${REPORT_DIR:-report}
 start=$(date +%s)
@@ -121,5 +130,9 @@ if grep -q '<!-- report:begin -->' README.md; then
   awk -v f="$section" '/<!-- report:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- report:end -->/ { skip = 0; next } !skip' README.md > README.md.new
   mv README.md.new README.md
   rm -f "$section"
+fi
+if [ "${REPORT_SKIP_DEVICE:-0}" != 1 ]; then
+  say "device cost (scripts/device-cost.sh)"
+  scripts/device-cost.sh
 fi
 say "done: $out/report.md"
