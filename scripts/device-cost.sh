@@ -47,11 +47,44 @@ for p in aarch64 armhf host; do
   cmake --preset $p >/dev/null
   cmake --build build/$p -j2 --target folio-sim >/dev/null
 done
-cmake -S . -B build/x86-64-v3 -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOLIO_BUILD_TESTS=OFF \
-  -DCMAKE_CXX_FLAGS=-march=x86-64-v3 >/dev/null
-cmake --build build/x86-64-v3 -j2 --target folio-sim >/dev/null
+if [ "${DEVICE_COST_SKIP_X86:-0}" != 1 ]; then
+  cmake -S . -B build/x86-64-v3 -G Ninja -DCMAKE_BUILD_TYPE=Release -DFOLIO_BUILD_TESTS=OFF \
+    -DCMAKE_CXX_FLAGS=-march=x86-64-v3 >/dev/null
+  cmake --build build/x86-64-v3 -j2 --target folio-sim >/dev/null
+fi
 mkdir -p "$work" "$out"
 gcc -O2 -shared -fPIC -Wall -Wextra -Werror -o $work/insn_count.so scripts/device-cost/insn_count.c
+
+# The plugin counts exactly: a loop of known length (1 + 2 x 1000000 + 3 instructions) on each.
+cat > $work/selfcheck-aarch64.S <<'EOF'
+  .global _start
+_start: ldr x0, =1000000
+1: subs x0, x0, #1
+  b.ne 1b
+  mov x0, #0
+  mov x8, #93
+  svc #0
+EOF
+cat > $work/selfcheck-armhf.S <<'EOF'
+  .syntax unified
+  .global _start
+_start: ldr r0, =1000000
+1: subs r0, r0, #1
+  bne 1b
+  mov r0, #0
+  mov r7, #1
+  svc #0
+EOF
+for arch in aarch64 armhf; do
+  case $arch in aarch64) t=aarch64-linux-gnu; q=qemu-aarch64 ;; armhf) t=arm-linux-gnueabihf; q=qemu-arm ;; esac
+  $t-as -o $work/selfcheck-$arch.o $work/selfcheck-$arch.S && $t-ld -o $work/selfcheck-$arch $work/selfcheck-$arch.o \
+    || die "could not assemble the $arch self-check"
+  timeout -s KILL 60 $q -plugin $work/insn_count.so,out=$work/selfcheck-$arch.txt $work/selfcheck-$arch \
+    || die "$q does not run the plugin"
+  got=$(awk '/^insns/ {print $2}' $work/selfcheck-$arch.txt)
+  [ "$got" = 2000004 ] || die "the plugin counted $got instructions on $arch, 2000004 expected"
+done
+say "plugin self-check: 2000004 of 2000004 instructions on aarch64 and armhf"
 
 # ---- scenes --------------------------------------------------------------------------------------
 scene_default=tests/data/bench_book.ini
