@@ -2,14 +2,16 @@
 # Installs what folio needs to build and test on a fresh Debian 12 machine, by package name.
 #   scripts/install-deps.sh host    host build only (x86-64; includes clang for the fuzz preset)
 #   scripts/install-deps.sh cross   host + aarch64/armhf cross compilers, multiarch libs, qemu-user
+#   scripts/install-deps.sh system  cross + what the emulated device needs (tests/system/):
+#                                   qemu-system-arm, cpio, kmod, mkfs.ext4, mkfs.vfat
 # Idempotent: packages already present are skipped quickly. Needs root (or sudo) and Debian apt.
 # Note: installing :arm64/:armhf library packages that depend on libc6 (Multi-Arch: same) makes apt
 # upgrade the host's libc6 to the same version, if the installed one is older than the archive's.
 set -euo pipefail
 mode=${1:-cross}
 case "$mode" in
-  host|cross) ;;
-  *) echo "usage: $0 host|cross" >&2; exit 2 ;;
+  host|cross|system) ;;
+  *) echo "usage: $0 host|cross|system" >&2; exit 2 ;;
 esac
 
 host_pkgs=(cmake ninja-build pkg-config g++ clang libclang-rt-14-dev libeigen3-dev libgtest-dev
@@ -22,9 +24,11 @@ host_pkgs=(cmake ninja-build pkg-config g++ clang libclang-rt-14-dev libeigen3-d
 cross_libs=(libgtest-dev libdrm-dev libgbm-dev libegl-dev libgles-dev libpng-dev libjpeg62-turbo-dev)
 cross_pkgs=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user qemu-user-static
             "${cross_libs[@]/%/:arm64}" "${cross_libs[@]/%/:armhf}")
+system_pkgs=(qemu-system-arm cpio kmod e2fsprogs dosfstools python3)
 # Commands the build and test scripts call; checked after installing.
 host_cmds=(cmake ninja pkg-config g++ clang++ timeout systemd-analyze cpack dpkg-deb)
 cross_cmds=(aarch64-linux-gnu-g++ arm-linux-gnueabihf-g++ qemu-aarch64-static qemu-arm-static)
+system_cmds=(qemu-system-aarch64 cpio depmod modprobe mkfs.ext4 mkfs.vfat python3)
 
 need=()
 missing() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed' || need+=("$1"); }
@@ -32,8 +36,11 @@ missing() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok 
 check_cmds() {
   local bad=()
   for c in "${host_cmds[@]}"; do command -v "$c" >/dev/null || bad+=("$c"); done
-  if [ "$mode" = cross ]; then
+  if [ "$mode" != host ]; then
     for c in "${cross_cmds[@]}"; do command -v "$c" >/dev/null || bad+=("$c"); done
+  fi
+  if [ "$mode" = system ]; then
+    for c in "${system_cmds[@]}"; do command -v "$c" >/dev/null || PATH=$PATH:/usr/sbin:/sbin command -v "$c" >/dev/null || bad+=("$c"); done
   fi
   if [ ${#bad[@]} -ne 0 ]; then
     echo "install-deps: ERROR: still missing after install: ${bad[*]}" >&2
@@ -53,11 +60,14 @@ as_root() {
   else echo "install-deps: ERROR: must run as root (or with sudo) to: $*" >&2; exit 1
   fi
 }
-if [ "$mode" = cross ]; then
+if [ "$mode" != host ]; then
   for a in arm64 armhf; do
     dpkg --print-foreign-architectures | grep -qx "$a" || { echo "install-deps: adding architecture $a"; as_root dpkg --add-architecture "$a"; }
   done
   for p in "${cross_pkgs[@]}"; do missing "$p"; done
+fi
+if [ "$mode" = system ]; then
+  for p in "${system_pkgs[@]}"; do missing "$p"; done
 fi
 
 if [ ${#need[@]} -eq 0 ]; then

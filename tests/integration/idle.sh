@@ -70,7 +70,8 @@ fi
 trap - EXIT
 cleanup
 check "SIGTERM: exit 0 within ${stop_limit_s} s (status $rc)" "$([ "$rc" = 0 ] && echo 1 || echo 0) == 1"
-check "no warnings ($(grep -v '^folio: at rest' "$w/idle.err" | head -n 1))" \
-  "$(grep -vc '^folio: at rest' "$w/idle.err") == 0"
+# (stderr's two informational lines: the start-up line and "at rest")
+check "no warnings ($(grep -v -e '^folio: at rest' -e '^folio: headless .* leaves, open at leaf' "$w/idle.err" | head -n 1))" \
+  "$(grep -v -e '^folio: at rest' -e '^folio: headless .* leaves, open at leaf' "$w/idle.err" | grep -c .) == 0"
 [ "$fails" -eq 0 ] || { echo "  folio's stderr:"; sed 's/^/    | /' "$w/idle.err"; }
 finish
