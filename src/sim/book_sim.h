@@ -194,7 +194,14 @@ class BookSim final : public Simulation {
 
 }  // namespace folio::sim
 
-#include "sim/book_sim_impl.h"
+// The definitions, one concern a file.
+#include "sim/book_sim_assembly.h"
+#include "sim/book_sim_setup.h"
+#include "sim/book_sim_step.h"
+#include "sim/book_sim_contact.h"
+#include "sim/book_sim_page.h"
+#include "sim/book_sim_state.h"
+#include "sim/book_sim_probes.h"
 
 namespace folio::sim {
 // Instantiated once in book_sim_<grid>.cpp; users link them instead of compiling them again.

@@ -1,0 +1,267 @@
+#pragma once
+// BookSim: the potentials and constraints the Newton system is assembled from (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+#include <vector>
+
+namespace folio::sim {
+
+namespace detail {
+
+// Adds KKT entries to the solver.
+template <class S>
+struct SolverSink {
+  solver::SkylineLdlt<S>* ldlt;
+  void add(int i, int j, S v) { ldlt->add(i, j, v); }
+};
+
+// Records the structure (values ignored) at start-up.
+template <class S>
+struct PatternSink {
+  std::vector<std::pair<int, int>>* entries;
+  void add(int i, int j, S) { entries->emplace_back(i, j); }
+};
+
+// Dense symmetric accumulation, for tests.
+template <class S>
+struct DenseSink {
+  Eigen::MatrixXd* m;
+  void add(int i, int j, S v) {
+    (*m)(i, j) += double(v);
+    if (i != j) (*m)(j, i) += double(v);
+  }
+};
+
+template <class S>
+struct NullSink {
+  void add(int, int, S) {}
+};
+
+}  // namespace detail
+
+template <class S, int QX, int QY>
+template <class Sink>
+S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* hess,
+                                     const S*) const {
+  const auto& dof = sys->dof;
+  auto addG = [&](int n, int c, S v) {
+    const int d = dof[n][c];
+    if (grad && d >= 0) grad[d] += v;
+  };
+  auto addH = [&](int a, int b, const auto& block, int dims) {
+    if (!hess) return;
+    for (int r = 0; r < dims; ++r)
+      for (int c = (a == b ? r : 0); c < dims; ++c) {
+        const int i = dof[a][r], j = dof[b][c];
+        if (i >= 0 && j >= 0) hess->add(i, j, block(r, c));
+      }
+  };
+  S energy = 0;
+  const S g = S(p_.gravity);
+  const S inertia = S(1) / (h_ * h_), damping = S(p_.air_damping) / h_;
+  // Inertia, air damping and gravity, node by node.
+  for (std::int16_t n : sys->free_nodes) {
+    const S m = mass_[n];
+    for (int c = 0; c < 3; ++c) {
+      if (dof[n][c] < 0) continue;
+      const S d = x[n][c] - xpred_[n][c], e = x[n][c] - xprev_[n][c];
+      energy += S(0.5) * m * (inertia * d * d + damping * e * e);
+      addG(n, c, m * (inertia * d + damping * e));
+      if (hess) hess->add(dof[n][c], dof[n][c], m * (inertia + damping));
+    }
+    energy += m * g * x[n][1];
+    addG(n, 1, m * g);
+  }
+  // Bending stencils: weight * scale * |sum c_k x_k|^2.
+  for (const Stencil& st : stencils_) {
+    if (st.owner == 0 && !sys->with_page) continue;
+    const S w = st.weight * stencil_scale_[st.owner];
+    V3 r = V3::Zero();
+    for (int k = 0; k < st.count; ++k) r += st.coef[k] * x[st.node[k]];
+    energy += w * r.squaredNorm();
+    for (int k = 0; k < st.count; ++k)
+      for (int c = 0; c < 3; ++c) addG(st.node[k], c, 2 * w * st.coef[k] * r[c]);
+    if (hess)
+      for (int k = 0; k < st.count; ++k)
+        for (int l = k; l < st.count; ++l)
+          for (int c = 0; c < 3; ++c) {
+            const int i = dof[st.node[k]][c], j = dof[st.node[l]][c];
+            if (i >= 0 && j >= 0) hess->add(i, j, 2 * w * st.coef[k] * st.coef[l]);
+          }
+  }
+  if (sys->with_page) {
+    // Soft isometry of the page.
+    for (const Edge& e : edges_) {
+      const auto t = IsoEdge<S>::eval(x[e.i] - x[e.j], e.l0, e.w * S(held_), p_.project_hessian);
+      energy += t.energy;
+      for (int c = 0; c < 3; ++c) {
+        addG(e.i, c, t.grad_e[c]);
+        addG(e.j, c, -t.grad_e[c]);
+      }
+      addH(e.i, e.i, t.hess_e, 3);
+      addH(e.j, e.j, t.hess_e, 3);
+      const M3 neg = -t.hess_e;
+      addH(e.i, e.j, neg, 3);
+    }
+    // The reader's grab: w |x_i - p|^2.
+    for (int s = 0; s < kMaxGrabs; ++s) {
+      const int n = grabs_[s].node;
+      if (n < 0) continue;
+      const V3 d = x[n] - grab_target_[s];
+      energy += pos_w_ * d.squaredNorm();
+      for (int c = 0; c < 3; ++c) addG(n, c, 2 * pos_w_ * d[c]);
+      const M3 hh = 2 * pos_w_ * M3::Identity();
+      addH(n, n, hh, 3);
+    }
+  }
+  if (nm_ > 0) {
+    // Glue at the binding, one term per block.
+    for (int s = 0; s < 2; ++s) {
+      const int node = s == 0 ? mid(b1_) : mid(b2_);
+      const int outer = s == 0 ? mid(b1_ - 1) : mid(b2_ + 1);
+      const int pts[4] = {mid(b1_), mid(b2_), node, outer};
+      const auto t = GlueSide<S>::eval(x[pts[0]].template head<2>(), x[pts[1]].template head<2>(),
+                                       x[pts[2]].template head<2>(), x[pts[3]].template head<2>(),
+                                       glue_w_[s], hess != nullptr, p_.project_hessian);
+      energy += t.energy;
+      // pts[2] coincides with pts[0] or pts[1]: merge its derivatives there.
+      const int alias = s == 0 ? 0 : 1;
+      Vec<S, 2> gr[3] = {t.grad[0], t.grad[1], t.grad[3]};
+      gr[alias] += t.grad[2];
+      const int nodes3[3] = {pts[0], pts[1], pts[3]};
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 2; ++c) addG(nodes3[k], c, gr[k][c]);
+      if (hess) {
+        auto map = [&](int q) { return q == 2 ? alias : (q == 3 ? 2 : q); };
+        Mat<S, 2> hh[3][3];
+        for (auto& row : hh)
+          for (auto& b : row) b.setZero();
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) hh[map(a)][map(b)] += t.hess[a][b];
+        for (int a = 0; a < 3; ++a)
+          for (int b = a; b < 3; ++b) addH(nodes3[a], nodes3[b], hh[a][b], 2);
+      }
+    }
+  }
+  return energy;
+}
+
+template <class S, int QX, int QY>
+S BookSim<S, QX, QY>::energy(const V3* x) const {
+  return evalPotentials<detail::NullSink<S>>(x, const_cast<System*>(&cur()), nullptr, nullptr,
+                                             nullptr);
+}
+
+template <class S, int QX, int QY>
+S BookSim<S, QX, QY>::bindingQ() const {
+  return (S(left_) + S(0.5) * S(held_)) / S(std::max(p_.leaves, 1));
+}
+
+template <class S, int QX, int QY>
+template <class Sink>
+void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval, Sink* jac,
+                                         bool with_hessian, const S* lambda, Sink* hess) const {
+  const auto& dof = sys.dof;
+  const int np = sys.nprimal;
+  const S q = bindingQ();
+  for (int r = 0; r < int(sys.rows.size()); ++r) {
+    const Row& row = sys.rows[r];
+    auto J = [&](int n, int c, S v) {
+      const int d = dof[n][c];
+      if (jac && d >= 0) jac->add(np + r, d, v);
+    };
+    const S lam = lambda ? lambda[r] : S(0);
+    const bool wh = with_hessian && hess != nullptr;
+    switch (row.kind) {
+      case RowKind::Dog: {
+        V3 star[5];
+        for (int k = 0; k < 5; ++k) star[k] = x[row.node[k] >= 0 ? row.node[k] : row.node[0]];
+        const auto t = DogRow<S>::eval(star, row.a, row.b, row.c, row.d, wh);
+        cval[r] = t.value;
+        for (int k = 0; k < 5; ++k)
+          if (row.node[k] >= 0)
+            for (int c = 0; c < 3; ++c) J(row.node[k], c, t.grad[k][c]);
+        if (wh)
+          for (int k = 0; k < 5; ++k)
+            for (int l = k; l < 5; ++l) {
+              if (row.node[k] < 0 || row.node[l] < 0) continue;
+              for (int a = 0; a < 3; ++a)
+                for (int b = (k == l ? a : 0); b < 3; ++b) {
+                  const int i = dof[row.node[k]][a], j = dof[row.node[l]][b];
+                  if (i >= 0 && j >= 0) hess->add(i, j, lam * t.hess[k][l](a, b));
+                }
+            }
+        break;
+      }
+      case RowKind::Iso2D: {
+        const int a = row.node[0], b = row.node[1];
+        const V2 e = (x[a] - x[b]).template head<2>();
+        cval[r] = squaredLengthDefect<S, 2>(e, row.l0);
+        for (int c = 0; c < 2; ++c) {
+          J(a, c, 2 * e[c]);
+          J(b, c, -2 * e[c]);
+        }
+        if (wh)
+          for (int c = 0; c < 2; ++c) {
+            const int ia = dof[a][c], ib = dof[b][c];
+            if (ia >= 0) hess->add(ia, ia, 2 * lam);
+            if (ib >= 0) hess->add(ib, ib, 2 * lam);
+            if (ia >= 0 && ib >= 0) hess->add(ia, ib, -2 * lam);
+          }
+        break;
+      }
+      case RowKind::BindX:
+      case RowKind::BindY: {
+        const int c = row.kind == RowKind::BindX ? 0 : 1;
+        cval[r] = x[row.node[0]][c] - ((1 - q) * x[row.node[1]][c] + q * x[row.node[2]][c]);
+        J(row.node[0], c, 1);
+        J(row.node[1], c, -(1 - q));
+        J(row.node[2], c, -q);
+        break;
+      }
+      case RowKind::FixX:
+      case RowKind::FixY: {
+        const int c = row.kind == RowKind::FixX ? 0 : 1;
+        cval[r] = S(0.5) * (x[row.node[0]][c] + x[row.node[1]][c]) - fix_point_[c];
+        J(row.node[0], c, S(0.5));
+        J(row.node[1], c, S(0.5));
+        break;
+      }
+    }
+  }
+}
+
+template <class S, int QX, int QY>
+S BookSim<S, QX, QY>::rowValue(const V3* x, const Row& row) const {
+  switch (row.kind) {
+    case RowKind::Dog: {
+      auto cosAt = [&](int a, int b) {
+        const V3 p = x[row.node[0]];
+        return (p - x[row.node[a]]).normalized().dot((p - x[row.node[b]]).normalized());
+      };
+      return cosAt(row.a, row.b) - cosAt(row.c, row.d);
+    }
+    case RowKind::Iso2D:
+      return squaredLengthDefect<S, 2>((x[row.node[0]] - x[row.node[1]]).template head<2>(),
+                                       row.l0);
+    case RowKind::BindX:
+    case RowKind::BindY: {
+      const int c = row.kind == RowKind::BindX ? 0 : 1;
+      const S q = bindingQ();
+      return x[row.node[0]][c] - ((1 - q) * x[row.node[1]][c] + q * x[row.node[2]][c]);
+    }
+    case RowKind::FixX:
+    case RowKind::FixY: {
+      const int c = row.kind == RowKind::FixX ? 0 : 1;
+      return S(0.5) * (x[row.node[0]][c] + x[row.node[1]][c]) - fix_point_[c];
+    }
+  }
+  return 0;
+}
+
+template <class S, int QX, int QY>
+S BookSim<S, QX, QY>::meritPenalty(const V3* x, const System& sys) const {
+  S sum = 0;
+  for (int r = 0; r < int(sys.rows.size()); ++r) sum += sys.mu[r] * std::abs(rowValue(x, sys.rows[r]));
+  return sum;
+}
+
+}  // namespace folio::sim

@@ -1,0 +1,165 @@
+#pragma once
+// BookSim: the time step (one implicit Euler step, Newton with a merit line search) (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+#include <chrono>
+#include <cmath>
+
+namespace folio::sim {
+
+namespace detail {
+
+inline double seconds(std::chrono::steady_clock::time_point a,
+                      std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+constexpr double kRestSpeed = 2e-4;   // m/s: below this for kRestFrames the scene is at rest
+constexpr int kRestFrames = 5;
+constexpr int kMaxHalvings = 10;
+
+}  // namespace detail
+
+template <class S, int QX, int QY>
+StepInfo BookSim<S, QX, QY>::step() {
+  using clock = std::chrono::steady_clock;
+  StepInfo info;
+  info.dt = double(h_);
+  if (resting_) {  // nothing moves: a book at rest costs nothing
+    info.at_rest = true;
+    return info;
+  }
+  info.solved = true;
+  System& sys = cur();
+  const int np = sys.nprimal, nr = int(sys.rows.size());
+  for (std::int16_t n : sys.free_nodes) {
+    xprev_[n] = x_[n];
+    xpred_[n] = x_[n] + h_ * vel_[n];
+    xstart_[n] = x_[n];
+  }
+  xtrial_ = x_;  // fixed nodes (a clamp) take part in the trial energies as they are
+  keepGrabTargetsOutOfBlocks();
+  detail::SolverSink<S> sink{&sys.ldlt};
+  const bool ch = p_.constraint_hessian;
+  for (int it = 0; it < p_.newton_iterations; ++it) {
+    const auto t0 = clock::now();
+    sys.ldlt.setZero();
+    std::fill(sys.grad.begin(), sys.grad.end(), S(0));
+    const S e0 = evalPotentials(x_.data(), &sys, sys.grad.data(), &sink, nullptr);
+    evalConstraints(x_.data(), sys, sys.cval.data(), &sink, ch, lambda_.data(), &sink);
+    for (int i = 0; i < np; ++i) sys.rhs[i] = -sys.grad[i];
+    for (int r = 0; r < nr; ++r) sys.rhs[np + r] = -sys.cval[r];
+    const auto t1 = clock::now();
+    info.t_assembly += detail::seconds(t0, t1);
+    bool ok = false;
+    if (ext_ == nullptr) {
+      ok = sys.ldlt.factor();
+      const auto t2 = clock::now();
+      sys.ldlt.solve(sys.rhs.data());
+      info.t_factor += detail::seconds(t1, t2);
+      info.t_solve += detail::seconds(t2, clock::now());
+      info.inertia_corrections += sys.ldlt.stats().inertia_corrections;
+      info.kkt_residual = sys.ldlt.stats().relative_residual;
+    } else {
+      ok = solveOutside(sys, info);
+    }
+    const auto t3 = clock::now();
+    ++info.newton_iterations;
+    bool finite = ok;
+    for (int i = 0; i < np + nr && finite; ++i) finite = std::isfinite(sys.rhs[i]);
+    if (!finite) {
+      info.finite = false;
+      break;
+    }
+    // Merit: phi = E + sum mu_r |C_r| with mu_r >= |lambda_r| (Nocedal & Wright 18.32).
+    S dphi = 0, pen0 = 0;
+    for (int i = 0; i < np; ++i) dphi += sys.grad[i] * sys.rhs[i];
+    for (int r = 0; r < nr; ++r) {
+      const S lam = sys.rhs[np + r];
+      lambda_[r] = lam;
+      sys.mu[r] = S(1.1) * std::abs(lam);
+      pen0 += sys.mu[r] * std::abs(sys.cval[r]);
+    }
+    dphi -= pen0;
+    const S phi0 = e0 + pen0;
+    S alpha = 1;
+    S step_max = 0;
+    for (int ls = 0; ls <= detail::kMaxHalvings; ++ls) {
+      for (std::int16_t n : sys.free_nodes)
+        for (int c = 0; c < 3; ++c) {
+          const int d = sys.dof[n][c];
+          xtrial_[n][c] = d >= 0 ? x_[n][c] + alpha * sys.rhs[d] : x_[n][c];
+        }
+      const S phi = energy(xtrial_.data()) + meritPenalty(xtrial_.data(), sys);
+      if (phi <= phi0 + S(1e-4) * alpha * std::min(dphi, S(0)) || ls == detail::kMaxHalvings) break;
+      alpha *= S(0.5);
+      ++info.line_search_halvings;
+    }
+    for (std::int16_t n : sys.free_nodes) {
+      step_max = std::max(step_max, (xtrial_[n] - x_[n]).cwiseAbs().maxCoeff());
+      x_[n] = xtrial_[n];
+    }
+    info.t_line_search += detail::seconds(t3, clock::now());
+    if (p_.newton_iterations > 1 && step_max < S(1e-7)) break;  // converged (0.1 um)
+  }
+  if (!info.finite || !allFinite()) {
+    // Never let a bad solve into the state: keep the start of the step and stop the motion.
+    info.finite = false;
+    for (std::int16_t n : sys.free_nodes) {
+      x_[n] = xstart_[n];
+      vel_[n].setZero();
+    }
+    std::fill(lambda_.begin(), lambda_.end(), S(0));
+  }
+  const auto tc = clock::now();
+  if (!p_.sheet) collide();
+  info.t_collisions = detail::seconds(tc, clock::now());
+
+  S vmax = 0, vpage = 0;
+  for (std::int16_t n : sys.free_nodes) {
+    vel_[n] = (x_[n] - xprev_[n]) / h_;
+    const S v = vel_[n].norm();
+    vmax = std::max(vmax, v);
+    if (isPage(n)) vpage = std::max(vpage, v);
+  }
+  S cres = 0;
+  for (int r = 0; r < nr; ++r) cres = std::max(cres, std::abs(rowValue(x_.data(), sys.rows[r])));
+  info.constraint_residual = double(cres);
+  info.max_speed = double(vmax);
+
+  if (page_active_ && !p_.sheet) {
+    // When the page has come to rest is the turn lifecycle's decision (src/reader): it gets the
+    // facts. The fore-edge test walks the block surfaces, so it runs only while nothing holds
+    // the page.
+    info.page_speed = double(vpage);
+    info.fore_edge_lying = !grabbed() && foreEdgeLying();
+  } else if (!grabbed()) {
+    rest_frames_ = vmax < S(detail::kRestSpeed) ? rest_frames_ + 1 : 0;
+    if (rest_frames_ >= detail::kRestFrames) resting_ = true;
+  }
+  info.at_rest = resting_;
+  return info;
+}
+
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::solveOutside(System& sys, StepInfo& info) {
+  const int n = sys.ldlt.size();
+  ext_entries_.clear();
+  sys.ldlt.exportLower(ext_entries_);
+  ext_rhs_.assign(sys.rhs.begin(), sys.rhs.begin() + n);
+  double tf = 0, ts = 0, res = 1;
+  const bool ok = ext_->solve(sys.with_page ? kWithPage : kBlocksOnly, n, sys.nprimal,
+                              ext_entries_, ext_rhs_, tf, ts, res);
+  for (int i = 0; i < n; ++i) sys.rhs[i] = S(ext_rhs_[i]);
+  info.t_factor += tf;
+  info.t_solve += ts;
+  info.kkt_residual = res;
+  return ok;
+}
+
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::allFinite() const {
+  for (std::int16_t n : cur().free_nodes)
+    if (!x_[n].allFinite()) return false;
+  return true;
+}
+
+}  // namespace folio::sim
