@@ -88,7 +88,7 @@ class BookSim final : public Simulation {
   void assembleStepSystem(std::vector<double>& rhs);
 
  private:
-  enum class RowKind : std::uint8_t { Dog, Iso2D, BindX, BindY, FixX, FixY };
+  enum class RowKind : std::uint8_t { Dog, Iso2D, BindX, BindY, FixX };
   struct Row {
     RowKind kind;
     std::int8_t a = 0, b = 0, c = 0, d = 0;  // DOG: angle pair (a, b) minus (c, d), star indices
@@ -139,19 +139,25 @@ class BookSim final : public Simulation {
 
   // Per-step pieces.
   template <class Sink>
-  S evalPotentials(const V3* x, System* sys, S* grad, Sink* hess, const S* lambda) const;
+  S evalPotentials(const V3* x, System* sys, S* grad, Sink* hess) const;
   S energy(const V3* x) const;
   template <class Sink>
   void evalConstraints(const V3* x, const System& sys, S* cval, Sink* jac, bool with_hessian,
                        const S* lambda, Sink* hess) const;
-  S rowValue(const V3* x, const Row& r) const;
-  S meritPenalty(const V3* x, const System& sys) const;
+  // Row values alone (evalConstraints without derivatives) into cval.
+  void constraintValuesAt(const V3* x, const System& sys, S* cval) const;
+  S meritPenalty(const V3* x, const System& sys);  // uses scratch_
   void collide();
   bool solveOutside(System& sys, StepInfo& info);
   void keepGrabTargetsOutOfBlocks();
   S blockT(Side side) const { return S(side == Side::Left ? left_ : right_) * thick_; }
   S bindingQ() const;
   V2 chainNormal(Side side, int k) const;  // normal of the chain segment k (from the binding)
+  // A block's direction d (walked from the binding outwards) turned 90 degrees to the side its
+  // leaves stack on: towards the middle of the book, right of the left chain, left of the right.
+  static V2 sideNormal(Side side, const V2& d) {
+    return side == Side::Left ? V2(d[1], -d[0]) : V2(-d[1], d[0]);
+  }
   int chainNode(Side side, int k) const { return side == Side::Left ? mid(b1_ - k) : mid(b2_ + k); }
   int chainLength(Side side) const { return side == Side::Left ? b1_ + 1 : nm_ - b2_; }
   void wake() { resting_ = false; rest_frames_ = 0; }
@@ -179,13 +185,12 @@ class BookSim final : public Simulation {
   std::array<S, 3> stencil_scale_{};  // stiffness of page, left block, right block
   std::vector<Edge> edges_;
   std::array<S, 2> glue_w_{};         // left, right
-  std::array<S, 2> mid_l0_{};
   std::vector<S> seg_l0_;             // midline and cover segment rest lengths
   std::array<Grab, kMaxGrabs> grabs_{};
   std::array<V3, kMaxGrabs> grab_target_{};
   S pos_w_ = 0;
   System sys_[2];
-  std::vector<S> dx_;                 // solution scratch
+  std::vector<S> scratch_;            // row values of a trial point (sized once)
   std::vector<S> lambda_;             // multipliers of the last solve (warm start)
   KktSolver* ext_ = nullptr;          // an outside solver (reports), see setKktSolver
   std::vector<solver::KktEntry> ext_entries_;

@@ -1,5 +1,6 @@
 #pragma once
-// BookSim: the potentials and constraints the Newton system is assembled from (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+// BookSim: the potentials and constraints the Newton system is assembled from (part of
+// book_sim.h, which includes it).
 #include <vector>
 
 namespace folio::sim {
@@ -39,8 +40,7 @@ struct NullSink {
 
 template <class S, int QX, int QY>
 template <class Sink>
-S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* hess,
-                                     const S*) const {
+S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* hess) const {
   const auto& dof = sys->dof;
   auto addG = [&](int n, int c, S v) {
     const int d = dof[n][c];
@@ -146,8 +146,7 @@ S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* he
 
 template <class S, int QX, int QY>
 S BookSim<S, QX, QY>::energy(const V3* x) const {
-  return evalPotentials<detail::NullSink<S>>(x, const_cast<System*>(&cur()), nullptr, nullptr,
-                                             nullptr);
+  return evalPotentials<detail::NullSink<S>>(x, const_cast<System*>(&cur()), nullptr, nullptr);
 }
 
 template <class S, int QX, int QY>
@@ -174,6 +173,10 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
       case RowKind::Dog: {
         V3 star[5];
         for (int k = 0; k < 5; ++k) star[k] = x[row.node[k] >= 0 ? row.node[k] : row.node[0]];
+        if (!jac && !wh) {  // values only (the line search): no derivatives
+          cval[r] = DogRow<S>::valueOf(star, row.a, row.b, row.c, row.d);
+          break;
+        }
         const auto t = DogRow<S>::eval(star, row.a, row.b, row.c, row.d, wh);
         cval[r] = t.value;
         for (int k = 0; k < 5; ++k)
@@ -217,12 +220,10 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
         J(row.node[2], c, -q);
         break;
       }
-      case RowKind::FixX:
-      case RowKind::FixY: {
-        const int c = row.kind == RowKind::FixX ? 0 : 1;
-        cval[r] = S(0.5) * (x[row.node[0]][c] + x[row.node[1]][c]) - fix_point_[c];
-        J(row.node[0], c, S(0.5));
-        J(row.node[1], c, S(0.5));
+      case RowKind::FixX: {  // the binding edge's middle stays put in X (Y is fixed outright)
+        cval[r] = S(0.5) * (x[row.node[0]][0] + x[row.node[1]][0]) - fix_point_[0];
+        J(row.node[0], 0, S(0.5));
+        J(row.node[1], 0, S(0.5));
         break;
       }
     }
@@ -230,37 +231,15 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
 }
 
 template <class S, int QX, int QY>
-S BookSim<S, QX, QY>::rowValue(const V3* x, const Row& row) const {
-  switch (row.kind) {
-    case RowKind::Dog: {
-      auto cosAt = [&](int a, int b) {
-        const V3 p = x[row.node[0]];
-        return (p - x[row.node[a]]).normalized().dot((p - x[row.node[b]]).normalized());
-      };
-      return cosAt(row.a, row.b) - cosAt(row.c, row.d);
-    }
-    case RowKind::Iso2D:
-      return squaredLengthDefect<S, 2>((x[row.node[0]] - x[row.node[1]]).template head<2>(),
-                                       row.l0);
-    case RowKind::BindX:
-    case RowKind::BindY: {
-      const int c = row.kind == RowKind::BindX ? 0 : 1;
-      const S q = bindingQ();
-      return x[row.node[0]][c] - ((1 - q) * x[row.node[1]][c] + q * x[row.node[2]][c]);
-    }
-    case RowKind::FixX:
-    case RowKind::FixY: {
-      const int c = row.kind == RowKind::FixX ? 0 : 1;
-      return S(0.5) * (x[row.node[0]][c] + x[row.node[1]][c]) - fix_point_[c];
-    }
-  }
-  return 0;
+void BookSim<S, QX, QY>::constraintValuesAt(const V3* x, const System& sys, S* cval) const {
+  evalConstraints<detail::NullSink<S>>(x, sys, cval, nullptr, false, nullptr, nullptr);
 }
 
 template <class S, int QX, int QY>
-S BookSim<S, QX, QY>::meritPenalty(const V3* x, const System& sys) const {
+S BookSim<S, QX, QY>::meritPenalty(const V3* x, const System& sys) {
+  constraintValuesAt(x, sys, scratch_.data());
   S sum = 0;
-  for (int r = 0; r < int(sys.rows.size()); ++r) sum += sys.mu[r] * std::abs(rowValue(x, sys.rows[r]));
+  for (int r = 0; r < int(sys.rows.size()); ++r) sum += sys.mu[r] * std::abs(scratch_[r]);
   return sum;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// BookSim: the block surfaces and the collisions against them (seed Sec. 3.4) (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+// BookSim: the block surfaces and the collisions against them (seed Sec. 3.4);
+// part of book_sim.h, which includes it.
 #include <cmath>
 
 namespace folio::sim {
@@ -48,7 +49,7 @@ S BookSim<S, QX, QY>::surfaceGap(const V2& p, const Surface* tops, const int* co
       const S t = (p - a).dot(b - a) / len2;
       if (t < 0 || t > 1) continue;
       const V2 d = (b - a) / std::sqrt(len2);
-      const V2 n = s == 0 ? V2(d[1], -d[0]) : V2(-d[1], d[0]);
+      const V2 n = sideNormal(s == 0 ? Side::Left : Side::Right, d);
       const S h = (p - a).dot(n);
       if (h >= -depth) gap = std::min(gap, h - half_page);
     }
@@ -69,10 +70,7 @@ bool BookSim<S, QX, QY>::foreEdgeLying() const {
 template <class S, int QX, int QY>
 typename BookSim<S, QX, QY>::V2 BookSim<S, QX, QY>::chainNormal(Side side, int k) const {
   const V2 a = x_[chainNode(side, k)].template head<2>(), b = x_[chainNode(side, k + 1)].template head<2>();
-  const V2 d = (b - a).normalized();
-  // Leaves stack towards the middle of the book: the page side of the left chain (walked from
-  // the binding outwards) is on its right, of the right chain on its left.
-  return side == Side::Left ? V2(d[1], -d[0]) : V2(-d[1], d[0]);
+  return sideNormal(side, (b - a).normalized());
 }
 
 template <class S, int QX, int QY>
@@ -99,7 +97,7 @@ bool BookSim<S, QX, QY>::pushOutOfBlocks(V2& p, const Surface* tops, const int* 
     for (int k = 0; k + 1 < counts[s]; ++k) {
       const V2 a = tops[s][k], b = tops[s][k + 1];
       const V2 d = (b - a).normalized();
-      moved |= pushOut(p, a, b, s == 0 ? V2(d[1], -d[0]) : V2(-d[1], d[0]), need, depth);
+      moved |= pushOut(p, a, b, sideNormal(s == 0 ? Side::Left : Side::Right, d), need, depth);
     }
   }
   return moved;
@@ -131,7 +129,7 @@ void BookSim<S, QX, QY>::collide() {
         for (int k = 1; k + 1 < counts[s]; ++k) {
           const V2 q = tops[s][k];
           const V2 d0 = (tops[s][k] - tops[s][k - 1]).normalized(), d1 = (tops[s][k + 1] - tops[s][k]).normalized();
-          V2 n = s == 0 ? V2(d0[1] + d1[1], -d0[0] - d1[0]) : V2(-d0[1] - d1[1], d0[0] + d1[0]);
+          V2 n = sideNormal(s == 0 ? Side::Left : Side::Right, d0 + d1);
           if (n.squaredNorm() <= S(0)) continue;
           n.normalize();
           for (int i = 1; i + 1 < kNx; ++i)
@@ -161,7 +159,7 @@ void BookSim<S, QX, QY>::collide() {
       const Side side = c == 0 ? Side::Left : Side::Right;
       const V2 a = x_[chainNode(side, 0)].template head<2>(), b = x_[cov(c)].template head<2>();
       const V2 d = (b - a).normalized();
-      const V2 n = side == Side::Left ? V2(d[1], -d[0]) : V2(-d[1], d[0]);
+      const V2 n = sideNormal(side, d);
       for (int k = 1; k < chainLength(side); ++k) {
         V2 p = x_[chainNode(side, k)].template head<2>();
         if (pushOut(p, a, b, n, S(0.5) * base_, S(0.5) * base_ + S(detail::kSlabMargin))) {

@@ -1,5 +1,5 @@
 #pragma once
-// BookSim: the active page and the reader's hand on it (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+// BookSim: the active page and the reader's hand on it; part of book_sim.h, which includes it.
 namespace folio::sim {
 
 template <class S, int QX, int QY>
@@ -58,7 +58,7 @@ void BookSim<S, QX, QY>::placePageOnBlock(Side side) {
   const V2 start = (1 - q) * x_[mid(b1_)].template head<2>() + q * x_[mid(b2_)].template head<2>();
   for (int k = 1; k < count; ++k) {
     const V2 d = (path[k] - path[k - 1]).normalized();
-    path[k] += half_page * (side == Side::Left ? V2(d[1], -d[0]) : V2(-d[1], d[0]));
+    path[k] += half_page * sideNormal(side, d);
   }
   path[0] = start;
   int seg = 0;

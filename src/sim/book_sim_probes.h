@@ -1,5 +1,5 @@
 #pragma once
-// BookSim: read-outs and probes for tests and reports (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+// BookSim: read-outs and probes for tests and reports; part of book_sim.h, which includes it.
 #include <cmath>
 
 namespace folio::sim {
@@ -49,7 +49,7 @@ template <class S, int QX, int QY>
 std::size_t BookSim<S, QX, QY>::stateBytes() const {
   std::size_t bytes = sizeof(*this);
   bytes += stencils_.capacity() * sizeof(Stencil) + edges_.capacity() * sizeof(Edge);
-  bytes += (seg_l0_.capacity() + dx_.capacity() + lambda_.capacity()) * sizeof(S);
+  bytes += (seg_l0_.capacity() + scratch_.capacity() + lambda_.capacity()) * sizeof(S);
   for (const System& s : sys_) {
     bytes += s.rows.capacity() * sizeof(Row) + s.free_nodes.capacity() * sizeof(std::int16_t);
     bytes += (s.rhs.capacity() + s.grad.capacity() + s.cval.capacity() + s.mu.capacity()) * sizeof(S);
@@ -78,14 +78,16 @@ template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::energyGradient(double* g) {
   System& sys = cur();
   std::vector<S> grad(sys.nprimal, S(0));
-  evalPotentials<detail::NullSink<S>>(x_.data(), &sys, grad.data(), nullptr, nullptr);
+  evalPotentials<detail::NullSink<S>>(x_.data(), &sys, grad.data(), nullptr);
   for (int i = 0; i < sys.nprimal; ++i) g[i] = double(grad[i]);
 }
 
 template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::constraintValues(double* c) const {
   const System& sys = cur();
-  for (int r = 0; r < int(sys.rows.size()); ++r) c[r] = double(rowValue(x_.data(), sys.rows[r]));
+  std::vector<S> cv(sys.rows.size());
+  constraintValuesAt(x_.data(), sys, cv.data());
+  for (int r = 0; r < int(sys.rows.size()); ++r) c[r] = double(cv[r]);
 }
 
 template <class S, int QX, int QY>
@@ -97,7 +99,7 @@ void BookSim<S, QX, QY>::denseBlocks(Eigen::MatrixXd& h, Eigen::MatrixXd& j, con
   std::vector<S> grad(np, S(0)), cv(nr, S(0)), lam(nr, S(0));
   if (lambda)
     for (int r = 0; r < nr; ++r) lam[r] = S(lambda[r]);
-  evalPotentials(x_.data(), &sys, grad.data(), &sink, nullptr);
+  evalPotentials(x_.data(), &sys, grad.data(), &sink);
   evalConstraints(x_.data(), sys, cv.data(), &sink, lambda != nullptr, lam.data(), &sink);
   h = full.topLeftCorner(np, np);
   j = full.bottomLeftCorner(nr, np);
@@ -114,7 +116,7 @@ void BookSim<S, QX, QY>::assembleStepSystem(std::vector<double>& rhs) {
   detail::SolverSink<S> sink{&sys.ldlt};
   sys.ldlt.setZero();
   std::fill(sys.grad.begin(), sys.grad.end(), S(0));
-  evalPotentials(x_.data(), &sys, sys.grad.data(), &sink, nullptr);
+  evalPotentials(x_.data(), &sys, sys.grad.data(), &sink);
   evalConstraints(x_.data(), sys, sys.cval.data(), &sink, p_.constraint_hessian, lambda_.data(), &sink);
   const int np = sys.nprimal, nr = int(sys.rows.size());
   rhs.assign(np + nr, 0.0);

@@ -1,5 +1,6 @@
 #pragma once
-// BookSim: set-up of the scene, its terms and its two KKT systems (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+// BookSim: set-up of the scene, its terms and its two KKT systems;
+// part of book_sim.h, which includes it.
 #include <algorithm>
 
 namespace folio::sim {
@@ -350,7 +351,7 @@ void BookSim<S, QX, QY>::buildSystem(System& sys, bool with_page) {
   pattern.n = sys.nprimal + int(sys.rows.size());
   detail::PatternSink<S> sink{&pattern.entries};
   std::vector<S> scratch_grad(sys.nprimal), scratch_c(sys.rows.size()), zero_l(sys.rows.size(), S(0));
-  evalPotentials(x_.data(), &sys, scratch_grad.data(), &sink, nullptr);
+  evalPotentials(x_.data(), &sys, scratch_grad.data(), &sink);
   evalConstraints(x_.data(), sys, scratch_c.data(), &sink, p_.constraint_hessian, zero_l.data(),
                   &sink);
   sys.ldlt.analyze(pattern);
@@ -358,7 +359,7 @@ void BookSim<S, QX, QY>::buildSystem(System& sys, bool with_page) {
   sys.grad.assign(sys.nprimal, 0);
   sys.cval.assign(sys.rows.size(), 0);
   sys.mu.assign(sys.rows.size(), 0);
-  if (int(dx_.size()) < pattern.n) dx_.assign(pattern.n, 0);
+  if (int(scratch_.size()) < pattern.n) scratch_.assign(pattern.n, 0);
   lambda_.assign(std::max(lambda_.size(), sys.rows.size()), 0);
 }
 

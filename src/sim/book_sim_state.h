@@ -1,5 +1,6 @@
 #pragma once
-// BookSim: the dynamic state as numbers (saveState / loadState) (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+// BookSim: the dynamic state as numbers (saveState / loadState);
+// part of book_sim.h, which includes it.
 #include <stdexcept>
 
 namespace folio::sim {

@@ -1,5 +1,6 @@
 #pragma once
-// BookSim: the time step (one implicit Euler step, Newton with a merit line search) (a part of book_sim.h, which includes it; instantiated in book_sim_*.cpp).
+// BookSim: the time step (one implicit Euler step, Newton with a merit line search);
+// part of book_sim.h, which includes it.
 #include <chrono>
 #include <cmath>
 
@@ -43,7 +44,7 @@ StepInfo BookSim<S, QX, QY>::step() {
     const auto t0 = clock::now();
     sys.ldlt.setZero();
     std::fill(sys.grad.begin(), sys.grad.end(), S(0));
-    const S e0 = evalPotentials(x_.data(), &sys, sys.grad.data(), &sink, nullptr);
+    const S e0 = evalPotentials(x_.data(), &sys, sys.grad.data(), &sink);
     evalConstraints(x_.data(), sys, sys.cval.data(), &sink, ch, lambda_.data(), &sink);
     for (int i = 0; i < np; ++i) sys.rhs[i] = -sys.grad[i];
     for (int r = 0; r < nr; ++r) sys.rhs[np + r] = -sys.cval[r];
@@ -121,7 +122,8 @@ StepInfo BookSim<S, QX, QY>::step() {
     if (isPage(n)) vpage = std::max(vpage, v);
   }
   S cres = 0;
-  for (int r = 0; r < nr; ++r) cres = std::max(cres, std::abs(rowValue(x_.data(), sys.rows[r])));
+  constraintValuesAt(x_.data(), sys, scratch_.data());
+  for (int r = 0; r < nr; ++r) cres = std::max(cres, std::abs(scratch_[r]));
   info.constraint_residual = double(cres);
   info.max_speed = double(vmax);
 

@@ -20,6 +20,13 @@ struct UnitBilinear {
   Vec<S, D> g1, g2;          // df/de1, df/de2
   Mat<S, D> h11, h12, h22;   // d2f/de1de1, d2f/de1de2, d2f/de2de2
 
+  // The value alone, as eval computes it (the line search needs no derivatives).
+  static S valueOf(const Vec<S, D>& e1, const Vec<S, D>& e2, const Mat<S, D>& m) {
+    const Vec<S, D> u1 = e1 / e1.norm(), u2 = e2 / e2.norm();
+    const Vec<S, D> mu2 = m * u2;
+    return u1.dot(mu2);
+  }
+
   static UnitBilinear eval(const Vec<S, D>& e1, const Vec<S, D>& e2, const Mat<S, D>& m,
                            bool want_hessian) {
     UnitBilinear r;
@@ -47,6 +54,10 @@ struct VertexCosine {
   S value;
   Vec<S, D> grad[3];     // p, a, b
   Mat<S, D> hess[3][3];  // [row point][col point]
+
+  static S valueOf(const Vec<S, D>& p, const Vec<S, D>& a, const Vec<S, D>& b) {
+    return UnitBilinear<S, D>::valueOf(p - a, p - b, Mat<S, D>::Identity());
+  }
 
   static VertexCosine eval(const Vec<S, D>& p, const Vec<S, D>& a, const Vec<S, D>& b,
                            bool want_hessian) {
@@ -81,6 +92,11 @@ struct DogRow {
   S value;
   Vec<S, 3> grad[kStar];
   Mat<S, 3> hess[kStar][kStar];
+
+  static S valueOf(const Vec<S, 3>* star, int a, int b, int c, int d) {
+    return VertexCosine<S, 3>::valueOf(star[0], star[a], star[b]) -
+           VertexCosine<S, 3>::valueOf(star[0], star[c], star[d]);
+  }
 
   // star[0] is the centre. (a, b) and (c, d) index the neighbours of the two angles.
   static DogRow eval(const Vec<S, 3>* star, int a, int b, int c, int d, bool want_hessian) {
