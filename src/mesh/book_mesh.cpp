@@ -11,13 +11,6 @@ namespace {
 using V2 = Eigen::Vector2f;
 using V3 = Eigen::Vector3f;
 
-// A block's binding nodes as the simulation numbers its midline (book_sim_impl.h setupBook):
-// b1 = n/2 - 1 ends the left chain, b2 = n/2 starts the right one.
-int bindingNode(int midline, sim::Side side) { return side == sim::Side::Left ? midline / 2 - 1 : midline / 2; }
-int chainLength(int midline, sim::Side side) {
-  return side == sim::Side::Left ? bindingNode(midline, side) + 1 : midline - bindingNode(midline, side);
-}
-
 // d turned 90 degrees counter-clockwise (seen from +Z).
 V2 leftOf(const V2& d) { return V2(-d[1], d[0]); }
 
@@ -69,15 +62,8 @@ struct Tris {
   }
 };
 
-bool midlineFinite(const sim::Simulation& sim) {
-  for (int k = 0; k < sim.midlineCount(); ++k)
-    if (!sim.midlineNode(k).allFinite()) return false;
-  return true;
-}
-
 bool softCover(const sim::Simulation& sim) {
-  return sim.coverCount() == 0 && sim.midlineCount() >= 4 && sim.params().cover == book::CoverType::Soft &&
-         sim.params().cover_thickness > 0.0;
+  return sim.coverCount() == 0 && sim.params().cover == book::CoverType::Soft && sim.params().cover_thickness > 0.0;
 }
 
 // Block profile sizes: bottom = the chain's nodes, top = spine point, arc, one per outer node.
@@ -134,23 +120,26 @@ Vertex* writePrism(Vertex* v, const V2* ring, int n, float z0, float z1, float m
 }  // namespace
 
 BookMesh::BookMesh(const sim::Simulation& sim)
-    : qx_(sim.gridX()), qy_(sim.gridY()), midline_(sim.midlineCount()), cover_(sim.coverCount()) {
-  if (midline_ >= 4) {
-    chain_[0] = chainLength(midline_, sim::Side::Left);
-    chain_[1] = chainLength(midline_, sim::Side::Right);
+    : qx_(sim.gridX()), qy_(sim.gridY()), cover_(sim.coverCount()) {
+  readBlocks(sim);
+  // A validation sheet has no blocks (count 0); a book's every chain has two nodes or more.
+  book_ = blocks_[0].count >= 2 && blocks_[1].count >= 2;
+  if (book_) {
+    chain_[0] = blocks_[0].count;
+    chain_[1] = blocks_[1].count;
   }
   const int nx = qx_ + 1, ny = qy_ + 1;
   groups_[kPage].vertex_count = 2 * nx * ny + 4 * ny + 4 * nx;
   groups_[kLeft].vertex_count = blockVertices(chain_[0]);
   groups_[kRight].vertex_count = blockVertices(chain_[1]);
-  soft_cover_ = softCover(sim) && chain_[0] >= 2 && chain_[1] >= 2;
+  soft_cover_ = softCover(sim) && book_;
   groups_[kBoards].vertex_count = cover_ == 2 ? 3 * prismVertices(2)
                                   : soft_cover_ ? prismVertices(chain_[0]) + prismVertices(chain_[1]) + prismVertices(2)
                                                 : 0;
   // The travelling leaf: a page of its own (book scenes only), whose nodes come in a TransitLeaf.
   if (nx * ny > TransitLeaf::kMaxNodes)
     throw std::length_error("BookMesh: page grid larger than a TransitLeaf holds");
-  groups_[kTransit].vertex_count = midline_ >= 4 ? groups_[kPage].vertex_count : 0;
+  groups_[kTransit].vertex_count = book_ ? groups_[kPage].vertex_count : 0;
   int first = 0;
   for (auto& g : groups_) {
     g.first_vertex = first;
@@ -327,7 +316,7 @@ void BookMesh::buildIndices() {
 void BookMesh::writePage(const sim::Simulation& sim) {
   GroupInfo& g = groups_[kPage];
   const bool was = g.visible;
-  g.visible = sim.hasActivePage() || sim.midlineCount() == 0;
+  g.visible = sim.hasActivePage() || !book_;  // a validation sheet is always drawn
   if (!g.visible) return;
   const int nx = qx_ + 1, ny = qy_ + 1;
   bool finite = true;
@@ -437,6 +426,18 @@ void BookMesh::writeSheet(GroupInfo& g, const sim::SimParams& p, int leaves, flo
   for (int k = 0; k < g.vertex_count; ++k) g.box.extend(Eigen::Map<const V3>(v[k].pos));
 }
 
+void BookMesh::readBlocks(const sim::Simulation& sim) {
+  sim.blockSurface(sim::Side::Left, blocks_[0]);
+  sim.blockSurface(sim::Side::Right, blocks_[1]);
+}
+
+bool BookMesh::blocksFinite() const {
+  for (const sim::BlockSurface& b : blocks_)
+    for (int k = 0; k < b.count; ++k)
+      if (!b.midline[k].allFinite() || !b.top[k].allFinite()) return false;
+  return true;
+}
+
 void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
   const int s = side == sim::Side::Left ? 0 : 1;
   GroupInfo& g = groups_[s == 0 ? kLeft : kRight];
@@ -445,39 +446,26 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
   const bool was = g.visible;
   g.visible = chain >= 2 && leaves > 0;
   if (chain < 2) return;
-  if (!midlineFinite(sim)) {  // a failed step: keep the last good frame
+  if (!blocksFinite()) {  // a failed step: keep the last good frame
     g.visible = was && g.visible;
     return;
   }
+  const sim::BlockSurface& b = blocks_[s];
   const sim::SimParams& p = sim.params();
-  const float W = float(p.width), H = float(p.height), T = float(sim.blockThickness(side));
-  const int b1 = bindingNode(midline_, sim::Side::Left), b2 = bindingNode(midline_, sim::Side::Right);
+  const float W = float(p.width), H = float(p.height), T = float(b.thickness);
   const int nt = topCount(chain), nb = bottomCount(chain), m = chain - 1, A = kBindingArc;
   // The mirror image of the right block's frame: outward normals of the ring's pieces.
   const float mirror = s == 0 ? -1.0f : 1.0f;
-  auto node = [&](int k) -> V2 {
-    const int n = s == 0 ? b1 - k : b2 + k;
-    return sim.midlineNode(n).head<2>().cast<float>();
-  };
-  auto chainNormal = [&](int k) -> V2 {  // normal of chain segment k, towards the leaves
-    const V2 d = (node(k + 1) - node(k)).normalized();
-    return mirror * leftOf(d);
-  };
 
   // Bottom: the chain itself.
   V2* bot = profile_bottom_.data();
-  for (int k = 0; k < nb; ++k) bot[k] = node(k);
-  // Top: glued to the binding edge at the block's share of it (the left block holds [0, L] of
-  // the edge from b1, the right block [L + n, N]), then round the binding node, then the outer
-  // nodes offset along their normals (averaged between neighbouring segments).
+  for (int k = 0; k < nb; ++k) bot[k] = b.midline[k].cast<float>();
+  // Top: the simulation's (glued to the binding edge at the block's share of it, then the outer
+  // nodes offset along their normals), with a rounded arc round the binding node in between.
   V2* top = profile_top_.data();
-  const int total = std::max(p.leaves, 1);
-  const int held = sim.hasActivePage() ? sim.activeLeaves() : 0;
-  const float q = float(sim.leftLeaves() + (s == 1 ? held : 0)) / float(total);
-  const V2 e1 = sim.midlineNode(b1).head<2>().cast<float>(), e2 = sim.midlineNode(b2).head<2>().cast<float>();
-  top[0] = (1.0f - q) * e1 + q * e2;
+  top[0] = b.top[0].cast<float>();
   {
-    const V2 b0 = bot[0], n0 = chainNormal(0);
+    const V2 b0 = bot[0], n0 = mirror * leftOf((bot[1] - bot[0]).normalized());  // towards the leaves
     V2 d0 = top[0] - b0;
     const float r0 = d0.norm();
     d0 = r0 > 0.0f ? V2(d0 / r0) : n0;
@@ -492,11 +480,7 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
       top[a] = b0 + r * V2(std::cos(ang), std::sin(ang));
     }
   }
-  for (int k = 1; k <= m; ++k) {
-    V2 n = chainNormal(k - 1);
-    if (k < m) n = (n + chainNormal(k)).normalized();
-    top[A + k] = bot[k] + T * n;
-  }
+  for (int k = 1; k <= m; ++k) top[A + k] = b.top[k].cast<float>();
   // Top and bottom leaves are as long as the page: the fore-edge shears.
   adaptLength(bot, nb, W);
   adaptLength(top, nt, W);
@@ -567,16 +551,16 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
 void BookMesh::writeBoards(const sim::Simulation& sim) {
   GroupInfo& g = groups_[kBoards];
   const bool was = g.visible;
-  g.visible = (cover_ == 2 && midline_ >= 4) || soft_cover_;
+  g.visible = (cover_ == 2 && book_) || soft_cover_;
   if (!g.visible) return;
-  if (!midlineFinite(sim) || (cover_ == 2 && (!sim.coverNode(0).allFinite() || !sim.coverNode(1).allFinite()))) {
+  if (!blocksFinite() || (cover_ == 2 && (!sim.coverNode(0).allFinite() || !sim.coverNode(1).allFinite()))) {
     g.visible = was;
     return;
   }
   const sim::SimParams& p = sim.params();
   const float h = 0.5f * float(p.cover_thickness);
-  const int b1 = bindingNode(midline_, sim::Side::Left), b2 = bindingNode(midline_, sim::Side::Right);
-  const V2 e1 = sim.midlineNode(b1).head<2>().cast<float>(), e2 = sim.midlineNode(b2).head<2>().cast<float>();
+  // The binding edge: from the left block's binding node to the right one's.
+  const V2 e1 = blocks_[0].midline[0].cast<float>(), e2 = blocks_[1].midline[0].cast<float>();
   auto blockSide = [&](const V2& from, const V2& to, float mirror) {  // normal towards the leaves
     const V2 d = to - from;
     const float len = d.norm();
@@ -610,7 +594,7 @@ void BookMesh::writeBoards(const sim::Simulation& sim) {
       const float mirror = s == 0 ? -1.0f : 1.0f;
       V2* upper = profile_top_.data();  // scratch
       V2* ring = profile_bottom_.data();
-      for (int k = 0; k < n; ++k) upper[k] = sim.midlineNode(s == 0 ? b1 - k : b2 + k).head<2>().cast<float>();
+      for (int k = 0; k < n; ++k) upper[k] = blocks_[s].midline[k].cast<float>();
       auto normalAt = [&](int k) {  // chain normal towards the leaves, averaged at inner nodes
         const int a = std::min(std::max(k - 1, 0), n - 2), b = std::min(k, n - 2);
         const V2 na = blockSide(upper[a], upper[a + 1], mirror), nb = blockSide(upper[b], upper[b + 1], mirror);
@@ -658,6 +642,7 @@ bool BookMesh::update(const sim::Simulation& sim) {
   std::array<bool, kGroups> was{};
   for (int g = 0; g < kGroups; ++g) was[g] = groups_[g].visible;
   const std::array<DrawRange, kPartCount> old_ranges = ranges_;
+  readBlocks(sim);
   writePage(sim);
   writeBlock(sim, sim::Side::Left);
   writeBlock(sim, sim::Side::Right);

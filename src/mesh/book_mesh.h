@@ -9,11 +9,12 @@
 //    leaf is drawn as one more page of one leaf's thickness (+-t/2 round its own nodes, moved
 //    by its offset along the normals), built exactly as the active page. Absent otherwise, and
 //    then it costs nothing but an empty range.
-//  - Page blocks: the midline polyline is the block's BOTTOM (the sim keeps it on the table or
-//    the boards); the top is the midline offset by T = blockThickness(side) along the node
-//    normals, glued to the binding edge at the block's share of it (as sim topSurface() does).
-//    At the binding node the top is upsampled: kBindingArc directions between the binding edge's
-//    direction and the first segment's normal give a rounded profile. Top and bottom are each
+//  - Page blocks, as the simulation hands them over (sim::BlockSurface): the midline polyline is
+//    the block's BOTTOM (the sim keeps it on the table or the boards); the top is the one the
+//    page's contacts use, glued to the binding edge at the block's share of it and offset by the
+//    block's thickness along the node normals. Between the top's binding point and its first
+//    outer point the mesh adds kBindingArc directions between the binding edge's direction and
+//    the first segment's normal, which give a rounded profile. Top and bottom are each
 //    length-adapted to the page width, so the block's fore-edge shows the sheared profile of a
 //    real book. The profile is extruded along Z over [0, H] and closed at both ends.
 //  - Hard cover: the two boards (centre line binding node -> cover node, thickness
@@ -42,7 +43,7 @@
 // highp (or use fract in the vertex shader's precision) on GLES2. Boards and block bottoms: uv =
 // position in metres (x or z along the face, for a tiled cloth/board texture).
 //
-// Buffers are sized once in the constructor from the grid, the midline count and the cover; the
+// Buffers are sized once in the constructor from the grid, the blocks' sizes and the cover; the
 // topology never changes, so the index buffer is static (upload once). Parts that do not exist
 // this frame (no active page, an empty block) have index_count 0 in ranges().
 #include <Eigen/Core>
@@ -154,6 +155,8 @@ class BookMesh {
     Eigen::AlignedBox3f box;  // of its vertices when last visible
   };
 
+  void readBlocks(const sim::Simulation& sim);
+  bool blocksFinite() const;
   void buildIndices();
   void writePage(const sim::Simulation& sim);
   void writeTransit(const sim::Simulation& sim);
@@ -163,9 +166,11 @@ class BookMesh {
   void setRanges(const sim::Simulation& sim);
 
   // Sizes (fixed at construction).
-  int qx_ = 0, qy_ = 0, midline_ = 0, cover_ = 0;
+  int qx_ = 0, qy_ = 0, cover_ = 0;
   int chain_[2] = {0, 0};  // midline nodes of each block's chain, binding node first
+  bool book_ = false;      // blocks to draw (a validation sheet has none)
   bool soft_cover_ = false;
+  std::array<sim::BlockSurface, 2> blocks_;  // left, right, as of the last update
 
   std::vector<Vertex> vertices_, previous_;  // now, and as last reported in changedSpans()
   std::vector<Vertex> shown_;                 // as last counted in changedBox()

@@ -13,14 +13,14 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/simulation.h"
+#include "sim/simulation_probe.h"
 #include "sim/terms.h"
 #include "solver/skyline_ldlt.h"
 
 namespace folio::sim {
 
 template <class S, int QX, int QY>
-class BookSim final : public Simulation {
+class BookSim final : public SimulationProbe {
  public:
   using V3 = Vec<S, 3>;
   using V2 = Vec<S, 2>;
@@ -29,10 +29,11 @@ class BookSim final : public Simulation {
   static constexpr int kMaxMidline = 63, kMaxCover = 2;
   static constexpr int kMaxNodes = kPage + kMaxMidline + kMaxCover;
   static constexpr int pageIndex(int i, int j) { return i * kNy + j; }
+  static_assert(kMaxMidline - kMaxMidline / 2 <= BlockSurface::kMaxPoints, "a chain fits a BlockSurface");
 
   explicit BookSim(const SimParams& params);
 
-  // Simulation interface.
+  // Simulation (the runtime interface).
   StepInfo step() override;
   const SimParams& params() const override { return p_; }
   int gridX() const override { return QX; }
@@ -50,12 +51,15 @@ class BookSim final : public Simulation {
   void cancelGrab(int slot) override;
   bool grabbed() const override;
   Eigen::Vector3d pageNode(int i, int j) const override { return x_[pageIndex(i, j)].template cast<double>(); }
-  int midlineCount() const override { return nm_; }
-  Eigen::Vector3d midlineNode(int k) const override { return x_[mid(k)].template cast<double>(); }
   int coverCount() const override { return nc_; }
   Eigen::Vector3d coverNode(int k) const override { return x_[cov(k)].template cast<double>(); }
+  void blockSurface(Side side, BlockSurface& out) const override;
   double blockThickness(Side side) const override { return double(blockT(side)); }
   double tableHeight() const override { return double(base_); }
+
+  // SimulationProbe (reports and tests).
+  int midlineCount() const override { return nm_; }
+  Eigen::Vector3d midlineNode(int k) const override { return x_[mid(k)].template cast<double>(); }
   FrameMetrics metrics() const override;
   int kktSize() const override { return sys_[kWithPage].ldlt.size(); }
   int kktBandwidth() const override { return sys_[kWithPage].ldlt.bandwidth(); }

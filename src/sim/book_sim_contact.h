@@ -35,6 +35,20 @@ int BookSim<S, QX, QY>::topSurface(Side side, Surface& pts) const {
 }
 
 template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::blockSurface(Side side, BlockSurface& out) const {
+  // The mesh draws the surfaces the contacts use, so the page never shows sunk into a block.
+  out.count = 0;
+  out.thickness = double(blockT(side));
+  if (nm_ == 0) return;
+  Surface top;
+  out.count = topSurface(side, top);
+  for (int k = 0; k < out.count; ++k) {
+    out.midline[k] = x_[chainNode(side, k)].template head<2>().template cast<double>();
+    out.top[k] = top[k].template cast<double>();
+  }
+}
+
+template <class S, int QX, int QY>
 S BookSim<S, QX, QY>::surfaceGap(const V2& p, const Surface* tops, const int* counts) const {
   // Smallest clearance of p above the table or a block's top surface, for a page of this
   // thickness; only segments whose span contains p count, down to kSlabMargin below the block.

@@ -1,4 +1,4 @@
-#include "sim/simulation.h"
+#include "sim/simulation_probe.h"
 
 #include <string>
 
@@ -10,14 +10,14 @@ namespace folio::sim {
 namespace {
 
 template <int QX, int QY>
-std::unique_ptr<Simulation> make(const SimParams& p) {
+std::unique_ptr<SimulationProbe> make(const SimParams& p) {
   if (p.precision == book::Precision::Double) return std::make_unique<BookSim<double, QX, QY>>(p);
   return std::make_unique<BookSim<float, QX, QY>>(p);
 }
 
 }  // namespace
 
-std::unique_ptr<Simulation> createSimulation(const SimParams& p) {
+std::unique_ptr<SimulationProbe> createSimulationProbe(const SimParams& p) {
   const int gx = p.grid_x, gy = p.grid_y;
   if (gx == 5 && gy == 4) return make<5, 4>(p);
   if (gx == 8 && gy == 6) return make<8, 6>(p);
@@ -27,8 +27,8 @@ std::unique_ptr<Simulation> createSimulation(const SimParams& p) {
   return nullptr;
 }
 
-std::unique_ptr<Simulation> createSimulation(const book::SceneSpec& spec) {
-  auto sim = createSimulation(deriveParams(spec));
+std::unique_ptr<SimulationProbe> createSimulationProbe(const book::SceneSpec& spec) {
+  auto sim = createSimulationProbe(deriveParams(spec));
   if (!sim) {
     std::string names;
     for (const auto& g : book::kBuiltInGrids)
@@ -38,6 +38,14 @@ std::unique_ptr<Simulation> createSimulation(const book::SceneSpec& spec) {
                          std::to_string(spec.sim.grid_y) + " is not built in (built in: " + names + ")");
   }
   return sim;
+}
+
+std::unique_ptr<Simulation> createSimulation(const SimParams& params) {
+  return createSimulationProbe(params);
+}
+
+std::unique_ptr<Simulation> createSimulation(const book::SceneSpec& spec) {
+  return createSimulationProbe(spec);
 }
 
 }  // namespace folio::sim

@@ -1,13 +1,13 @@
 #pragma once
-// The simulation as the rest of folio sees it: one interface over every built-in grid size and
-// precision (the implementations are compile-time sized templates, see book_sim.h).
+// The simulation as the reader and the mesh see it: one interface over every built-in grid size
+// and precision (the implementations are compile-time sized templates, see book_sim.h). Reports
+// and tests reach further through sim/simulation_probe.h.
 #include <Eigen/Core>
+#include <array>
 #include <memory>
-#include <vector>
 
 #include "book/book_spec.h"
 #include "sim/params.h"
-#include "solver/kkt_pattern.h"
 
 namespace folio::sim {
 
@@ -35,32 +35,20 @@ struct StepInfo {
          t_collisions = 0.0;
 };
 
-// Geometric quality of the current frame (active page only).
-struct FrameMetrics {
-  bool has_page = false;
-  double stretch_max = 0.0;    // max |l/l0 - 1| over page edges
-  double stretch_rms = 0.0;    // RMS of l/l0 - 1 over page edges
-  double dog_residual = 0.0;   // max angle difference at a vertex (rad)
-  double penetration = 0.0;    // deepest page node inside a block or the table (m)
+// A page block in the plane of the book's profile (XY; the block spans Z over the page height),
+// walked from the binding outwards. The midline is the block's bottom leaf on the table or the
+// boards; the top leaf starts at the block's share of the binding edge and then follows the
+// midline offset by the thickness along the node normals. The page's contacts use this top.
+struct BlockSurface {
+  static constexpr int kMaxPoints = 32;
+  int count = 0;  // points in each polyline
+  std::array<Eigen::Vector2d, kMaxPoints> midline, top;
+  double thickness = 0.0;  // m
 };
 
 struct Grab {
   int node = -1;               // page node index i * (grid_y + 1) + j; -1 = none
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
-};
-
-// An outside linear solver, for reports that compare solvers on the simulation's own systems
-// (it may allocate: never the device path). Each Newton iteration hands it the assembled KKT
-// matrix A (lower triangle, original indices, explicit zeros of the pattern included) and the rhs.
-class KktSolver {
- public:
-  virtual ~KktSolver() = default;
-  // system: 0 = the blocks alone, 1 = with the active page (each keeps its pattern for the life
-  // of the simulation, so a solver may analyze it once). Solves A x = b in place in `rhs`; returns
-  // false when it could not. t_factor / t_solve: its own wall times (s); residual: relative.
-  virtual bool solve(int system, int n, int num_primal, const std::vector<solver::KktEntry>& lower,
-                     std::vector<double>& rhs, double& t_factor, double& t_solve,
-                     double& residual) = 0;
 };
 
 class Simulation {
@@ -100,33 +88,13 @@ class Simulation {
 
   // Node read-out in metres. Page node (i, j): i across from the binding or clamp, j along it.
   virtual Eigen::Vector3d pageNode(int i, int j) const = 0;
-  virtual int midlineCount() const = 0;
-  virtual Eigen::Vector3d midlineNode(int k) const = 0;
+  // A hard cover's two boards: the middle of each (on the table); 0 for other covers.
   virtual int coverCount() const = 0;
   virtual Eigen::Vector3d coverNode(int k) const = 0;
+  // A block as the collisions see it (count 0 in a validation sheet, which has no blocks).
+  virtual void blockSurface(Side side, BlockSurface& out) const = 0;
   virtual double blockThickness(Side side) const = 0;  // m
   virtual double tableHeight() const = 0;  // height of the blocks' bottom (m)
-
-  virtual FrameMetrics metrics() const = 0;
-
-  // Solver facts (for reports): size of the KKT system with the active page, its bandwidth.
-  virtual int kktSize() const = 0;
-  virtual int kktBandwidth() const = 0;
-  virtual double factorFlops() const = 0;
-  // Bytes of simulation state held by this object (nodes, systems, factor storage).
-  virtual std::size_t stateBytes() const = 0;
-  // Runs the step with more Newton iterations and a tolerance (for references and reports).
-  virtual void setNewtonIterations(int iterations) = 0;
-  // nullptr (the default): the built-in skyline LDL^T. Otherwise every Newton system goes to
-  // `solver` (not owned; must outlive its use).
-  virtual void setKktSolver(KktSolver* solver) = 0;
-
-  // The dynamic state (nodes, velocities, multipliers, block sizes, grabs, rest and merge
-  // counters) as numbers, so a step can be restarted from it on another simulation of the same
-  // scene and grid, of any precision or Newton setting. Reports use it to compare one step with a
-  // converged one. loadState throws std::invalid_argument on a state of another layout.
-  virtual void saveState(std::vector<double>& out) const = 0;
-  virtual void loadState(const std::vector<double>& in) = 0;
 };
 
 // Builds the simulation for a validated scene. Throws folio::InputError naming spec.source when

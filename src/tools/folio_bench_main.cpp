@@ -24,7 +24,7 @@
 #include "input/gesture_driver.h"
 #include "input/gesture_script.h"
 #include "reader/turn_lifecycle.h"
-#include "sim/simulation.h"
+#include "sim/simulation_probe.h"
 #include "tools/bench/fma_peak.h"
 #include "tools/bench/kkt_solvers.h"
 #include "tools/bench/svg_plot.h"
@@ -213,7 +213,7 @@ struct FrameSample {
 
 struct Run {
   Config c;
-  std::unique_ptr<folio::sim::Simulation> sim, probe;
+  std::unique_ptr<folio::sim::SimulationProbe> sim, probe;
   std::unique_ptr<folio::input::GestureDriver> driver;
   folio::reader::TurnLifecycle turns;
   std::unique_ptr<folio::sim::KktSolver> outside;
@@ -295,7 +295,7 @@ struct Bench {
 
 void setUp(Run& r, const Bench& b) {
   const auto spec = sceneFor(b.scene_text, b.scene_source, r.c);
-  r.sim = folio::sim::createSimulation(spec);
+  r.sim = folio::sim::createSimulationProbe(spec);
   if (r.c.solver != SolverKind::Skyline) {
     r.outside = folio::bench::makeKktSolver(r.c.solver);
     r.sim->setKktSolver(r.outside.get());
@@ -304,7 +304,7 @@ void setUp(Run& r, const Bench& b) {
     Config pc = r.c;
     pc.precision = Precision::Double, pc.newton = kProbeIterations;
     pc.solver = SolverKind::Skyline;
-    r.probe = folio::sim::createSimulation(sceneFor(b.scene_text, b.scene_source, pc));
+    r.probe = folio::sim::createSimulationProbe(sceneFor(b.scene_text, b.scene_source, pc));
   }
   const auto camera = folio::input::GestureDriver::defaultCamera(*r.sim, b.aspect);
   r.driver = std::make_unique<folio::input::GestureDriver>(*r.sim, camera);
@@ -495,7 +495,7 @@ struct BoundaryRow {
 BoundaryRow boundaryRun(const folio::sim::SimParams& p, const std::vector<folio::input::TouchEvent>& events,
                         float aspect) {
   BoundaryRow row;
-  auto sim = folio::sim::createSimulation(p);
+  auto sim = folio::sim::createSimulationProbe(p);
   const auto camera = folio::input::GestureDriver::defaultCamera(*sim, aspect);
   folio::input::GestureDriver driver(*sim, camera);
   const int leaves = sim->leftLeaves() + sim->rightLeaves();
@@ -675,7 +675,7 @@ int run(const Options& o) {
   Config dc = configs.front();
   Capture capture(o.tiny ? 10 : 12, o.tiny ? 3 : 40);
   {
-    auto sim = folio::sim::createSimulation(sceneFor(b.scene_text, b.scene_source, dc));
+    auto sim = folio::sim::createSimulationProbe(sceneFor(b.scene_text, b.scene_source, dc));
     sim->setKktSolver(&capture);
     folio::input::GestureDriver driver(*sim, folio::input::GestureDriver::defaultCamera(*sim, b.aspect));
     std::size_t next = 0;

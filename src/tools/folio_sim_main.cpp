@@ -16,7 +16,7 @@
 #include "input/gesture_driver.h"
 #include "input/gesture_script.h"
 #include "reader/turn_lifecycle.h"
-#include "sim/simulation.h"
+#include "sim/simulation_probe.h"
 #include "tools/tool_main.h"
 
 namespace {
@@ -87,7 +87,7 @@ double percentile(const std::vector<double>& v, double q) {
   return v.empty() ? 0.0 : folio::tools::percentile(v, q);
 }
 
-void dumpNodes(const folio::sim::Simulation& sim, const std::string& path) {
+void dumpNodes(const folio::sim::SimulationProbe& sim, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw InputError(path, 0, "cannot write the node dump");
   out << "kind,i,j,x_mm,y_mm,z_mm\n";
@@ -110,7 +110,7 @@ int run(const Options& o) {
   std::vector<folio::input::TouchEvent> events;
   if (!o.gesture.empty()) events = folio::input::loadGestureFile(o.gesture);
 
-  auto sim = folio::sim::createSimulation(spec);
+  auto sim = folio::sim::createSimulationProbe(spec);
   const auto camera =
       folio::input::GestureDriver::defaultCamera(*sim, float(o.screen_w) / float(o.screen_h));
   folio::input::GestureDriver driver(*sim, camera);

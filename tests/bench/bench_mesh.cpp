@@ -13,7 +13,7 @@
 #include "input/gesture_driver.h"
 #include "mesh/book_mesh.h"
 #include "reader/turn_lifecycle.h"
-#include "sim/simulation.h"
+#include "sim/simulation_probe.h"
 
 namespace {
 
@@ -28,7 +28,7 @@ double percentile(std::vector<double> v, double q) {
 int main() {
   using namespace folio;
   const std::string dir = FOLIO_SOURCE_DIR;
-  auto sim = sim::createSimulation(book::loadSceneFile(dir + "/assets/sample/book.ini"));
+  auto sim = sim::createSimulationProbe(book::loadSceneFile(dir + "/assets/sample/book.ini"));
   input::GestureDriver driver(*sim, input::GestureDriver::defaultCamera(*sim, 1404.0f / 1872.0f));
   const auto events = input::loadGestureFile(dir + "/assets/sample/turn.gesture");
   mesh::BookMesh mesh(*sim);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/simulation.h"
+#include "sim/simulation_probe.h"
 #include "solver/kkt_pattern.h"
 
 namespace folio::bench {
@@ -31,7 +31,7 @@ double relativeResidual(int n, const std::vector<solver::KktEntry>& lower, const
 // its own -eps after equilibration; without one, SparseLU fails on a flat page.
 double outsideRegularization(SolverKind kind);
 
-// An outside solver for Simulation::setKktSolver (kind != Skyline). Analyzes each system's pattern
+// An outside solver for SimulationProbe::setKktSolver (kind != Skyline). Analyzes each system's pattern
 // on its first call and reuses it.
 std::unique_ptr<sim::KktSolver> makeKktSolver(SolverKind kind);
 

@@ -6,7 +6,7 @@
 #include "book/book_file.h"
 #include "input/gesture_driver.h"
 #include "reader/turn_lifecycle.h"
-#include "sim/simulation.h"
+#include "sim/simulation_probe.h"
 #include "support/alloc_counter.h"
 
 namespace folio {
@@ -14,7 +14,7 @@ namespace {
 
 TEST(FrameLoop, ThousandFramesAllocateNothing) {
   const std::string dir = std::string(FOLIO_SOURCE_DIR);
-  auto sim = sim::createSimulation(book::loadSceneFile(dir + "/assets/sample/book.ini"));
+  auto sim = sim::createSimulationProbe(book::loadSceneFile(dir + "/assets/sample/book.ini"));
   const view::Camera camera = input::GestureDriver::defaultCamera(*sim, 1872.0f / 1404.0f);
   input::GestureDriver driver(*sim, camera);
   // Forward turn, reverse turn and a peek, one after the other (parsed before counting).

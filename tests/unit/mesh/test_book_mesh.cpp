@@ -155,7 +155,10 @@ TEST_F(MeshSampleBook, SoftCoverLiesUnderTheBlocks) {
   BookMesh m(*s);
   const auto cover = test::trianglesOf(m, {Part::Boards});
   // Prisms over rings of 2n points have 8n - 4 triangles: left and right cards, spine strip.
-  const int nl = s->midlineCount() / 2, nr = s->midlineCount() - s->midlineCount() / 2;
+  sim::BlockSurface left, right;
+  s->blockSurface(Side::Left, left);
+  s->blockSurface(Side::Right, right);
+  const int nl = left.count, nr = right.count;
   ASSERT_EQ(int(cover.size()), (8 * nl - 4) + (8 * nr - 4) + 12);
   const std::size_t cut[4] = {0, std::size_t(8 * nl - 4), std::size_t(8 * nl - 4 + 8 * nr - 4), cover.size()};
   for (int b = 0; b < 3; ++b) {

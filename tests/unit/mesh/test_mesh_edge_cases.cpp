@@ -79,7 +79,7 @@ TEST(MeshEdgeCases, SeveralLeavesHeldMakeAThickPage) {
   EXPECT_EQ(v_max, 12.0f);  // rim stripes: one per held leaf
 }
 
-// Delegates to a real simulation; can report non-finite page and midline nodes.
+// Delegates to a real simulation; can report non-finite page nodes and block surfaces.
 class FaultySim final : public sim::Simulation {
  public:
   explicit FaultySim(sim::Simulation& s) : s_(s) {}
@@ -101,21 +101,15 @@ class FaultySim final : public sim::Simulation {
   void cancelGrab(int slot) override { s_.cancelGrab(slot); }
   bool grabbed() const override { return s_.grabbed(); }
   Eigen::Vector3d pageNode(int i, int j) const override { return broken ? nan() : s_.pageNode(i, j); }
-  int midlineCount() const override { return s_.midlineCount(); }
-  Eigen::Vector3d midlineNode(int k) const override { return broken ? nan() : s_.midlineNode(k); }
   int coverCount() const override { return s_.coverCount(); }
   Eigen::Vector3d coverNode(int k) const override { return s_.coverNode(k); }
+  void blockSurface(Side side, sim::BlockSurface& out) const override {
+    s_.blockSurface(side, out);
+    if (!broken) return;
+    for (int k = 0; k < out.count; ++k) out.midline[k] = out.top[k] = nan().head<2>();
+  }
   double blockThickness(Side side) const override { return s_.blockThickness(side); }
   double tableHeight() const override { return s_.tableHeight(); }
-  sim::FrameMetrics metrics() const override { return s_.metrics(); }
-  int kktSize() const override { return s_.kktSize(); }
-  int kktBandwidth() const override { return s_.kktBandwidth(); }
-  double factorFlops() const override { return s_.factorFlops(); }
-  std::size_t stateBytes() const override { return s_.stateBytes(); }
-  void setNewtonIterations(int k) override { s_.setNewtonIterations(k); }
-  void setKktSolver(sim::KktSolver* k) override { s_.setKktSolver(k); }
-  void saveState(std::vector<double>& out) const override { s_.saveState(out); }
-  void loadState(const std::vector<double>& in) override { s_.loadState(in); }
 
  private:
   static Eigen::Vector3d nan() { return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()); }

@@ -1,5 +1,5 @@
 // Reports restart steps from saved states and hand the KKT systems to outside solvers
-// (Simulation::saveState / loadState / setKktSolver). Checks: a state restored into a fresh
+// (SimulationProbe::saveState / loadState / setKktSolver). Checks: a state restored into a fresh
 // simulation continues bit for bit; a float state continues in double within float rounding; a
 // state of another grid is refused; an outside dense solver gives the built-in solver's steps.
 #include <gtest/gtest.h>
