@@ -3,6 +3,7 @@
 // random configurations of a book with an active page, a hard-cover book and a clamped sheet.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "sim/book_sim.h"
@@ -151,6 +152,22 @@ TEST(SimDerivatives, ClampedSheet) {
   Sim sim(p);
   perturb(sim, 0.003, 9);
   expectMatches(check(sim));
+}
+
+// The line search and the step's residual take the rows' values from a values-only pass; it must
+// give what the assembly puts in the right-hand side (one formula for every row kind).
+TEST(SimDerivatives, RowValuesMatchTheAssembledRows) {
+  for (book::CoverType cover : {book::CoverType::Soft, book::CoverType::Hard}) {
+    Sim sim(bookParams(cover, false));
+    ASSERT_TRUE(sim.beginActivePage(Side::Right));
+    perturb(sim, 0.004, 11);
+    const int np = sim.numPrimal(), nr = sim.numRows();
+    std::vector<double> rhs, c(std::size_t(nr), 0.0);
+    sim.assembleStepSystem(rhs);
+    sim.constraintValues(c.data());
+    ASSERT_EQ(int(rhs.size()), np + nr);
+    for (int r = 0; r < nr; ++r) EXPECT_NEAR(c[r], -rhs[np + r], 1e-12 * (1 + std::abs(c[r]))) << r;
+  }
 }
 
 TEST(SimDerivatives, SoftCoverHasNoCoverNodes) {
