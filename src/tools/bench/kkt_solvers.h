@@ -31,8 +31,8 @@ double relativeResidual(int n, const std::vector<solver::KktEntry>& lower, const
 // its own -eps after equilibration; without one, SparseLU fails on a flat page.
 double outsideRegularization(SolverKind kind);
 
-// An outside solver for SimulationProbe::setKktSolver (kind != Skyline). Analyzes each system's pattern
-// on its first call and reuses it.
+// An outside solver for SimulationProbe::setKktSolver (kind != Skyline). Analyzes each system's
+// pattern on its first call and reuses it.
 std::unique_ptr<sim::KktSolver> makeKktSolver(SolverKind kind);
 
 // Times factor and solve of one solver on captured systems. Skyline runs the project's SkylineLdlt
