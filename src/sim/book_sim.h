@@ -13,14 +13,14 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/simulation.h"
+#include "sim/simulation_probe.h"
 #include "sim/terms.h"
 #include "solver/skyline_ldlt.h"
 
 namespace folio::sim {
 
 template <class S, int QX, int QY>
-class BookSim final : public Simulation {
+class BookSim final : public SimulationProbe {
  public:
   using V3 = Vec<S, 3>;
   using V2 = Vec<S, 2>;
@@ -29,10 +29,11 @@ class BookSim final : public Simulation {
   static constexpr int kMaxMidline = 63, kMaxCover = 2;
   static constexpr int kMaxNodes = kPage + kMaxMidline + kMaxCover;
   static constexpr int pageIndex(int i, int j) { return i * kNy + j; }
+  static_assert(kMaxMidline - kMaxMidline / 2 <= BlockSurface::kMaxPoints, "a chain fits a BlockSurface");
 
   explicit BookSim(const SimParams& params);
 
-  // Simulation interface.
+  // Simulation (the runtime interface).
   StepInfo step() override;
   const SimParams& params() const override { return p_; }
   int gridX() const override { return QX; }
@@ -50,12 +51,15 @@ class BookSim final : public Simulation {
   void cancelGrab(int slot) override;
   bool grabbed() const override;
   Eigen::Vector3d pageNode(int i, int j) const override { return x_[pageIndex(i, j)].template cast<double>(); }
-  int midlineCount() const override { return nm_; }
-  Eigen::Vector3d midlineNode(int k) const override { return x_[mid(k)].template cast<double>(); }
   int coverCount() const override { return nc_; }
   Eigen::Vector3d coverNode(int k) const override { return x_[cov(k)].template cast<double>(); }
+  void blockSurface(Side side, BlockSurface& out) const override;
   double blockThickness(Side side) const override { return double(blockT(side)); }
   double tableHeight() const override { return double(base_); }
+
+  // SimulationProbe (reports and tests).
+  int midlineCount() const override { return nm_; }
+  Eigen::Vector3d midlineNode(int k) const override { return x_[mid(k)].template cast<double>(); }
   FrameMetrics metrics() const override;
   int kktSize() const override { return sys_[kWithPage].ldlt.size(); }
   int kktBandwidth() const override { return sys_[kWithPage].ldlt.bandwidth(); }
@@ -88,7 +92,7 @@ class BookSim final : public Simulation {
   void assembleStepSystem(std::vector<double>& rhs);
 
  private:
-  enum class RowKind : std::uint8_t { Dog, Iso2D, BindX, BindY, FixX, FixY };
+  enum class RowKind : std::uint8_t { Dog, Iso2D, BindX, BindY, FixX };
   struct Row {
     RowKind kind;
     std::int8_t a = 0, b = 0, c = 0, d = 0;  // DOG: angle pair (a, b) minus (c, d), star indices
@@ -139,19 +143,25 @@ class BookSim final : public Simulation {
 
   // Per-step pieces.
   template <class Sink>
-  S evalPotentials(const V3* x, System* sys, S* grad, Sink* hess, const S* lambda) const;
+  S evalPotentials(const V3* x, System* sys, S* grad, Sink* hess) const;
   S energy(const V3* x) const;
   template <class Sink>
   void evalConstraints(const V3* x, const System& sys, S* cval, Sink* jac, bool with_hessian,
                        const S* lambda, Sink* hess) const;
-  S rowValue(const V3* x, const Row& r) const;
-  S meritPenalty(const V3* x, const System& sys) const;
+  // Row values alone (evalConstraints without derivatives) into cval.
+  void constraintValuesAt(const V3* x, const System& sys, S* cval) const;
+  S meritPenalty(const V3* x, const System& sys);  // uses scratch_
   void collide();
   bool solveOutside(System& sys, StepInfo& info);
   void keepGrabTargetsOutOfBlocks();
   S blockT(Side side) const { return S(side == Side::Left ? left_ : right_) * thick_; }
   S bindingQ() const;
   V2 chainNormal(Side side, int k) const;  // normal of the chain segment k (from the binding)
+  // A block's direction d (walked from the binding outwards) turned 90 degrees to the side its
+  // leaves stack on: towards the middle of the book, right of the left chain, left of the right.
+  static V2 sideNormal(Side side, const V2& d) {
+    return side == Side::Left ? V2(d[1], -d[0]) : V2(-d[1], d[0]);
+  }
   int chainNode(Side side, int k) const { return side == Side::Left ? mid(b1_ - k) : mid(b2_ + k); }
   int chainLength(Side side) const { return side == Side::Left ? b1_ + 1 : nm_ - b2_; }
   void wake() { resting_ = false; rest_frames_ = 0; }
@@ -179,13 +189,12 @@ class BookSim final : public Simulation {
   std::array<S, 3> stencil_scale_{};  // stiffness of page, left block, right block
   std::vector<Edge> edges_;
   std::array<S, 2> glue_w_{};         // left, right
-  std::array<S, 2> mid_l0_{};
   std::vector<S> seg_l0_;             // midline and cover segment rest lengths
   std::array<Grab, kMaxGrabs> grabs_{};
   std::array<V3, kMaxGrabs> grab_target_{};
   S pos_w_ = 0;
   System sys_[2];
-  std::vector<S> dx_;                 // solution scratch
+  std::vector<S> scratch_;            // row values of a trial point (sized once)
   std::vector<S> lambda_;             // multipliers of the last solve (warm start)
   KktSolver* ext_ = nullptr;          // an outside solver (reports), see setKktSolver
   std::vector<solver::KktEntry> ext_entries_;
@@ -194,7 +203,14 @@ class BookSim final : public Simulation {
 
 }  // namespace folio::sim
 
-#include "sim/book_sim_impl.h"
+// The definitions, one concern a file.
+#include "sim/book_sim_assembly.h"
+#include "sim/book_sim_setup.h"
+#include "sim/book_sim_step.h"
+#include "sim/book_sim_contact.h"
+#include "sim/book_sim_page.h"
+#include "sim/book_sim_state.h"
+#include "sim/book_sim_probes.h"
 
 namespace folio::sim {
 // Instantiated once in book_sim_<grid>.cpp; users link them instead of compiling them again.
