@@ -51,7 +51,7 @@ struct Options {
   std::string eink = "off";
   std::string card, connector, mode;
   int max_seconds = 30;
-  bool quiet = false, json = false;
+  bool quiet = false, json = false, trace = false;
   int refresh_every = 6;  // e-ink: page turns between full (flashing) refreshes; 0 = on request only
   bool animate = true;    // e-ink: false = a turn shows only its result
   double dpi = 300.0;
@@ -77,6 +77,7 @@ const char* kUsage =
     "    --state FILE          the reading position (default: $STATE_DIRECTORY, $XDG_STATE_HOME/folio,\n"
     "                          ~/.local/state/folio; one file per book)\n"
     "    --json                replays: one JSON line of results at the end\n"
+    "    --trace               one line per frame on stderr: time, touch events, steps, page, ms\n"
     "    --max-seconds S       replays: stop at most S simulated seconds after the last event\n"
     "                          (default 30)\n"
     "    --quiet\n";
@@ -106,6 +107,7 @@ Options parseArgs(int argc, char** argv) {
     else if (a == "--dpi") o.dpi = folio::tools::numberArg("folio", a, value(), 5, 2000);
     else if (a == "--state") o.state = value();
     else if (a == "--json") o.json = true;
+    else if (a == "--trace") o.trace = true;
     else if (a == "--frames-out") o.frames_out = value();
     else if (a == "--contact-sheet") o.contact_sheet = value();
     else if (a == "--size") {
@@ -298,7 +300,11 @@ int run(const Options& o) {
   long frames = 0, drawn = 0;
   double eink_area = 0;
   bool settled = false;
-  auto after_frame = [&](double, const folio::reader::FrameResult& r) {
+  auto after_frame = [&](double now_ms, const folio::reader::FrameResult& r) {
+    if (o.trace)
+      std::fprintf(stderr, "folio: frame %.1f ms: %d events, %d steps, page %s, grabbed %d, step %.1f ms, draw %.1f ms\n",
+                   now_ms, r.events, r.steps, sim->hasActivePage() ? "active" : "none", sim->grabbed() ? 1 : 0,
+                   r.step_ms, r.render_ms);
     int leaves = 0;
     if (reader.takePositionToSave(leaves) && position.save(leaves))
       std::cerr << "folio: position saved: left_leaves " << leaves << "\n";
