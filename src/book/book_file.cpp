@@ -35,6 +35,7 @@ constexpr Range kAspect{0.3, 3.0};  // page height / width, books only: a test s
 constexpr Range kGrammage{20.0, 2000.0};
 constexpr Range kStiffness{0.001, 100000.0};  // mN*m
 constexpr Range kThicknessUm{20.0, 5000.0};
+constexpr Range kOpacity{0.3, 1.0};  // tracing paper ~0.3 .. board 1
 constexpr Range kCoverMm{0.05, 10.0};
 constexpr Range kGlue{0.0, 1000.0};
 constexpr Range kDt{0.0005, 0.2};
@@ -248,7 +249,8 @@ class SceneReader {
     t.push_back({"paper",
                  {{"grammage_gsm", number(paper.grammage_gsm, kGrammage)},
                   {"bending_stiffness_mNm", number(paper.bending_stiffness_mNm, kStiffness)},
-                  {"thickness_um", number(paper.thickness_um, kThicknessUm)}}});
+                  {"thickness_um", number(paper.thickness_um, kThicknessUm)},
+                  {"opacity", number(paper.opacity, kOpacity)}}});
     t.push_back({"cover",
                  {{"type", skip},
                   {"thickness_mm", number(cover.thickness_mm, kCoverMm)},

@@ -8,8 +8,9 @@
 //             open_at_leaf 0..leaves (default leaves / 2), paper = copy|book|art|seed
 //   [sheet]   width_mm 20..1000 (along X from the clamp), height_mm 20..1000, clamp = none|x0,
 //             clamp_angle_deg -89..89, paper; a validation scene, takes no [cover] or [binding]
-//   [paper]   grammage_gsm 20..2000, bending_stiffness_mNm 0.001..100000, thickness_um 20..5000
-//             (override the preset's values)
+//   [paper]   grammage_gsm 20..2000, bending_stiffness_mNm 0.001..100000, thickness_um 20..5000,
+//             opacity 0.3..1 (ISO 2471: how much of the verso shows through, 1 - opacity; copy
+//             0.93, book 0.90, art 0.97) (override the preset's values)
 //   [cover]   type = none|soft|hard (its defaults, see coverDefaults), then thickness_mm
 //             0.05..10, grammage_gsm 20..2000, bending_stiffness_mNm 0.001..100000 (soft/hard only)
 //   [binding] glue 0..1000 (multiplier of the preset's glue)

@@ -15,7 +15,9 @@ struct PaperSpec {
   double grammage_gsm = 80.0;         // g/m^2
   double bending_stiffness_mNm = 0.33;  // bending stiffness per unit width, mN*m
   double thickness_um = 100.0;        // one leaf
-  double translucency_alpha = 0.0;    // renderer's material alpha (1/um), per preset
+  // ISO 2471 opacity of one leaf: its reflectance over black / over a pad of the same paper.
+  // The renderer's show-through (render/show_through.h) comes from it; per preset, [paper] opacity.
+  double opacity = 0.93;
 };
 
 struct CoverSpec {

@@ -468,34 +468,26 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
   V2* bot = profile_bottom_.data();
   for (int k = 0; k < nb; ++k) bot[k] = node(k);
   // Top: glued to the binding edge at the block's share of it (the left block holds [0, L] of
-  // the edge from b1, the right block [L + n, N]), then round the binding node, then the outer
-  // nodes offset along their normals (averaged between neighbouring segments).
+  // the edge from b1, the right block [L + n, N]), then the outer nodes offset along their
+  // normals (averaged between neighbouring segments).
   V2* top = profile_top_.data();
   const int total = std::max(p.leaves, 1);
   const int held = sim.hasActivePage() ? sim.activeLeaves() : 0;
   const float q = float(sim.leftLeaves() + (s == 1 ? held : 0)) / float(total);
   const V2 e1 = sim.midlineNode(b1).head<2>().cast<float>(), e2 = sim.midlineNode(b2).head<2>().cast<float>();
   top[0] = (1.0f - q) * e1 + q * e2;
-  {
-    const V2 b0 = bot[0], n0 = chainNormal(0);
-    V2 d0 = top[0] - b0;
-    const float r0 = d0.norm();
-    d0 = r0 > 0.0f ? V2(d0 / r0) : n0;
-    const float a0 = std::atan2(d0[1], d0[0]);
-    float sweep = std::atan2(n0[1], n0[0]) - a0;
-    constexpr float kPi = 3.14159265358979f;
-    if (sweep > kPi) sweep -= 2.0f * kPi;
-    if (sweep < -kPi) sweep += 2.0f * kPi;
-    for (int a = 1; a <= A; ++a) {
-      const float f = float(a) / float(A);
-      const float ang = a0 + f * sweep, r = r0 + f * (T - r0);
-      top[a] = b0 + r * V2(std::cos(ang), std::sin(ang));
-    }
-  }
   for (int k = 1; k <= m; ++k) {
     V2 n = chainNormal(k - 1);
     if (k < m) n = (n + chainNormal(k)).normalized();
     top[A + k] = bot[k] + T * n;
+  }
+  // From the binding edge to the first outer node the top is the straight surface the
+  // simulation lays a page on (sim topSurface()), its kBindingArc points spread along it. A
+  // rounded profile here rose above that surface by up to T, and a page lying on a thick block
+  // sank under it: the block's next leaf showed through the page near the binding.
+  for (int a = 1; a <= A; ++a) {
+    const float f = float(a) / float(A + 1);
+    top[a] = (1.0f - f) * top[0] + f * top[A + 1];
   }
   // Top and bottom leaves are as long as the page: the fore-edge shears.
   adaptLength(bot, nb, W);

@@ -12,8 +12,9 @@
 //  - Page blocks: the midline polyline is the block's BOTTOM (the sim keeps it on the table or
 //    the boards); the top is the midline offset by T = blockThickness(side) along the node
 //    normals, glued to the binding edge at the block's share of it (as sim topSurface() does).
-//    At the binding node the top is upsampled: kBindingArc directions between the binding edge's
-//    direction and the first segment's normal give a rounded profile. Top and bottom are each
+//    From the binding edge to the first outer node the top is the simulation's straight top
+//    surface (the one a page in hand lies on, so the page never sinks into the drawn block),
+//    with kBindingArc more points along it. Top and bottom are each
 //    length-adapted to the page width, so the block's fore-edge shows the sheared profile of a
 //    real book. The profile is extruded along Z over [0, H] and closed at both ends.
 //  - Hard cover: the two boards (centre line binding node -> cover node, thickness
@@ -99,7 +100,7 @@ struct VertexSpan {
 
 class BookMesh {
  public:
-  // Upsampled directions at each block's binding node (the rounded profile).
+  // Extra points of each block's top between the binding edge and the first outer node.
   static constexpr int kBindingArc = 5;
   // Screen damage thresholds (see changedBox()): 20 um is a fraction of a pixel for a book
   // filling a 1872-pixel display (about 170 um a pixel).

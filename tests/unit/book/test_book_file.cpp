@@ -40,7 +40,7 @@ TEST(BookFile, SampleBookParses) {
   EXPECT_DOUBLE_EQ(s.paper.grammage_gsm, 70.0);
   EXPECT_DOUBLE_EQ(s.paper.bending_stiffness_mNm, 0.20);
   EXPECT_DOUBLE_EQ(s.paper.thickness_um, 95.0);
-  EXPECT_DOUBLE_EQ(s.paper.translucency_alpha, 0.010);
+  EXPECT_DOUBLE_EQ(s.paper.opacity, 0.90);
   EXPECT_EQ(s.cover.type, CoverType::Soft);
   EXPECT_DOUBLE_EQ(s.cover.thickness_mm, 0.3);
   EXPECT_DOUBLE_EQ(s.cover.grammage_gsm, 250.0);
@@ -69,7 +69,7 @@ TEST(BookFile, EmptyBookSectionTakesTheDefaults) {
   EXPECT_DOUBLE_EQ(s.book->height_mm, 210.0);
   EXPECT_EQ(s.paper.preset, "copy");
   EXPECT_DOUBLE_EQ(s.paper.grammage_gsm, 80.0);
-  EXPECT_DOUBLE_EQ(s.paper.translucency_alpha, 0.012);  // the default preset is applied too
+  EXPECT_DOUBLE_EQ(s.paper.opacity, 0.93);  // the default preset is applied too
   EXPECT_EQ(s.cover.type, CoverType::None);
   EXPECT_DOUBLE_EQ(s.cover.thickness_mm, 0.0);
   EXPECT_DOUBLE_EQ(s.glue, 1.0);
@@ -108,7 +108,7 @@ TEST(BookFile, EveryKeyIsRead) {
   EXPECT_DOUBLE_EQ(s.paper.grammage_gsm, 115.0);
   EXPECT_DOUBLE_EQ(s.paper.bending_stiffness_mNm, 0.6);
   EXPECT_DOUBLE_EQ(s.paper.thickness_um, 105.0);
-  EXPECT_DOUBLE_EQ(s.paper.translucency_alpha, 0.020);  // [paper] does not touch the look
+  EXPECT_DOUBLE_EQ(s.paper.opacity, 0.97);  // the preset's, [paper] did not set it
   EXPECT_EQ(s.cover.type, CoverType::Hard);
   EXPECT_DOUBLE_EQ(s.cover.thickness_mm, 2.5);
   EXPECT_DOUBLE_EQ(s.cover.grammage_gsm, 1300.0);
@@ -132,11 +132,12 @@ TEST(BookFile, EveryKeyIsRead) {
 TEST(BookFile, PresetComesFirstWhereverItStands) {
   // [paper] before [book], the cover values before their type: the explicit values still win.
   const SceneSpec s = parse(
-      "[paper]\ngrammage_gsm = 90\n"
+      "[paper]\ngrammage_gsm = 90\nopacity = 0.95\n"
       "[cover]\nthickness_mm = 1.5\ntype = hard\n"
       "[book]\npaper = art\n");
   EXPECT_EQ(s.paper.preset, "art");
   EXPECT_DOUBLE_EQ(s.paper.grammage_gsm, 90.0);
+  EXPECT_DOUBLE_EQ(s.paper.opacity, 0.95);  // over the preset's 0.97
   EXPECT_DOUBLE_EQ(s.paper.bending_stiffness_mNm, 0.70);
   EXPECT_DOUBLE_EQ(s.paper.thickness_um, 110.0);
   EXPECT_EQ(s.cover.type, CoverType::Hard);
@@ -148,11 +149,11 @@ TEST(BookFile, PresetComesFirstWhereverItStands) {
 TEST(BookFile, PaperPresets) {
   struct Expect {
     const char* name;
-    double gsm, stiffness, um, alpha;
+    double gsm, stiffness, um, opacity;
   };
   for (const Expect& x :
-       {Expect{"copy", 80, 0.33, 100, 0.012}, Expect{"book", 70, 0.20, 95, 0.010},
-        Expect{"art", 130, 0.70, 110, 0.020}, Expect{"seed", 80, 0.33, 100, 0.012}}) {
+       {Expect{"copy", 80, 0.33, 100, 0.93}, Expect{"book", 70, 0.20, 95, 0.90},
+        Expect{"art", 130, 0.70, 110, 0.97}, Expect{"seed", 80, 0.33, 100, 0.93}}) {
     SCOPED_TRACE(x.name);
     PaperSpec p;
     ASSERT_TRUE(paperPreset(x.name, p));
@@ -160,7 +161,7 @@ TEST(BookFile, PaperPresets) {
     EXPECT_DOUBLE_EQ(p.grammage_gsm, x.gsm);
     EXPECT_DOUBLE_EQ(p.bending_stiffness_mNm, x.stiffness);
     EXPECT_DOUBLE_EQ(p.thickness_um, x.um);
-    EXPECT_DOUBLE_EQ(p.translucency_alpha, x.alpha);
+    EXPECT_DOUBLE_EQ(p.opacity, x.opacity);
     // The same through a file.
     const SceneSpec s = parse(std::string("[book]\npaper = ") + x.name + "\n");
     EXPECT_EQ(s.paper.preset, x.name);
@@ -229,7 +230,7 @@ TEST(BookFile, EveryBuiltInGridIsAccepted) {
 TEST(BookFile, RangeLimitsAreInclusive) {
   const SceneSpec lo = parse(
       "[book]\nleaves = 1\nwidth_mm = 20\nheight_mm = 20\nopen_at_leaf = 1\n"
-      "[paper]\ngrammage_gsm = 20\nbending_stiffness_mNm = 0.001\nthickness_um = 20\n"
+      "[paper]\ngrammage_gsm = 20\nbending_stiffness_mNm = 0.001\nthickness_um = 20\nopacity = 0.3\n"
       "[cover]\ntype = soft\nthickness_mm = 0.05\ngrammage_gsm = 20\nbending_stiffness_mNm = "
       "0.001\n"
       "[binding]\nglue = 0\n"
@@ -238,9 +239,10 @@ TEST(BookFile, RangeLimitsAreInclusive) {
   EXPECT_EQ(lo.book->leaves, 1);
   EXPECT_DOUBLE_EQ(lo.sim.dt, 0.0005);
   EXPECT_DOUBLE_EQ(lo.glue, 0.0);
+  EXPECT_DOUBLE_EQ(lo.paper.opacity, 0.3);
   const SceneSpec hi = parse(
       "[book]\nleaves = 5000\nwidth_mm = 1000\nheight_mm = 1000\nopen_at_leaf = 5000\n"
-      "[paper]\ngrammage_gsm = 2000\nbending_stiffness_mNm = 100000\nthickness_um = 5000\n"
+      "[paper]\ngrammage_gsm = 2000\nbending_stiffness_mNm = 100000\nthickness_um = 5000\nopacity = 1\n"
       "[cover]\ntype = hard\nthickness_mm = 10\ngrammage_gsm = 2000\nbending_stiffness_mNm = "
       "100000\n"
       "[binding]\nglue = 1000\n"
@@ -249,6 +251,7 @@ TEST(BookFile, RangeLimitsAreInclusive) {
   EXPECT_EQ(hi.book->open_at_leaf, 5000);
   EXPECT_EQ(hi.sim.newton_iterations, 50);
   EXPECT_DOUBLE_EQ(hi.seed_weights.pos, 1e7);
+  EXPECT_DOUBLE_EQ(hi.paper.opacity, 1.0);
   // Aspect limits 0.3 and 3, and the clamp angle limits.
   EXPECT_NO_THROW(parse("[book]\nwidth_mm = 100\nheight_mm = 30\n"));
   EXPECT_NO_THROW(parse("[book]\nwidth_mm = 100\nheight_mm = 300\n"));
@@ -321,6 +324,10 @@ TEST(BookFile, MalformedScenesNameTheLine) {
        "expected a number in 0.001..100000"},
       {"[book]\n[paper]\nthickness_um = 19\n", 3, "expected a number in 20..5000"},
       {"[book]\n[paper]\nthickness_um = 5001\n", 3, "expected a number in 20..5000"},
+      {"[book]\n[paper]\nopacity = 0.29\n", 3, "'opacity' in [paper]: expected a number in 0.3..1, got '0.29'"},
+      {"[book]\n[paper]\nopacity = 1.01\n", 3, "expected a number in 0.3..1"},
+      {"[book]\n[paper]\nopacity = 90%\n", 3, "expected a number in 0.3..1, got '90%'"},
+      {"[book]\n[paper]\nopacity = nan\n", 3, "expected a number in 0.3..1"},
       // [cover]
       {"[book]\n[cover]\ntype = leather\n", 3,
        "'type' in [cover]: expected one of none, soft, hard, got 'leather'"},

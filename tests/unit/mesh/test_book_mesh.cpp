@@ -194,11 +194,16 @@ TEST_F(MeshSampleBook, BlockEndsAreShearedWithEqualTopAndBottom) {
     const double shear = -(top.back() - bm).dot(dir);
     EXPECT_GT(shear, 0.8 * T);
     EXPECT_LT(shear, 2.2 * T);
-    // The upsampled binding: the top's first points lie on a circle of radius T round the
-    // binding node (bottom[1]), at least kBindingArc of them.
-    int on_arc = 0;
-    for (std::size_t k = 1; k < top.size(); ++k) on_arc += std::abs((top[k] - bottom[1]).norm() - T) < 0.02 * T;
-    EXPECT_GE(on_arc, BookMesh::kBindingArc);
+    // From the binding edge to the first outer node the top is the simulation's top surface
+    // (a page in hand lies on it): kBindingArc points on the straight line between them.
+    const std::size_t A = BookMesh::kBindingArc;
+    ASSERT_GT(top.size(), A + 1);
+    const Eigen::Vector2d a = top[0], d = (top[A + 1] - top[0]).normalized();
+    for (std::size_t k = 1; k <= A; ++k) {
+      const Eigen::Vector2d r = top[k] - a;
+      EXPECT_LT(std::abs(r.x() * d.y() - r.y() * d.x()), 1e-6) << "point " << k;
+    }
+    EXPECT_NEAR((top[A + 1] - bottom[2]).norm(), T, 0.02 * T);  // the first outer node, offset by T
   }
 }
 
