@@ -244,7 +244,7 @@ int run(const Options& o) {
   ro.page_width = page_w;
   ro.page_height = page_h;
   ro.leaf_thickness_um = folder.scene.paper.thickness_um;
-  ro.translucency_alpha = folder.scene.paper.translucency_alpha;
+  ro.opacity = folder.scene.paper.opacity;
   for (const auto& p : folder.pages)
     ro.pages.push_back({p.path, p.state == folio::book::PageImage::State::Missing ||
                                     p.state == folio::book::PageImage::State::Unreadable});

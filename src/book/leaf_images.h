@@ -21,6 +21,8 @@ namespace folio::book {
 
 constexpr int rectoImage(int leaf) { return 2 * leaf; }
 constexpr int versoImage(int leaf) { return 2 * leaf + 1; }
+// The other side of the same leaf (recto <-> verso); -1 for -1.
+constexpr int otherSideImage(int image) { return image < 0 ? -1 : image ^ 1; }
 
 struct LeafImages {
   int page_front = -1;  // active page, side facing up on the right block

@@ -364,6 +364,8 @@ void Renderer::pagesInView(const mesh::BookMesh& mesh, int visible[kVisiblePages
   visible[3] = shown(right);
   visible[4] = shown(mesh.range(Part::TransitFront));  // a leaf between a block and the hand
   visible[5] = shown(mesh.range(Part::TransitBack));
+  visible[6] = book::otherSideImage(visible[2]);      // seen through the blocks' top leaves
+  visible[7] = book::otherSideImage(visible[3]);
   // What a turn shows next (book/leaf_images.h, through the mesh).
   for (int k = 0; k < 4; ++k) ahead[k] = mesh.images().ahead[std::size_t(k)];
 }
@@ -467,22 +469,25 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
       current = m;
     }
     const SceneUniforms& u = su_[m];
-    const bool active_side = m == shaders::kMaterialTranslucentPage;
     const Eigen::Vector3f& tint = m == shaders::kMaterialStripes ? kEdges
                                   : r.part == Part::Boards       ? (options_.soft_cover ? kCard : kBoard)
                                                                  : kPaper;
     glUniform3fv(u.tint, 1, tint.data());
-    // The travelling leaf is one leaf thick, the grip as many as it holds.
+    // The travelling leaf is one leaf thick, the grip as many as it holds; a block's top leaf
+    // lies on the others. Parts without an image reflect everything on their side.
     const bool transit = r.part == Part::TransitFront || r.part == Part::TransitBack;
-    const float transmit = transit ? transmit_leaf_ : transmit_;
-    glUniform1f(u.transmit, active_side ? transmit : 0.0f);
-    glUniform1f(u.diffuse, active_side ? 1.0f - transmit : m == shaders::kMaterialPage ? block_diffuse_ : 1.0f);
+    const ShowThrough st = m == shaders::kMaterialTranslucentPage ? (transit ? leaf_ : grip_)
+                           : m == shaders::kMaterialPage          ? block_
+                                                                  : ShowThrough{};
+    glUniform1f(u.transmit, st.transmit);
+    glUniform1f(u.diffuse, st.diffuse);
     if (m <= shaders::kMaterialPage) {
+      // Seen through it: the other side of the same leaf (a grip: its other outer side).
       const int other = r.part == Part::PageFront      ? back_page
                         : r.part == Part::PageBack     ? front_page
                         : r.part == Part::TransitFront ? transit_back
                         : r.part == Part::TransitBack  ? transit_front
-                                                       : r.page;
+                                                       : book::otherSideImage(r.page);
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_2D, cache_->texture(r.page));
       glActiveTexture(GL_TEXTURE1);
@@ -520,16 +525,12 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   stats.uploads = cache_->prepare(visible, ahead, 1);
-  // e^{-alpha t} for the pages in the hand: t = leaves held x one leaf.
+  // Show-through from the paper's opacity (show_through.h): the grip as thick as it holds.
   const int held = std::max(1, mesh.images().held);
-  // The blocks' top leaves always use the paper's one-leaf T (what the translucency switch turns
-  // off is the active page's transmission only).
-  const float t1 = float(std::exp(-options_.translucency_alpha * options_.leaf_thickness_um));
-  block_diffuse_ = 1.0f - t1 + t1 * t1 * kPaper.mean();
-  transmit_ = options_.translucency
-                  ? float(std::exp(-options_.translucency_alpha * options_.leaf_thickness_um * held))
-                  : 0.0f;
-  transmit_leaf_ = options_.translucency ? t1 : 0.0f;
+  const ShowThrough opaque{1.0f, 0.0f};
+  block_ = showThrough(options_.opacity, 1);  // the switch below is the page in hand's only
+  grip_ = options_.translucency ? showThrough(options_.opacity, held) : opaque;
+  leaf_ = options_.translucency ? block_ : opaque;
 
   if (options_.shadows && shadow_stale_) {
     drawShadowPass(mesh, stats.draw_calls);

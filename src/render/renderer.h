@@ -4,7 +4,8 @@
 //
 // The parts in the hand (the active page, and a leaf travelling between a block and the grip)
 // share the page's shading: translucent sides (the travelling leaf one leaf thick), striped rim,
-// shadows cast, depth ties with a block top they lie on won.
+// shadows cast, depth ties with a block top they lie on won. Every leaf shows its own other side
+// through it, mirrored, by the paper's opacity, and nothing of the leaf below (show_through.h).
 //
 // Per frame: a shadow pass from the point light (only when the mesh changed), the scene pass
 // (seed Eq. 15-17 with the environment light and the shadow map; shaders.cpp), and — for e-ink
@@ -25,6 +26,7 @@
 #include "mesh/book_mesh.h"
 #include "render/environment.h"
 #include "render/gl.h"
+#include "render/show_through.h"
 #include "render/texture_cache.h"
 #include "view/camera.h"
 
@@ -38,13 +40,13 @@ struct RendererOptions {
   double page_width = 0.148;            // m, binding to fore-edge
   double page_height = 0.210;           // m, along the binding
   double leaf_thickness_um = 100.0;     // the paper preset's t (one leaf)
-  double translucency_alpha = 0.012;    // the paper preset's alpha (1/um)
+  double opacity = 0.93;                // the paper's ISO 2471 opacity: show-through (show_through.h)
   std::vector<PageSource> pages;        // by image number (2k recto, 2k+1 verso of leaf k)
   int cache_slots = 10;                 // page textures resident at once (>= 4)
   int page_texture_size = 0;            // longest side; 0: from the display (pageTextureSize)
   int shadow_size = 1024;               // shadow map, square
   bool shadows = true;
-  bool translucency = true;             // off: the active page opaque, k_t = 0, k_d = 1 - F
+  bool translucency = true;             // off: the page in hand opaque, k_t = 0, k_d = 1 - F
   bool eink = false;                    // draw() will be asked for Gray16 / Mono
   bool soft_cover = false;              // the Boards part is a soft cover's card, not cloth boards
   bool force_packed_depth = false;      // use the RGBA-packed shadow map even with depth textures
@@ -113,8 +115,9 @@ class Renderer {
   void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
   void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls);
   void setFrameUniforms(int material, const view::Camera& camera);
-  // Images shown this frame: the page's two sides, the blocks' tops, the travelling leaf's two.
-  static constexpr int kVisiblePages = 6;
+  // Images shown this frame: the page's two sides, the blocks' tops, the travelling leaf's two,
+  // then the blocks' top leaves' other sides (seen through them, show_through.h).
+  static constexpr int kVisiblePages = 8;
   void pagesInView(const mesh::BookMesh& mesh, int visible[kVisiblePages], int ahead[4]) const;
 
   RendererOptions options_;
@@ -132,7 +135,8 @@ class Renderer {
   bool packed_ = false, offscreen_ = false, shadow_stale_ = true;
   Eigen::Vector3f light_pos_ = Eigen::Vector3f::Zero();
   Eigen::Matrix4f light_view_proj_ = Eigen::Matrix4f::Identity();
-  float shadow_bias_ = 0.002f, transmit_ = 0.0f, transmit_leaf_ = 0.0f, block_diffuse_ = 1.0f;
+  float shadow_bias_ = 0.002f;
+  ShowThrough grip_{}, leaf_{}, block_{};  // the page in hand, the travelling leaf, a block's top
   int page_tex_w_ = 0, page_tex_h_ = 0;
   GLint depth_bits_ = 24;
   int off_depth_bytes_ = 2;

@@ -5,12 +5,13 @@
 //   k_t = (1 - F_Schlick,back) e^{-alpha t}       (light from the other side that gets through)
 //   k_d = (1 - F_Schlick) (1 - e^{-alpha t})       (what is not transmitted is diffusely reflected)
 //   k_s = F_Schlick
-// with t the page's thickness (leaves held x leaf thickness) and alpha the paper preset's
-// material parameter: u_transmit = e^{-alpha t} and u_diffuse = 1 - e^{-alpha t} on the active page.
-// A block's top leaf has no light behind it (u_transmit = 0), but what it transmits is reflected
-// by the leaf below and comes back through it once more: u_diffuse = (1 - T) + T^2 rho
-// (T = e^{-alpha t}, rho the paper's albedo, one bounce) - so a page that lands on a block
-// brightens only a little, as a real leaf does. Other parts: u_diffuse = 1.
+// with e^{-alpha t} from the paper's opacity (render/show_through.h: 1 - O a leaf, to the power
+// of the leaves held): u_transmit = e^{-alpha t}, u_diffuse = 1 - e^{-alpha t}.
+// A block's top leaf has the leaves below behind it, the pad of the opacity measurement: what it
+// lets through crosses its verso's print (a_v, the other image, mirrored) and comes back, so its
+// diffuse weight is u_diffuse + u_transmit a_v (1 on white, the opacity under black print). The
+// page in the hand blends into that weight over the 2 cm above a block, so a page put down
+// looks as it did in the hand. Nothing of the leaf below is sampled. Other parts: u_diffuse = 1.
 #include "render/shaders.h"
 
 namespace folio::render::shaders {
@@ -50,8 +51,8 @@ void main() {
 )";
 
 // Compiled four times with MATERIAL defined (shaders.h: kMaterial*), so no program branches on
-// the material per fragment (llvmpipe runs both sides of a branch) and only the active page
-// samples two images.
+// the material per fragment (llvmpipe runs both sides of a branch) and only pages (the page in
+// hand, a block's top leaf) sample two images.
 const char* const kSceneFragment = R"(
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 precision highp float;
@@ -66,12 +67,12 @@ varying vec3 v_irr_pos;
 varying vec3 v_irr_neg;
 
 uniform sampler2D u_albedo;     // this side's page image (sRGB)
-uniform sampler2D u_other;      // the other side of the same leaf (seen through it)
+uniform sampler2D u_other;      // the other side of the same leaf (seen through it, mirrored)
 uniform sampler2D u_shadow;     // depth texture, or RGBA-packed depth
 uniform samplerCube u_env_spec; // prefiltered environment, radiance / u_env_scale
 uniform vec3 u_tint;            // linear albedo of the paper or board
-uniform float u_transmit;       // e^{-alpha t} on the active page, 0 on opaque parts
-uniform float u_diffuse;        // weight of the diffuse reflection after (1 - F), see renderer.cpp
+uniform float u_transmit;       // e^{-alpha t} on pages, 0 on opaque parts (show_through.h)
+uniform float u_diffuse;        // 1 - e^{-alpha t} on pages: the diffuse reflection after (1 - F)
 uniform vec3 u_eye;
 uniform vec3 u_light_pos;
 uniform vec3 u_light_intensity; // radiant intensity: irradiance at distance d is I / d^2
@@ -143,13 +144,23 @@ void main() {
     irr_back = v_irr_pos;
   }
   vec3 albedo = u_tint;
+  float diffuse = u_diffuse;
 #if MATERIAL <= 1
   albedo *= toLinear(texture2D(u_albedo, v_uv).rgb);
+  // The other side's print at the same point of the leaf: mirrored across the page (see the
+  // mesh's uv convention: u runs binding -> fore-edge on one side, the reverse on the other).
+  vec3 other = toLinear(texture2D(u_other, vec2(1.0 - v_uv.x, v_uv.y)).rgb);
 #endif
 #if MATERIAL == 0
-  // The other side's image at the same point of the leaf: mirrored across the page (see the
-  // mesh's uv convention: u runs binding -> fore-edge on one side, the reverse on the other).
-  vec3 other = u_tint * toLinear(texture2D(u_other, vec2(1.0 - v_uv.x, v_uv.y)).rgb);
+  // Close to a block the other side faces the block's top leaf, not the room: then the page is
+  // a block's top leaf (weight u_diffuse + u_transmit a_v), blended over the first 2 cm above it.
+  float top = v_world.x < 0.0 ? u_block_top.x : u_block_top.y;
+  float open_back = smoothstep(0.002, 0.02, v_world.y - top);
+  vec3 weight = vec3(diffuse) + u_transmit * (1.0 - open_back) * other;
+#elif MATERIAL == 1
+  vec3 weight = vec3(diffuse) + u_transmit * other;
+#else
+  vec3 weight = vec3(diffuse);
 #endif
 #if MATERIAL == 2
   float f = fract(v_uv.y);
@@ -167,32 +178,24 @@ void main() {
 
   // Front: Lambert + Cook-Torrance (Eq. 15), k_d as Eq. 17, k_s = F.
   float f_front = fresnel(dot(h, v));
-  float kd = (1.0 - f_front) * u_diffuse;
   vec3 color = vec3(0.0);
   if (nl > 0.0) {
     float spec = ggx(max(dot(n, h), 0.0), a) * smith(nl, nv, u_roughness) / (4.0 * nl * nv);
-    color += (kd * albedo / PI + vec3(f_front * spec)) * e_light * nl;
+    color += ((1.0 - f_front) * weight * albedo / PI + vec3(f_front * spec)) * e_light * nl;
   }
-  // Back: light entering the other side, through the other side's print and this side's (Eq. 16).
-  // Close to a block the other side faces the block's top leaf, not the room: what reaches it
-  // is then the light this leaf let through, reflected by the leaf below (the blocks' one-bounce
-  // model), blended over the first 2 cm above the block.
-  vec3 e_front_diffuse = irr_n;
 #if MATERIAL == 0
+  // Back (Eq. 16): light on the other side, through its print and this side's, where the room
+  // is behind the page.
   {
-    vec3 e_front = e_front_diffuse + e_light * max(nl, 0.0);
-    float top = v_world.x < 0.0 ? u_block_top.x : u_block_top.y;
-    float open_back = smoothstep(0.002, 0.02, v_world.y - top);
     float nl_back = max(-nl, 0.0);
-    float kt = (1.0 - fresnel(nl_back)) * u_transmit;
-    color += kt * albedo * other / PI * e_light * nl_back * open_back;
-    vec3 e_back = mix(u_transmit * u_tint * e_front, irr_back, open_back);
-    color += u_transmit * (1.0 - u_f0) * albedo * other / PI * e_back;
+    float kt = (1.0 - fresnel(nl_back)) * u_transmit * open_back;
+    color += kt * albedo * other / PI * e_light * nl_back;
+    color += u_transmit * open_back * (1.0 - u_f0) * albedo * other / PI * irr_back;
   }
 #endif
   // Environment: diffuse from the SH irradiance, specular from the prefiltered map.
   float f_env = u_f0 + (max(1.0 - u_roughness, u_f0) - u_f0) * pow5(1.0 - nv);
-  color += (1.0 - f_env) * u_diffuse * albedo / PI * e_front_diffuse;
+  color += (1.0 - f_env) * weight * albedo / PI * irr_n;
   color += f_env * envSpecular(reflect(-v, n));
 
   gl_FragColor = vec4(toSrgb(clamp(color * u_exposure, 0.0, 1.0)), 1.0);

@@ -116,7 +116,7 @@ struct BookOnScreen {
     base.page_width = w;
     base.page_height = h;
     base.leaf_thickness_um = scene.paper.thickness_um;
-    base.translucency_alpha = scene.paper.translucency_alpha;
+    base.opacity = scene.paper.opacity;
     base.pages = std::move(pages);
     base.soft_cover = scene.cover.type == book::CoverType::Soft;
     d.beginFrame();
