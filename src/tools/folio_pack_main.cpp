@@ -3,7 +3,7 @@
 //
 //   folio-pack (--pdf FILE | --images DIR) --display WxH --out DIR
 //              [--dpi N] [--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard]
-//              [--gray] [--quiet]
+//              [--gray] [--jobs N] [--quiet]
 //
 // An open book shows two pages side by side, so each page is scaled to fit (W/2) x H, keeping
 // the first page's aspect; pages of another shape are fitted inside it on white. The page size
@@ -13,11 +13,14 @@
 //
 // Everything is written to DIR.partial-PID next to DIR and renamed to DIR at the end, after
 // the finished folder has been loaded back with loadBookFolder; on any error the partial
-// folder is removed. Bad input (a PDF poppler cannot read, an empty folder, an image that does
+// folder is removed. Pages are rendered and written by --jobs threads (default: one per core),
+// each running its own pdftoppm on a run of pages and holding one page image at a time; the
+// progress lines are the same as with one. Bad input (a PDF poppler cannot read, an empty folder, an image that does
 // not decode, an existing DIR) is one line on stderr naming it, exit status 2.
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <csignal>
 #include <cmath>
@@ -26,6 +29,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -38,6 +42,7 @@
 #include "core/ini.h"
 #include "image/image.h"
 #include "tools/pack/child_process.h"
+#include "tools/pack/work_pool.h"
 
 namespace folio::pack {
 namespace {
@@ -58,11 +63,12 @@ struct Options {
   double height_mm = 0;    // 0: the PDF's own size, or 210 mm for images
   std::string paper = "book", cover = "soft";
   bool gray = false, quiet = false;
+  int jobs = 0;            // 0: one per core
 };
 
 constexpr const char* kUsage =
     "usage: folio-pack (--pdf FILE | --images DIR) --display WxH --out DIR [--dpi N] "
-    "[--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard] [--gray] [--quiet]";
+    "[--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard] [--gray] [--jobs N] [--quiet]";
 
 [[noreturn]] void usage(const std::string& why) {
   throw InputError("folio-pack", 0, why + "; " + kUsage);
@@ -93,6 +99,9 @@ Options parseArgs(int argc, char** argv) {
     } else if (a == "--dpi") {
       if (!ini::parseInt(v, n) || n < 20 || n > 1200) usage("--dpi needs 20..1200, got '" + v + "'");
       o.dpi = int(n);
+    } else if (a == "--jobs") {
+      if (!ini::parseInt(v, n) || n < 1 || n > 64) usage("--jobs needs 1..64, got '" + v + "'");
+      o.jobs = int(n);
     } else if (a == "--height-mm") {
       if (!ini::parseDouble(v, d) || d < 20 || d > 1000) usage("--height-mm needs 20..1000, got '" + v + "'");
       o.height_mm = d;
@@ -114,19 +123,36 @@ Options parseArgs(int argc, char** argv) {
 }
 
 // Progress on stdout: one line per step when it is not a terminal (logs), else rewritten in place.
+// Threads report through reach(): every count up to `done` passes the same rule once, in order,
+// so the lines are those of one thread counting one by one.
 class Progress {
  public:
   explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDOUT_FILENO)) {}
-  void report(const std::string& what, int done, int total) {
-    if (quiet_) return;
-    // In a log, every page of a short book and every tenth of a long one.
-    if (!tty_ && done != total && total > 20 && done % std::max(1, total / 10) != 0) return;
-    std::cout << (tty_ ? "\r" : "") << "folio-pack: " << what << " " << done << "/" << total
-              << (tty_ && done != total ? "" : "\n") << std::flush;
+  void reach(const std::string& what, int done, int total) {
+    const std::lock_guard<std::mutex> lock(m_);
+    if (what != what_) what_ = what, last_ = 0;
+    for (int k = last_ + 1; k <= done; ++k) report(k, total);
+    last_ = std::max(last_, done);
+  }
+  // One more step of `what` done.
+  void step(const std::string& what, int total) {
+    const std::lock_guard<std::mutex> lock(m_);
+    if (what != what_) what_ = what, last_ = 0;
+    report(++last_, total);
   }
 
  private:
+  void report(int done, int total) {
+    if (quiet_) return;
+    // In a log, every page of a short book and every tenth of a long one.
+    if (!tty_ && done != total && total > 20 && done % std::max(1, total / 10) != 0) return;
+    std::cout << (tty_ ? "\r" : "") << "folio-pack: " << what_ << " " << done << "/" << total
+              << (tty_ && done != total ? "" : "\n") << std::flush;
+  }
   bool quiet_, tty_;
+  std::mutex m_;
+  std::string what_;
+  int last_ = 0;
 };
 
 // Removes the partial output folder unless the work got to the end.
@@ -218,36 +244,51 @@ PdfInfo pdfInfo(const std::string& pdf, const std::string& scratch) {
   return info;
 }
 
-// Renders every page to PNG in raw_dir with pdftoppm, reporting pages as they appear.
+// Renders every page to PNG in raw_dir with pdftoppm, `workers` at once, each on its own run of
+// pages (a few runs per worker, so a slow stretch of the PDF does not leave a core idle),
+// reporting pages as they appear.
 std::vector<std::string> renderPdf(const std::string& pdf, const PdfInfo& info, int dpi, bool gray,
-                                   const std::string& raw_dir, const std::string& scratch, Progress& progress) {
+                                   const std::string& raw_dir, const std::string& scratch, int workers,
+                                   Progress& progress) {
   fs::create_directories(raw_dir);
-  std::vector<std::string> argv = {"pdftoppm", "-r", std::to_string(dpi), "-png"};
-  if (gray) argv.push_back("-gray");
-  argv.push_back(pdf);
-  argv.push_back(raw_dir + "/p");
   auto count = [&] {
     int n = 0;
     std::error_code ec;
     for (auto it = fs::directory_iterator(raw_dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) ++n;
     return n;
   };
-  int shown = 0;
-  const ChildResult r = runChild(argv, scratch, [&] {
-    const int n = count();
-    if (n > shown) progress.report("rendered page", shown = n, info.pages);
-    return !g_interrupted;
-  });
+  const int per = std::clamp((info.pages + 4 * workers - 1) / (4 * workers), 1, 16);
+  const int runs = (info.pages + per - 1) / per;
+  for (int w = 0; w < workers; ++w) fs::create_directories(scratch + "/w" + std::to_string(w));
+  std::atomic<bool> stop{false};
+  std::string errors;  // stderr of the runs, for a page-count mismatch
+  std::mutex errors_m;
+  runJobs(runs, workers, [&](int run, int worker) {
+    const int first = run * per + 1, last = std::min(info.pages, first + per - 1);
+    std::vector<std::string> argv = {"pdftoppm", "-r", std::to_string(dpi), "-png", "-f", std::to_string(first),
+                                     "-l", std::to_string(last)};
+    if (gray) argv.push_back("-gray");
+    argv.push_back(pdf);
+    argv.push_back(raw_dir + "/p");
+    const ChildResult r = runChild(argv, scratch + "/w" + std::to_string(worker), [&] {
+      progress.reach("rendered page", count(), info.pages);
+      return !g_interrupted && !stop;
+    });
+    if (r.stopped) return;
+    if (!r.started || r.exit_code != 0) popplerFailed(pdf, "pdftoppm", r);
+    const std::lock_guard<std::mutex> lock(errors_m);
+    errors += r.err;
+  }, stop);
   stopIfInterrupted();
-  if (!r.started || r.exit_code != 0) popplerFailed(pdf, "pdftoppm", r);
+  fs::remove_all(scratch);
   std::vector<std::string> files;
   for (const fs::directory_entry& e : fs::directory_iterator(raw_dir)) files.push_back(e.path().string());
   std::sort(files.begin(), files.end(), naturalLess);
   if (int(files.size()) != info.pages) {
     throw InputError(pdf, 0, "pdftoppm rendered " + std::to_string(files.size()) + " of " +
-                                 std::to_string(info.pages) + " pages: " + mainErrorLine(r.err));
+                                 std::to_string(info.pages) + " pages: " + mainErrorLine(errors));
   }
-  if (shown < info.pages) progress.report("rendered page", info.pages, info.pages);
+  progress.reach("rendered page", info.pages, info.pages);
   return files;
 }
 
@@ -306,6 +347,7 @@ int run(int argc, char** argv) {
   PartialFolder partial(o.out + ".partial-" + std::to_string(getpid()));
   fs::create_directories(partial.path() + "/pages");
   Progress progress(o.quiet);
+  const int workers = o.jobs > 0 ? o.jobs : defaultWorkers();
 
   // Source pages, and the scale that turns their pixels into millimetres (PDF only).
   std::vector<std::string> sources;
@@ -319,7 +361,8 @@ int run(int argc, char** argv) {
       dpi = std::clamp(int(std::ceil(72.0 * 1.5 * need)), 20, 1200);
     }
     if (dpi == 0) dpi = 150;
-    sources = renderPdf(o.pdf, info, dpi, o.gray, partial.path() + "/raw", partial.path(), progress);
+    sources = renderPdf(o.pdf, info, dpi, o.gray, partial.path() + "/raw", partial.path() + "/work", workers,
+                        progress);
     mm_per_px = 25.4 / dpi;
   } else {
     sources = imageFiles(o.images);
@@ -350,13 +393,16 @@ int run(int argc, char** argv) {
   width_mm *= fix, height_mm *= fix;
 
   const std::string pattern = n > 999 ? "pages/%04d.png" : "pages/%03d.png";
-  for (int i = 0; i < n; ++i) {
-    stopIfInterrupted();
+  std::atomic<bool> stop{false};
+  runJobs(n, workers, [&](int i, int) {
+    if (g_interrupted) return;
     const Image page = fitPage(paperColours(loadImage(sources[std::size_t(i)]), o.gray), page_w, page_h);
     writePng(partial.path() + "/" + book::formatPagePath(pattern, i + 1), page);
-    if (!o.pdf.empty()) fs::remove(sources[std::size_t(i)], ec);
-    progress.report("wrote page", i + 1, n);
-  }
+    std::error_code rm;
+    if (!o.pdf.empty()) fs::remove(sources[std::size_t(i)], rm);
+    progress.step("wrote page", n);
+  }, stop);
+  stopIfInterrupted();
   fs::remove_all(partial.path() + "/raw", ec);
 
   const int leaves = (n + 1) / 2;
