@@ -123,6 +123,19 @@ light "pdf page 2 is blank" pdfbook/pages/002.png 200 350
 dark "pdf page 3 its own rectangle" pdfbook/pages/003.png 300 520
 loads pdfbook
 
+# --- pages in parallel: --jobs 2 writes what --jobs 1 writes, with the same progress lines (a
+# 24-page PDF: every tenth is reported, in order), and leaves no scratch behind.
+pdfunite doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf long.pdf
+out1=$(pack --pdf long.pdf --display 800x600 --out long1 --jobs 1 2>pack.err); rc1=$?
+out2=$(pack --pdf long.pdf --display 800x600 --out long2 --jobs 2 2>pack.err); rc2=$?
+check "jobs: exit $rc1 and $rc2 ($(cat pack.err))" "$rc1 == 0 && $rc2 == 0"
+same() { diff -r "$1" "$2" >/dev/null && echo 1 || echo 0; }
+check "jobs: the same page images" "$(same long1/pages long2/pages) == 1"
+echo "$out1" | sed '$d' > progress1; echo "$out2" | sed '$d' > progress2
+check "jobs: the same progress lines" "$(same progress1 progress2) == 1"
+check "jobs: every tenth rendered and written" "$(grep -c 'rendered page' progress2) == 12 && $(grep -c 'wrote page' progress2) == 12"
+check "jobs: only the book left" "$(ls long2 | wc -l) == 2 && $(ls -a | grep -c partial) == 0"
+
 # --- a folder of images, in natural order (page2 before page10), PNG and JPEG mixed, for a
 # display whose half is wider than the pages: they fit its height.
 mkdir imgs
@@ -169,4 +182,5 @@ expect_fail "existing output" "pdfbook: already exists" pdfbook --pdf doc.pdf --
 [ -f pdfbook/book.ini ] || { echo "FAIL an existing book was touched"; fails=$((fails + 1)); }
 expect_fail "bad --display" "--display needs WxH" x6 --pdf doc.pdf --display 800
 expect_fail "both sources" "one of --pdf or --images" x7 --pdf doc.pdf --images imgs --display 800x600
+expect_fail "bad --jobs" "--jobs needs 1..64" x8 --pdf doc.pdf --display 800x600 --jobs 0
 finish
