@@ -243,7 +243,6 @@ int run(const Options& o) {
   ro.height = h;
   ro.page_width = page_w;
   ro.page_height = page_h;
-  ro.leaf_thickness_um = folder.scene.paper.thickness_um;
   ro.opacity = folder.scene.paper.opacity;
   for (const auto& p : folder.pages)
     ro.pages.push_back({p.path, p.state == folio::book::PageImage::State::Missing ||

@@ -39,7 +39,6 @@ struct RendererOptions {
   int width = 0, height = 0;            // pixels of the framebuffer draw() renders into
   double page_width = 0.148;            // m, binding to fore-edge
   double page_height = 0.210;           // m, along the binding
-  double leaf_thickness_um = 100.0;     // the paper preset's t (one leaf)
   double opacity = 0.93;                // the paper's ISO 2471 opacity: show-through (show_through.h)
   std::vector<PageSource> pages;        // by image number (2k recto, 2k+1 verso of leaf k)
   int cache_slots = 10;                 // page textures resident at once (>= 4)

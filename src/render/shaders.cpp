@@ -144,7 +144,6 @@ void main() {
     irr_back = v_irr_pos;
   }
   vec3 albedo = u_tint;
-  float diffuse = u_diffuse;
 #if MATERIAL <= 1
   albedo *= toLinear(texture2D(u_albedo, v_uv).rgb);
   // The other side's print at the same point of the leaf: mirrored across the page (see the
@@ -156,11 +155,11 @@ void main() {
   // a block's top leaf (weight u_diffuse + u_transmit a_v), blended over the first 2 cm above it.
   float top = v_world.x < 0.0 ? u_block_top.x : u_block_top.y;
   float open_back = smoothstep(0.002, 0.02, v_world.y - top);
-  vec3 weight = vec3(diffuse) + u_transmit * (1.0 - open_back) * other;
+  vec3 weight = vec3(u_diffuse) + u_transmit * (1.0 - open_back) * other;
 #elif MATERIAL == 1
-  vec3 weight = vec3(diffuse) + u_transmit * other;
+  vec3 weight = vec3(u_diffuse) + u_transmit * other;
 #else
-  vec3 weight = vec3(diffuse);
+  vec3 weight = vec3(u_diffuse);
 #endif
 #if MATERIAL == 2
   float f = fract(v_uv.y);

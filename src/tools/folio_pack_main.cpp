@@ -15,8 +15,9 @@
 // the finished folder has been loaded back with loadBookFolder; on any error the partial
 // folder is removed. Pages are rendered and written by --jobs threads (default: one per core),
 // each running its own pdftoppm on a run of pages and holding one page image at a time; the
-// progress lines are the same as with one. Bad input (a PDF poppler cannot read, an empty folder, an image that does
-// not decode, an existing DIR) is one line on stderr naming it, exit status 2.
+// progress lines are the same as with one. Bad input (a PDF poppler cannot read, an empty
+// folder, an image that does not decode, an existing DIR) is one line on stderr naming it, exit
+// status 2.
 #include <unistd.h>
 
 #include <algorithm>

@@ -57,7 +57,6 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
   o.height = h;
   o.page_width = folder.scene.book->width_mm * 1e-3;
   o.page_height = folder.scene.book->height_mm * 1e-3;
-  o.leaf_thickness_um = folder.scene.paper.thickness_um;
   o.opacity = folder.scene.paper.opacity;
   for (const auto& p : folder.pages)
     o.pages.push_back({p.path, p.state != folio::book::PageImage::State::Ok &&

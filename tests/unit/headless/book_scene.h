@@ -115,7 +115,6 @@ struct BookOnScreen {
     base.height = d.height();
     base.page_width = w;
     base.page_height = h;
-    base.leaf_thickness_um = scene.paper.thickness_um;
     base.opacity = scene.paper.opacity;
     base.pages = std::move(pages);
     base.soft_cover = scene.cover.type == book::CoverType::Soft;
