@@ -51,7 +51,8 @@ struct RendererOptions {
   bool force_packed_depth = false;      // use the RGBA-packed shadow map even with depth textures
   std::optional<Eigen::Vector3f> light_position;  // world m; default above the left shoulder
   float light_irradiance = 2.0f;        // of the point light at the book's centre
-  float exposure = 1.0f;
+  float exposure = 0.75f;               // white paper at rest reflects all its albedo
+                                        // (show_through.h): kept short of clipping
   float roughness = 0.6f;               // paper's GGX roughness
   Eigen::Vector3f clear_color{0.13f, 0.14f, 0.16f};  // sRGB background
   WarningSink warn;                     // one line per broken page image; default: stderr
