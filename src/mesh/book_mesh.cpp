@@ -452,7 +452,7 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
   }
   const sim::BlockSurface& b = blocks_[s];
   const sim::SimParams& p = sim.params();
-  const float W = float(p.width), H = float(p.height), T = float(b.thickness);
+  const float W = float(p.width), H = float(p.height);
   const int nt = topCount(chain), nb = bottomCount(chain), m = chain - 1, A = kBindingArc;
   // The mirror image of the right block's frame: outward normals of the ring's pieces.
   const float mirror = s == 0 ? -1.0f : 1.0f;
@@ -461,26 +461,17 @@ void BookMesh::writeBlock(const sim::Simulation& sim, sim::Side side) {
   V2* bot = profile_bottom_.data();
   for (int k = 0; k < nb; ++k) bot[k] = b.midline[k].cast<float>();
   // Top: the simulation's (glued to the binding edge at the block's share of it, then the outer
-  // nodes offset along their normals), with a rounded arc round the binding node in between.
+  // nodes offset along their normals). From the binding edge to the first outer node the top is
+  // the straight surface the simulation lays a page on, its kBindingArc points spread along it.
+  // A rounded profile here rose above that surface by up to the thickness, and a page lying on a thick block
+  // sank under it: the block's next leaf showed through the page near the binding.
   V2* top = profile_top_.data();
   top[0] = b.top[0].cast<float>();
-  {
-    const V2 b0 = bot[0], n0 = mirror * leftOf((bot[1] - bot[0]).normalized());  // towards the leaves
-    V2 d0 = top[0] - b0;
-    const float r0 = d0.norm();
-    d0 = r0 > 0.0f ? V2(d0 / r0) : n0;
-    const float a0 = std::atan2(d0[1], d0[0]);
-    float sweep = std::atan2(n0[1], n0[0]) - a0;
-    constexpr float kPi = 3.14159265358979f;
-    if (sweep > kPi) sweep -= 2.0f * kPi;
-    if (sweep < -kPi) sweep += 2.0f * kPi;
-    for (int a = 1; a <= A; ++a) {
-      const float f = float(a) / float(A);
-      const float ang = a0 + f * sweep, r = r0 + f * (T - r0);
-      top[a] = b0 + r * V2(std::cos(ang), std::sin(ang));
-    }
-  }
   for (int k = 1; k <= m; ++k) top[A + k] = b.top[k].cast<float>();
+  for (int a = 1; a <= A; ++a) {
+    const float f = float(a) / float(A + 1);
+    top[a] = (1.0f - f) * top[0] + f * top[A + 1];
+  }
   // Top and bottom leaves are as long as the page: the fore-edge shears.
   adaptLength(bot, nb, W);
   adaptLength(top, nt, W);
