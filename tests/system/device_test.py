@@ -13,7 +13,7 @@ Environment: FOLIO_SYSTEM_CUTS (power cuts per file system, default 3), FOLIO_SY
 cut moments' random seed, default from the clock; printed), FOLIO_SYSTEM_SIZE (the display,
 default 320x240), FOLIO_SYSTEM_DRAG_SECONDS (a drag across the book, default 2),
 FOLIO_SYSTEM_HOLD_SECONDS (how long the finger stays at the far side before it lifts,
-default 8), FOLIO_SYSTEM_CARRY_SLOWDOWN (the finger-bookmark recording's carry slowed, default
+default 16), FOLIO_SYSTEM_CARRY_SLOWDOWN (the finger-bookmark recording's carry slowed, default
 2)."""
 import os
 import random
@@ -66,7 +66,9 @@ class Device:
         t = self.g.boot()
         w, h = self.args.size
         dpi = 300.0 * w / 1872.0  # the thresholds' millimetres of a 1872-pixel, 300 dpi panel
-        rc, _ = self.g.sh(f"printf 'FOLIO_BOOK={BOOK}\\nFOLIO_OPTIONS=\"--dpi {dpi:.1f}\"\\n' >/etc/default/folio")
+        # --trace: a line per frame on the console (frame times, touch events, steps: the log
+        # says what the device did when a step fails)
+        rc, _ = self.g.sh(f"printf 'FOLIO_BOOK={BOOK}\\nFOLIO_OPTIONS=\"--dpi {dpi:.1f} --trace\"\\n' >/etc/default/folio")
         if rc:
             raise GuestError("cannot write /etc/default/folio")
         return t
@@ -149,7 +151,7 @@ def reader_steps(d, args):
     # their timing.
     hold_ms = int(1000 * args.hold_seconds)
     rc, out = g.sh(f"awk -v T=2400 -v F={args.carry_slowdown} -v H={hold_ms} '/^[0-9]/ {{ if ($1 > T) $1 = int(T + ($1 - T) * F);"
-                   " if ($0 ~ / up 0 /) $1 += H }} {{ print }}'"
+                   " if ($0 ~ / up 0 /) $1 += H } { print }'"
                    " /test/bookmark.gesture >/tmp/bookmark.gesture"
                    " && folio-touch synth /tmp/bookmark.gesture --range 4095x4095 --protocol b >/tmp/bookmark.events"
                    " && (evemu-device /tmp/bookmark.events >/tmp/evemu-device.out 2>&1 &) && sleep 3"
@@ -168,9 +170,9 @@ def reader_steps(d, args):
         report("finger bookmark turns a stack", False, str(e).splitlines()[0])
     g.sh("killall evemu-device 2>/dev/null; true")
     check_screen(d.g, leaves, "  its screen", "bookmark.png")
-    # At rest folio sleeps: its CPU time does not grow.
-    g.wait_for(r"folio: at rest", 120, g.mark() - 200)
-    time.sleep(1.0)
+    # At rest folio sleeps: its CPU time does not grow. (Each step above waited for the rest
+    # after its turn; a failed one may leave a page falling: give it time.)
+    time.sleep(1.0 if results[-1] else 30.0)
     a = d.cpu_ticks()
     time.sleep(5.0)
     b = d.cpu_ticks()
@@ -267,8 +269,9 @@ def parse(argv):
     a.drag_seconds = float(os.environ.get("FOLIO_SYSTEM_DRAG_SECONDS", "2.0"))
     a.carry_slowdown = float(os.environ.get("FOLIO_SYSTEM_CARRY_SLOWDOWN", "2"))
     # Long enough to outlast the first lift's stall (llvmpipe compiles the page's shaders on first
-    # use: 3-7 s in this guest) and then pull the page over.
-    a.hold_seconds = float(os.environ.get("FOLIO_SYSTEM_HOLD_SECONDS", "8.0"))
+    # use: 6-9 s in this guest) and then pull the page over: this device simulates at a fifth to
+    # a third of real time (~50 ms a step under TCG), so ~1.5 s of simulated time takes 5-8 s.
+    a.hold_seconds = float(os.environ.get("FOLIO_SYSTEM_HOLD_SECONDS", "16.0"))
     a.guest, a.work = argv[0], argv[1]
     a.kernel, a.initrd = os.path.join(a.guest, "vmlinuz"), os.path.join(a.guest, "initramfs.cpio")
     a.interactive = argv[3] if len(argv) > 3 else ("ext4" if "--interactive" in argv else None)

@@ -207,7 +207,11 @@ class Guest:
         self.n += 1
         start, end = f"__folio_s{self.n}", f"__folio_e{self.n}_"
         since = self.mark()
-        self.con.sendall(f"echo {start}; {cmd}; echo {end}$?\n".encode())
+        # Typed in pieces: the emulated UART drops characters of a long line sent at once.
+        line = f"echo {start}; {cmd}; echo {end}$?\n".encode()
+        for i in range(0, len(line), 32):
+            self.con.sendall(line[i:i + 32])
+            time.sleep(0.02)
         m = self.wait_for(r"(?ms)^" + re.escape(start) + r"\n(.*?)" + re.escape(end) + r"(\d+)\n", timeout, since)
         return int(m.group(2)), m.group(1)
 
