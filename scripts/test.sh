@@ -14,7 +14,7 @@
 #
 # Knobs (environment):
 #   FOLIO_JOBS=2                parallel build/test jobs
-#   FOLIO_STAGES="deps host aarch64 armhf fuzz"   stages to run
+#   FOLIO_STAGES="deps host aarch64 armhf fuzz system"   stages to run
 #   AARCH64_INTEGRATION=1       also run the integration tests under qemu-aarch64 (0: unit only)
 #   ARMHF_TESTS=0               1: also run the armhf unit tests under qemu-arm (default: build only, to stay within 30 min)
 #   CROSS_EXCLUDE=REGEX         ctest -E REGEX for the qemu runs (tests too slow under emulation).
@@ -38,7 +38,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
 
 JOBS=${FOLIO_JOBS:-2}
-STAGES=${FOLIO_STAGES:-"deps host aarch64 armhf fuzz"}
+STAGES=${FOLIO_STAGES:-"deps host aarch64 armhf fuzz system"}
 AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-0}
 CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$)'}
