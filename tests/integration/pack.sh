@@ -7,7 +7,10 @@ w=${FOLIO_WORK_DIR:-$(mktemp -d)}
 cd "$w" && rm -rf ./*
 if [ -z "${FOLIO_PACK:-}" ]; then echo "no FOLIO_PACK (folio-pack not built)"; exit 77; fi
 command -v pdftoppm >/dev/null && command -v pdfinfo >/dev/null || { echo "poppler-utils missing"; exit 77; }
-pack() { ${FOLIO_EMULATOR:-} "$FOLIO_PACK" "$@"; }
+# Under qemu-user one worker (--jobs 1; a later --jobs wins): qemu-user emulates the clone() of
+# posix_spawn as a fork of its whole multithreaded process, and two threads spawning pdftoppm at
+# once hung there (seen on aarch64: one thread at 100 % CPU for 10 min, no child running).
+pack() { ${FOLIO_EMULATOR:-} "$FOLIO_PACK" ${FOLIO_EMULATOR:+--jobs 1} "$@"; }
 
 # A valid PDF 1.4 with three 200 x 300 pt pages, a byte-exact xref table. Page 1 has a black
 # rectangle at x 50..150, y 50..200 (PDF units, y up); page 3 one at x 120..180, y 20..60.
@@ -124,7 +127,9 @@ dark "pdf page 3 its own rectangle" pdfbook/pages/003.png 300 520
 loads pdfbook
 
 # --- pages in parallel: --jobs 2 writes what --jobs 1 writes, with the same progress lines (a
-# 24-page PDF: every tenth is reported, in order), and leaves no scratch behind.
+# 24-page PDF: every tenth is reported, in order), and leaves no scratch behind. Natively only
+# (the host stage; see pack() for qemu-user).
+if [ -z "${FOLIO_EMULATOR:-}" ]; then
 pdfunite doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf long.pdf
 out1=$(pack --pdf long.pdf --display 800x600 --out long1 --jobs 1 2>pack.err); rc1=$?
 out2=$(pack --pdf long.pdf --display 800x600 --out long2 --jobs 2 2>pack.err); rc2=$?
@@ -135,6 +140,9 @@ echo "$out1" | sed '$d' > progress1; echo "$out2" | sed '$d' > progress2
 check "jobs: the same progress lines" "$(same progress1 progress2) == 1"
 check "jobs: every tenth rendered and written" "$(grep -c 'rendered page' progress2) == 12 && $(grep -c 'wrote page' progress2) == 12"
 check "jobs: only the book left" "$(ls long2 | wc -l) == 2 && $(ls -a | grep -c partial) == 0"
+else
+  echo "note: --jobs 2 against --jobs 1 runs on the host only (qemu-user, see pack())"
+fi
 
 # --- a folder of images, in natural order (page2 before page10), PNG and JPEG mixed, for a
 # display whose half is wider than the pages: they fit its height.
