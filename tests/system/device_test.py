@@ -13,7 +13,7 @@ Environment: FOLIO_SYSTEM_CUTS (power cuts per file system, default 3), FOLIO_SY
 cut moments' random seed, default from the clock; printed), FOLIO_SYSTEM_SIZE (the display,
 default 320x240), FOLIO_SYSTEM_DRAG_SECONDS (a drag across the book, default 2),
 FOLIO_SYSTEM_HOLD_SECONDS (how long the finger stays at the far side before it lifts,
-default 16), FOLIO_SYSTEM_CARRY_SLOWDOWN (the finger-bookmark recording's carry slowed, default
+default 30), FOLIO_SYSTEM_CARRY_SLOWDOWN (the finger-bookmark recording's carry slowed, default
 2)."""
 import os
 import random
@@ -269,9 +269,10 @@ def parse(argv):
     a.drag_seconds = float(os.environ.get("FOLIO_SYSTEM_DRAG_SECONDS", "2.0"))
     a.carry_slowdown = float(os.environ.get("FOLIO_SYSTEM_CARRY_SLOWDOWN", "2"))
     # Long enough to outlast the first lift's stall (llvmpipe compiles the page's shaders on first
-    # use: 6-9 s in this guest) and then pull the page over: this device simulates at a fifth to
-    # a third of real time (~50 ms a step under TCG), so ~1.5 s of simulated time takes 5-8 s.
-    a.hold_seconds = float(os.environ.get("FOLIO_SYSTEM_HOLD_SECONDS", "16.0"))
+    # use: 6-10 s in this guest) and then pull the page over: this device simulates at a tenth to
+    # a third of real time (50-130 ms a step under TCG), so ~1.5 s of simulated time takes 5-15 s
+    # (16 s was once too short on vfat's first drag: 1.1 s simulated after a 9.5 s stall).
+    a.hold_seconds = float(os.environ.get("FOLIO_SYSTEM_HOLD_SECONDS", "30.0"))
     a.guest, a.work = argv[0], argv[1]
     a.kernel, a.initrd = os.path.join(a.guest, "vmlinuz"), os.path.join(a.guest, "initramfs.cpio")
     a.interactive = argv[3] if len(argv) > 3 else ("ext4" if "--interactive" in argv else None)
