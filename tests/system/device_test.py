@@ -103,6 +103,22 @@ def turn_forward(d, args):
     d.g.drag(0.85, 0.5, 0.15, 0.5, args.drag_seconds, hold=args.hold_seconds)
 
 
+def drag_turn(d, args, leaves, step):
+    """A forward drag that must turn one leaf (saved, at rest); returns the leaves and how long
+    the turn took (30 s when it failed: the power cuts' time scale)."""
+    since = d.g.mark()
+    t0 = time.time()
+    turn_forward(d, args)
+    try:
+        d.wait_saved(leaves + 1, since=since)
+    except GuestError as e:
+        report(step, False, str(e).splitlines()[0])
+        return leaves, 30.0
+    turn_s = time.time() - t0
+    report(step, True, f"left leaves {leaves} -> {leaves + 1} in {turn_s:.1f} s (console)")
+    return leaves + 1, turn_s
+
+
 def new_disk(work, fs):
     path = os.path.join(work, f"state-{fs}.img")
     if os.path.exists(path):
@@ -119,17 +135,7 @@ def reader_steps(d, args):
     g = d.g
     leaves = BOOK_START
     # A drag across the book turns one leaf forward.
-    since = g.mark()
-    t0 = time.time()
-    turn_forward(d, args)
-    try:
-        d.wait_saved(leaves + 1, since=since)
-        turn_s = time.time() - t0
-        leaves += 1
-        report("drag turns a leaf", True, f"left leaves {leaves - 1} -> {leaves} in {turn_s:.1f} s (console)")
-    except GuestError as e:
-        report("drag turns a leaf", False, str(e).splitlines()[0])
-        turn_s = 30.0
+    leaves, turn_s = drag_turn(d, args, leaves, "drag turns a leaf")
     check_screen(d.g, leaves, "  its screen", "drag.png")
     # A tap in the left third turns one leaf back.
     since = g.mark()
@@ -239,16 +245,7 @@ def run_fs(args, fs, rng):
         leaves, turn_s = reader_steps(d, args)
     else:
         # One completed turn first, so the cuts start from a saved position.
-        since = d.g.mark()
-        t0 = time.time()
-        turn_forward(d, args)
-        try:
-            d.wait_saved(leaves + 1, since=since)
-            turn_s = time.time() - t0
-            leaves += 1
-            report(f"drag turns a leaf ({fs})", True, f"left leaves {leaves - 1} -> {leaves} in {turn_s:.1f} s")
-        except GuestError as e:
-            report(f"drag turns a leaf ({fs})", False, str(e).splitlines()[0])
+        leaves, turn_s = drag_turn(d, args, leaves, f"drag turns a leaf ({fs})")
     d, _ = power_cuts(args, fs, disk, d, leaves, turn_s, rng, 1)
     if d:
         rc, out = d.g.sh("folio_stop", timeout=60)
