@@ -126,7 +126,9 @@ saves_in() { grep -o '^folio: position saved: left_leaves [0-9]*' "$1" | grep -o
 # Every killed run starts from a copy of it, so "nothing saved yet" reads as this position, which
 # a destroyed or zeroed file would not.
 rm -f "$w"/base.pos "$w"/ref.pos "$w"/kill_*.pos "$w"/kill_*.err
+t0=$(now_ms)
 out=$(session_run "$w/base.pos" "$w/base.err"); rc=$?
+t_base=$(($(now_ms) - t0))
 if [ "$rc" -ne 0 ] || [ ! -s "$w/base.pos" ]; then
   echo "FAIL the first whole session (exit $rc) left no state file; stderr:"; cat "$w/base.err"; exit 1
 fi
@@ -154,7 +156,7 @@ ref_after=$(json left_leaves_after)
 ref_saves=($(saves_in "$w/ref.err"))
 read -r ref_restored ref_file ref_warn <<<"$(restored "$w/ref.pos")"
 positions=("$base_leaf" "${ref_saves[@]}")   # the session's positions, in order
-echo "reference: ${t_ref} ms wall, first save after ${t_first:-?} ms, $turns leaves turned, positions ${positions[*]}"
+echo "reference: ${t_ref} ms wall (the baseline run ${t_base} ms), first save after ${t_first:-?} ms, $turns leaves turned, positions ${positions[*]}"
 check "reference session exits 0" "$rc == 0"
 check "reference session turns several leaves ($turns)" "$turns >= 2"
 check "reference session saved after each turn (${#ref_saves[@]} saves)" "${#ref_saves[@]} >= 2"
@@ -168,9 +170,13 @@ check "restore gives no warning ($ref_warn)" "${ref_warn:-1} == 0"
 # ---- 3. the kills -------------------------------------------------------------------------------
 # Kill i lands at a random point of the i-th of `kills` equal strata of the span from half the
 # time to the reference's first save to 1.1 x its wall time (so some kills hit the start-up,
-# most the turns, and the last may fall after the end: a finished run).
+# most the turns, and the last may fall after the end: a finished run). The wall time is the
+# shorter of the baseline's and the reference's: one run slowed by a loaded machine (CI once saw
+# 2.5 s against 1.9 s) would otherwise push half the kills past the end of a quicker run.
 RANDOM=$seed
-lo=$(( ${t_first:-0} / 2 )) hi=$(( t_ref * 11 / 10 ))
+t_span=$(( t_base < t_ref ? t_base : t_ref ))
+lo=$(( ${t_first:-0} / 2 )) hi=$(( t_span * 11 / 10 ))
+[ "$hi" -gt "$lo" ] || hi=$(( lo + 100 ))
 alive_kills=0 mid_kills=0
 printf '%-4s %8s %-6s %-12s %s\n' kill at_ms alive saves_seen restored
 for i in $(seq 1 "$kills"); do
@@ -180,9 +186,17 @@ for i in $(seq 1 "$kills"); do
   run --book "$book" --headless "$input_opt" "$session" --state "$state" --size "$size" --dpi "$dpi" \
     --json >/dev/null 2>"$err" &
   pid=$!
-  sleep "$(awk -v ms="$at_ms" 'BEGIN { printf "%.3f", ms / 1000 }')"
+  # Wait for the kill moment, watching the run: one that ends first shows this machine is now
+  # quicker than the timed runs, and the later kills' span shrinks to 1.1 x its length.
+  t_start=$(now_ms)
+  while [ $(($(now_ms) - t_start)) -lt "$at_ms" ] && kill -0 "$pid" 2>/dev/null; do sleep 0.01; done
   alive=no
-  if kill -KILL "$pid" 2>/dev/null; then alive=yes; alive_kills=$((alive_kills + 1)); fi
+  if kill -KILL "$pid" 2>/dev/null; then
+    alive=yes; alive_kills=$((alive_kills + 1))
+  else
+    ended=$(($(now_ms) - t_start))
+    [ $((ended * 11 / 10)) -lt "$hi" ] && [ $((ended * 11 / 10)) -gt "$lo" ] && hi=$((ended * 11 / 10))
+  fi
   wait "$pid" 2>/dev/null
   seen=($(saves_in "$err"))
   k=${#seen[@]}
