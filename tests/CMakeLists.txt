@@ -12,10 +12,23 @@ endif()
 
 set(FOLIO_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
+# FOLIO_TESTS_ONLY: build and register only the tests of these tests/unit folders (no integration
+# tests, no GL probe); empty: all tests. The armhf-neon preset runs "solver;sim" this way (its build
+# preset builds only those test binaries).
+set(FOLIO_TESTS_ONLY "" CACHE STRING "tests/unit folders whose tests alone are built (empty: all)")
+function(folio_tests_wanted folder out)
+  if(NOT FOLIO_TESTS_ONLY OR folder IN_LIST FOLIO_TESTS_ONLY)
+    set(${out} TRUE PARENT_SCOPE)
+  else()
+    set(${out} FALSE PARENT_SCOPE)
+  endif()
+endfunction()
+
 # One GoogleTest binary per folder of src/ (tests/unit/<folder>/*.cpp), plus shared test support.
 function(folio_unit_tests folder)
   file(GLOB srcs CONFIGURE_DEPENDS ${FOLIO_TESTS_DIR}/unit/${folder}/*.cpp)
-  if(NOT srcs)
+  folio_tests_wanted(${folder} wanted)
+  if(NOT srcs OR NOT wanted)
     return()
   endif()
   set(exe test_${folder})
@@ -48,10 +61,17 @@ endforeach()
 # Folders whose tests need more than a library (GL, a fake DRM layer): tests/unit/<folder>/
 # CMakeLists.txt calls folio_unit_tests(<folder> <libraries>) itself.
 foreach(folder mesh image eink render headless kms reader evdev linux)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/CMakeLists.txt)
+  folio_tests_wanted(${folder} wanted)
+  if(wanted AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/CMakeLists.txt)
     add_subdirectory(unit/${folder})
   endif()
 endforeach()
+if(FOLIO_TESTS_ONLY)
+  return()
+endif()
+
+# gles_probe: exact floor/fract/mod/conversions on this GLES2 (docs/armhf-llvmpipe.md).
+add_subdirectory(gles_probe)
 
 # Integration tests: every tests/integration/*.sh is one CTest test (label integration).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)

@@ -38,5 +38,17 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/${FOLIO_TRIPLET}/pkgconfig:/usr/share/pkgconfig)
 set(ENV{PKG_CONFIG_PATH} "")
 
-# Run target binaries (gtest discovery, ctest) with qemu-user; no binfmt_misc needed.
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-arm-static;-L;/usr/${FOLIO_TRIPLET})
+# Run target binaries (gtest discovery, ctest) with qemu-user; no binfmt_misc needed. The emulated
+# core is a real one, so an instruction the build's FPU setting does not allow fails as on a device:
+# Cortex-A9 for the Debian default (VFPv3-D16 code; the A9 has no VFPv4), Cortex-A7 for vfpv4 FPUs.
+# -L points at a prefix with the cross libc and a /proc/cpuinfo for that core (qemu-arm-root.cmake:
+# without it Mesa's llvmpipe computes floor(x) == x under qemu-arm).
+if(FOLIO_ARMHF_FPU MATCHES "vfpv4")
+  set(FOLIO_QEMU_CPU cortex-a7)
+else()
+  set(FOLIO_QEMU_CPU cortex-a9)
+endif()
+include(${CMAKE_CURRENT_LIST_DIR}/qemu-arm-root.cmake)
+set(FOLIO_QEMU_ROOT ${CMAKE_BINARY_DIR}/qemu-arm-root)
+folio_qemu_arm_root(${FOLIO_QEMU_ROOT} ${FOLIO_QEMU_CPU})
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-arm-static;-cpu;${FOLIO_QEMU_CPU};-L;${FOLIO_QEMU_ROOT})
