@@ -3,7 +3,9 @@
 #   deps     scripts/install-deps.sh cross (host + aarch64/armhf cross toolchains, qemu-user, clang)
 #   host     configure + build + ctest, preset host (unit + integration tests, native)
 #   aarch64  configure + build + ctest, preset aarch64 (tests run under qemu-aarch64-static)
-#   armhf    configure + build (+ unit tests under qemu-arm-static), preset armhf
+#   armhf    configure + build + ctest, preset armhf (Debian's armhf FPU, VFPv3-D16: unit + integration
+#            tests under qemu-arm-static on a Cortex-A9), then preset armhf-neon (-mfpu=neon-vfpv4:
+#            only the solver and simulation unit tests are built and run, on a Cortex-A7)
 #   fuzz     configure + build + ctest, preset fuzz (clang libFuzzer targets, 20 s each)
 #   system   tests/system/run.sh: an emulated arm64 device (qemu-system-aarch64) boots, installs
 #            folio's arm64 .deb (from the aarch64 stage's build) and is driven by touch
@@ -16,7 +18,8 @@
 #   FOLIO_JOBS=2                parallel build/test jobs
 #   FOLIO_STAGES="deps host aarch64 armhf fuzz"   stages to run
 #   AARCH64_INTEGRATION=1       also run the integration tests under qemu-aarch64 (0: unit only)
-#   ARMHF_TESTS=0               1: also run the armhf unit tests under qemu-arm (default: build only, to stay within 30 min)
+#   ARMHF_TESTS=1               0: build armhf only (no tests, no armhf-neon)
+#   ARMHF_NEON=1                0: leave out the armhf-neon variant
 #   CROSS_EXCLUDE=REGEX         ctest -E REGEX for the qemu runs (tests too slow under emulation).
 #                               Default: the big headless screenshot suites (20-70 s each under
 #                               qemu's llvmpipe; they all run on the host); the cross runs keep the
@@ -27,7 +30,11 @@
 #                               own measuring logic, bash), reader_replay (every scenario of it runs
 #                               on ARM as test_reader's Reader.* and the recording path as
 #                               test_evdev; the ARM binary end to end is the ARM-guest system
-#                               test's). CROSS_EXCLUDE='^$' runs everything.
+#                               test's). armhf runs exactly what aarch64 runs (same CROSS_EXCLUDE,
+#                               no armhf-only exclusion). qemu-arm needs a /proc/cpuinfo for the
+#                               emulated core or llvmpipe computes floor(x) == x: the armhf toolchain
+#                               gives it one (toolchains/qemu-arm-root.cmake, docs/armhf-llvmpipe.md).
+#                               CROSS_EXCLUDE='^$' runs everything.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
 #   SYSTEM_LIMIT=1500           seconds for the whole system test (its own steps have their own limits)
 #   FOLIO_ALLOW_SKIP=0          1: a skipped test (missing dependency) is not a failure (partial runs)
@@ -40,7 +47,8 @@ ROOT=$PWD
 JOBS=${FOLIO_JOBS:-2}
 STAGES=${FOLIO_STAGES:-"deps host aarch64 armhf fuzz"}
 AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
-ARMHF_TESTS=${ARMHF_TESTS:-0}
+ARMHF_TESTS=${ARMHF_TESTS:-1}
+ARMHF_NEON=${ARMHF_NEON:-1}
 CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
@@ -208,7 +216,9 @@ fi
 
 if stage_enabled armhf; then
   if [ "$ARMHF_TESTS" = 1 ]; then
-    build_stage armhf test -L unit "${cross_filter[@]}"
+    build_stage armhf test --no-tests=error "${cross_filter[@]}"
+    # The NEON build registers only the solver and simulation tests (FOLIO_TESTS_ONLY).
+    [ "$ARMHF_NEON" != 1 ] || build_stage armhf-neon test --no-tests=error
   else
     build_stage armhf build
   fi

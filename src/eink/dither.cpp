@@ -70,8 +70,10 @@ const char* ditherGlsl() {
   // highp where there is one: in fp16 (mediump on Mali, and in Mesa) gray * 15 is off by up to 0.004,
   // which moves a few pixels of a tile across a threshold. Callers pass a highp gray to match the CPU
   // reference exactly; a mediump gray gives the same pattern but for such ties.
-  // floor(x) is summed from steps (x < levels, so 15 steps cover 16 levels): exact, no integers, and
-  // immune to floor() being wrong (llvmpipe under qemu-arm returns x unchanged).
+  // floor() is exact in every GLSL ES precision (the result is an integer of the operand's type).
+  // Under qemu-arm llvmpipe once returned floor(x) == x: that was the JIT's view of the emulated
+  // CPU, not the shader (docs/armhf-llvmpipe.md; the test run's workaround is in
+  // toolchains/qemu-arm-root.cmake), so the snippet uses floor() itself, as its CPU reference does.
   return R"glsl(
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 #define FOLIO_DITHER_P highp
@@ -85,9 +87,7 @@ float folio_dither(FOLIO_DITHER_P float gray, FOLIO_DITHER_P vec2 pixel) {
   FOLIO_DITHER_P float n = u_folio_levels - 1.0;
   FOLIO_DITHER_P float t = texture2D(u_folio_dither, pixel * 0.125).r - 0.5 / 255.0;
   FOLIO_DITHER_P float x = clamp(gray, 0.0, 1.0) * n + t;
-  FOLIO_DITHER_P float k = 0.0;
-  for (float j = 1.0; j < 15.5; j += 1.0) k += step(j, x);
-  return k / n;
+  return clamp(floor(x), 0.0, n) / n;
 }
 )glsl";
 }

@@ -126,7 +126,7 @@ TEST(Dither, ImageWithStridesAndInPlace) {
 TEST(Dither, GlslSnippetUsesOnlyEs100Features) {
   const std::string s = eink::ditherGlsl();
   for (const char* needed : {"sampler2D u_folio_dither", "u_folio_levels", "float folio_dither(",
-                             "float folio_luma(", "texture2D", "step("})
+                             "float folio_luma(", "texture2D", "floor("})
     EXPECT_NE(s.find(needed), std::string::npos) << needed;
   // No integer arithmetic or bit operations (GLSL ES 1.00 has neither bit ops nor integer '%').
   for (const char* banned : {"int ", "ivec", "uint", "<<", ">>", "&", "|", "^", "%", "texture(", "#version"})
