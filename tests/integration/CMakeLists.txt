@@ -60,10 +60,14 @@ function(folio_integration_test name script)
   if(FOLIO_EMULATOR_CMD)
     list(APPEND env LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true)
   endif()
+  # COST: ctest -j starts the highest cost first. A fresh build tree has no timing data yet, and
+  # the scripts (registered last, many seconds each, minutes under qemu) would otherwise start at
+  # the end and leave the other job idle while the last one runs.
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "${env}"
     LABELS integration
     TIMEOUT ${arg_TIMEOUT}
+    COST 100
     SKIP_RETURN_CODE 77)
 endfunction()
 
