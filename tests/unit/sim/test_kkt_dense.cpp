@@ -43,8 +43,12 @@ void checkTurnFrames(double float_bound, double target, int refinements) {
       for (int i = 0; i < n; ++i) xs[i] = double(x[i]);
       const double res = (a * xs - bv).norm() / bv.norm();
       EXPECT_LE(res, float_bound) << "frame " << f;
-      // Dense reference in double: its residual is the floor any solver can reach here.
-      const Eigen::VectorXd xd = a.fullPivLu().solve(bv);
+      // Dense reference in double: its residual is the floor any solver can reach here. Frame 0
+      // (a flat page, nearly dependent DOG rows) is the worst conditioned: one refinement step
+      // keeps the reference at the floor there too (without it 2.5e-9 in the NEON armhf build).
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+      Eigen::VectorXd xd = lu.solve(bv);
+      xd += lu.solve(bv - a * xd);
       const double res_dense = (a * xd - bv).norm() / bv.norm();
       EXPECT_LE(res_dense, 1e-9) << "frame " << f;
       // The primal step itself: the KKT matrix is nearly singular where DOG rows are nearly
