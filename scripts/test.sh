@@ -30,11 +30,20 @@
 #                               own measuring logic, bash), reader_replay (every scenario of it runs
 #                               on ARM as test_reader's Reader.* and the recording path as
 #                               test_evdev; the ARM binary end to end is the ARM-guest system
-#                               test's). armhf runs exactly what aarch64 runs (same CROSS_EXCLUDE,
-#                               no armhf-only exclusion). qemu-arm needs a /proc/cpuinfo for the
+#                               test's). armhf runs what aarch64 runs but ARMHF_EXCLUDE (below).
+#                               qemu-arm needs a /proc/cpuinfo for the
 #                               emulated core or llvmpipe computes floor(x) == x: the armhf toolchain
 #                               gives it one (toolchains/qemu-arm-root.cmake, docs/armhf-llvmpipe.md).
 #                               CROSS_EXCLUDE='^$' runs everything.
+#   ARMHF_EXCLUDE=REGEX         ctest -E for the armhf run on top of CROSS_EXCLUDE. Default: three
+#                               scripts that drive the whole binary and together took 11 min under
+#                               qemu-arm here (machine loaded; folio_headless, the 363-frame tour through llvmpipe;
+#                               bench_smoke, the bench's output format; idle, the rest loop's
+#                               poll), which the 45-minute budget cannot hold twice. They run on the
+#                               host and under qemu-aarch64; what differs on armhf (the FPU, the
+#                               32-bit ABI: time_t in input_event, size_t in book files, llvmpipe's
+#                               ARM32 JIT) is covered there by the unit tests, which all run, and
+#                               the other integration scripts. ARMHF_EXCLUDE='^$' adds nothing.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
 #   SYSTEM_LIMIT=1500           seconds for the whole system test (its own steps have their own limits)
 #   FOLIO_ALLOW_SKIP=0          1: a skipped test (missing dependency) is not a failure (partial runs)
@@ -52,6 +61,11 @@ ARMHF_NEON=${ARMHF_NEON:-1}
 CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
+ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$'}
+armhf_filter=("${cross_filter[@]}")
+if [ -n "$ARMHF_EXCLUDE" ] && [ "$ARMHF_EXCLUDE" != '^$' ]; then
+  armhf_filter=(-E "${CROSS_EXCLUDE:+$CROSS_EXCLUDE|}$ARMHF_EXCLUDE")
+fi
 FUZZ_SECONDS=${FOLIO_FUZZ_SECONDS:-20}
 ALLOW_SKIP=${FOLIO_ALLOW_SKIP:-0}
 [ "$ALLOW_SKIP" != 1 ] || echo "test.sh: FOLIO_ALLOW_SKIP=1: skipped tests do not count as failures (partial run)"
@@ -216,7 +230,7 @@ fi
 
 if stage_enabled armhf; then
   if [ "$ARMHF_TESTS" = 1 ]; then
-    build_stage armhf test --no-tests=error "${cross_filter[@]}"
+    build_stage armhf test --no-tests=error "${armhf_filter[@]}"
     # The NEON build registers only the solver and simulation tests (FOLIO_TESTS_ONLY).
     [ "$ARMHF_NEON" != 1 ] || build_stage armhf-neon test --no-tests=error
   else

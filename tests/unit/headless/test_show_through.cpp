@@ -85,15 +85,18 @@ TEST(ShowThrough, WhitePageOverBlackMatchesThePaperOpacity) {
   };
   for (const Paper& paper : {Paper{"", 0.90}, Paper{"[paper]\nopacity = 0.97\n", 0.97}}) {
     SCOPED_TRACE(paper.opacity);
+    // The pixels measured are those of the first (white) scene; the others have the same mesh.
+    std::vector<int> px;
     auto frame = [&](const std::string& tag, std::initializer_list<int> black) {
       BookOnScreen b(*d, scene(kLeaves, kOpen, paper.extra), pages(tag, kImages, black));
-      return std::make_pair(restFrame(b), interior(b, Part::RightTop));
+      if (px.empty()) px = interior(b, Part::RightTop);
+      return restFrame(b);
     };
-    const auto [white, px] = frame("st_white", {});
+    const auto white = frame("st_white", {});
     ASSERT_GT(px.size(), 5000u);
-    const auto verso = frame("st_verso", {kVerso}).first;
-    const auto below = frame("st_below", {kBelow}).first;
-    const auto black_front = frame("st_front", {kRecto}).first;
+    const auto verso = frame("st_verso", {kVerso});
+    const auto below = frame("st_below", {kBelow});
+    const auto black_front = frame("st_front", {kRecto});
     const double s_verso = strength(px, white, verso, black_front);
     const double s_below = strength(px, white, below, black_front);
     std::printf("opacity %.2f: show-through of the verso %.4f (model %.4f), of the leaf below %.4f\n",
