@@ -43,14 +43,16 @@ void checkTurnFrames(double float_bound, double target, int refinements) {
       for (int i = 0; i < n; ++i) xs[i] = double(x[i]);
       const double res = (a * xs - bv).norm() / bv.norm();
       EXPECT_LE(res, float_bound) << "frame " << f;
-      // Dense reference in double: its residual is the floor any solver can reach here. Frame 0
-      // (a flat page, nearly dependent DOG rows) is the worst conditioned: one refinement step
-      // keeps the reference at the floor there too (without it 2.5e-9 in the NEON armhf build).
+      // Dense reference in double (one refinement step): its residual is the floor any solver
+      // can reach here. On frame 0 the page is flat and the DOG rows around a vertex are
+      // dependent, so the matrix is singular up to round-off and the floor is how consistent the
+      // float-evaluated right-hand side is: 3e-13 on x86-64, 2.5e-9 in the NEON armhf build
+      // (refinement leaves that unchanged: the system is inconsistent, not badly solved).
       const Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
       Eigen::VectorXd xd = lu.solve(bv);
       xd += lu.solve(bv - a * xd);
       const double res_dense = (a * xd - bv).norm() / bv.norm();
-      EXPECT_LE(res_dense, 1e-9) << "frame " << f;
+      EXPECT_LE(res_dense, f == 0 ? 1e-8 : 1e-9) << "frame " << f;
       // The primal step itself: the KKT matrix is nearly singular where DOG rows are nearly
       // dependent (a flat page), so the residual above is the sharp test; this one only catches
       // a grossly wrong step.
