@@ -20,6 +20,11 @@
 #   AARCH64_INTEGRATION=1       also run the integration tests under qemu-aarch64 (0: unit only)
 #   ARMHF_TESTS=1               0: build armhf only (no tests, no armhf-neon)
 #   ARMHF_NEON=1                0: leave out the armhf-neon variant
+#   ARMHF_NEON_EXCLUDE=REGEX    ctest -E for the armhf-neon run. Default: ClampedSheet (the model
+#                               against the continuum elastica, tip drop within 3 %, 2 min under
+#                               qemu-arm; it runs on the host, aarch64 and the default armhf build:
+#                               a NEON rounding difference is orders below its bound, while the
+#                               dense KKT and stability suites, which do see one, run here)
 #   CROSS_EXCLUDE=REGEX         ctest -E REGEX for the qemu runs (tests too slow under emulation).
 #                               Default: the big headless screenshot suites (20-70 s each under
 #                               qemu's llvmpipe; they all run on the host); the cross runs keep the
@@ -58,6 +63,7 @@ STAGES=${FOLIO_STAGES:-"deps host aarch64 armhf fuzz system"}
 AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-1}
 ARMHF_NEON=${ARMHF_NEON:-1}
+ARMHF_NEON_EXCLUDE=${ARMHF_NEON_EXCLUDE:-'^ClampedSheet\.'}
 CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
@@ -232,7 +238,7 @@ if stage_enabled armhf; then
   if [ "$ARMHF_TESTS" = 1 ]; then
     build_stage armhf test --no-tests=error "${armhf_filter[@]}"
     # The NEON build registers only the solver and simulation tests (FOLIO_TESTS_ONLY).
-    [ "$ARMHF_NEON" != 1 ] || build_stage armhf-neon test --no-tests=error
+    [ "$ARMHF_NEON" != 1 ] || build_stage armhf-neon test --no-tests=error -E "$ARMHF_NEON_EXCLUDE"
   else
     build_stage armhf build
   fi
