@@ -112,9 +112,14 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
                             std::max(64, max_tex));
   page_tex_h_ = side;
   page_tex_w_ = std::min(side, nearestPowerOfTwo(side * options_.page_width / options_.page_height));
-  cache_ = std::make_unique<TextureCache>(
-      options_.pages, TextureCacheOptions{std::max(4, options_.cache_slots), page_tex_w_, page_tex_h_},
-      options_.warn);
+  TextureCacheOptions co;
+  co.slots = std::max(4, options_.cache_slots);
+  co.width = page_tex_w_;
+  co.height = page_tex_h_;
+  co.decode_thread = options_.decode_thread;
+  co.decode_buffers = options_.decode_buffers;
+  co.decode = options_.decode;
+  cache_ = std::make_unique<TextureCache>(options_.pages, co, options_.warn);
 
   // Programs: the scene shader once per material (shaders.h), the shadow and the last passes.
   for (int m = 0; m < shaders::kSceneMaterials; ++m) {
@@ -515,6 +520,12 @@ int Renderer::prefetch(const mesh::BookMesh& mesh, int budget) {
   int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   return cache_->prepare(visible, ahead, budget);
+}
+
+int Renderer::finishDecodes(const mesh::BookMesh& mesh) {
+  int visible[kVisiblePages], ahead[4];
+  pagesInView(mesh, visible, ahead);
+  return cache_->finishDecodes(visible, ahead);
 }
 
 FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect* region,

@@ -11,8 +11,11 @@
 // (seed Eq. 15-17 with the environment light and the shadow map; shaders.cpp), and — for e-ink
 // output or a target without a depth buffer — a last full-screen pass from an offscreen buffer
 // that dithers to 16 or 2 grays (the display branch's snippet, eink::ditherGlsl()) or copies.
-// Everything GL is allocated in the constructor; draw() allocates nothing on the heap (page
-// images entering the texture cache are decoded, which allocates: see texture_cache.h).
+// Everything GL is allocated in the constructor, which also draws every shader variant once
+// off-screen (llvmpipe compiles a variant on its first draw: seconds on a slow ARM core, which
+// would otherwise be the first page lift's). draw() allocates nothing on the heap; page images
+// are decoded into buffers made at start-up, on a worker thread with decode_thread
+// (texture_cache.h, page_decoder.h).
 //
 // The GL context must be current (display.beginFrame() called) for construction, every call
 // and destruction.
@@ -42,6 +45,9 @@ struct RendererOptions {
   double opacity = 0.93;                // the paper's ISO 2471 opacity: show-through (show_through.h)
   std::vector<PageSource> pages;        // by image number (2k recto, 2k+1 verso of leaf k)
   int cache_slots = 10;                 // page textures resident at once (>= 4)
+  bool decode_thread = false;           // decode page images off the frame path (a live device)
+  int decode_buffers = 3;               // decodes in flight at once with decode_thread
+  PageDecodeFn decode;                  // empty: the image decoder (tests slow it down)
   int page_texture_size = 0;            // longest side; 0: from the display (pageTextureSize)
   int shadow_size = 1024;               // shadow map, square; 0: from the display (shadowMapSize)
   bool shadows = true;
@@ -100,8 +106,16 @@ class Renderer {
                   Output output = Output::Color);
 
   // Uploads up to `budget` of the pages a turn either way would show next (for idle frames: a
-  // book at rest draws nothing but can get ready). Returns the uploads made.
+  // book at rest draws nothing but can get ready). Returns the uploads made. With decode_thread
+  // it queues their decodes and uploads finished ones; it never waits (waitForDecode does).
   int prefetch(const mesh::BookMesh& mesh, int budget);
+  // A page decode is queued or under way (decode_thread only).
+  bool decoding() const { return cache_->decoding(); }
+  // For a loop at rest: waits up to timeout_ms for a decode to finish (false: none in flight).
+  bool waitForDecode(double timeout_ms) { return cache_->waitForDecode(timeout_ms); }
+  // Waits for the decodes under way and uploads those in view or ahead (tests: a frame whose
+  // textures are all resident, whatever the worker's timing).
+  int finishDecodes(const mesh::BookMesh& mesh);
 
   const TextureCache& cache() const { return *cache_; }
   bool depthTextureShadows() const { return !packed_; }
@@ -116,6 +130,7 @@ class Renderer {
         shadow_texel, shadow_bias, exposure, block_top;
   };
   void buildShadowMap();
+  void warmUpShaders(const mesh::BookMesh& mesh);
   void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
   void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls);
   void setFrameUniforms(int material, const view::Camera& camera);
