@@ -4,20 +4,20 @@
 #include <chrono>
 #include <cstring>
 #include <exception>
+#include <memory>
 
 #include "image/image.h"
 
 namespace folio::render {
 
-// The default decoder's memory: reused for every page, only ever touched by one thread at a time
-// (the worker, or the caller when there is none).
-struct PageDecoder::Scratch {
+namespace {
+
+// The default decoder's memory: reused for every page.
+struct Scratch {
   DecodeScratch file;
   Image decoded, sized;
   ResizeScratch resize;
 };
-
-namespace {
 
 // Any 1-, 3- or 4-channel image as tightly packed RGB (alpha composited over white paper).
 void toRgb(const Image& img, std::uint8_t* rgb) {
@@ -33,45 +33,45 @@ void toRgb(const Image& img, std::uint8_t* rgb) {
 
 }  // namespace
 
-PageDecoder::PageDecoder(const PageDecoderOptions& options)
-    : options_(options), scratch_(std::make_unique<Scratch>()) {
+PageDecodeFn imageDecoder(int width, int height, int source_width, int source_height,
+                          int source_channels) {
+  auto s = std::make_shared<Scratch>();
+  const std::size_t sw = std::size_t(std::max(0, source_width));
+  const std::size_t sh = std::size_t(std::max(0, source_height));
+  const std::size_t sc = std::size_t(std::clamp(source_channels, 0, 4));
+  if (sw > 0 && sh > 0 && sc > 0) {  // room for the largest page, so no page grows it later
+    const std::size_t raw = sw * sh * sc, w = std::size_t(std::max(1, width)),
+                      h = std::size_t(std::max(1, height));
+    s->file.file.reserve(raw + sh + (1u << 20));  // a PNG is at most its raw pixels + filter bytes
+    s->decoded.pixels.reserve(raw);
+    s->sized.pixels.reserve(w * h * sc);
+    s->resize.x.first.reserve(w);
+    s->resize.x.begin.reserve(w + 1);
+    s->resize.x.weights.reserve(sw + 2 * w);
+    s->resize.y.first.reserve(h);
+    s->resize.y.begin.reserve(h + 1);
+    s->resize.y.weights.reserve(sh + 2 * h);
+    s->resize.rows.reserve(sh * w * sc);
+    s->resize.acc.reserve(w * sc);
+  }
+  return [s](const std::string& path, int w, int h, std::uint8_t* out) {
+    loadImageInto(path, s->file, s->decoded);
+    resizeInto(s->decoded, w, h, s->resize, s->sized);
+    toRgb(s->sized, out);
+  };
+}
+
+PageDecoder::PageDecoder(const PageDecoderOptions& options) : options_(options) {
   options_.buffers = std::max(1, options_.buffers);
   buffers_.resize(std::size_t(options_.buffers));
   const std::size_t rgb = std::size_t(options_.width) * options_.height * 3;
-  for (Buffer& b : buffers_) b.rgb.assign(rgb, 255);
-  // Scratch for the largest page declared, so no page of the book grows it later.
-  const std::size_t sw = std::size_t(std::max(0, options_.source_width));
-  const std::size_t sh = std::size_t(std::max(0, options_.source_height));
-  const std::size_t sc = std::size_t(std::clamp(options_.source_channels, 0, 4));
-  if (sw > 0 && sh > 0 && sc > 0) {
-    const std::size_t raw = sw * sh * sc, w = std::size_t(options_.width), h = std::size_t(options_.height);
-    Scratch& s = *scratch_;
-    s.file.file.reserve(raw + sh + (1u << 20));  // a PNG is at most its raw pixels + filter bytes
-    s.decoded.pixels.reserve(raw);
-    s.sized.pixels.reserve(w * h * sc);
-    s.resize.x.first.reserve(w);
-    s.resize.x.begin.reserve(w + 1);
-    s.resize.x.weights.reserve(sw + 2 * w);
-    s.resize.y.first.reserve(h);
-    s.resize.y.begin.reserve(h + 1);
-    s.resize.y.weights.reserve(sh + 2 * h);
-    s.resize.rows.reserve(sh * w * sc);
-    s.resize.acc.reserve(w * sc);
+  for (Buffer& b : buffers_) {
+    b.rgb.assign(rgb, 255);
+    bytes_ += (long long)rgb;
   }
-  for (const Buffer& b : buffers_) bytes_ += (long long)b.rgb.capacity();
-  const Scratch& held = *scratch_;
-  bytes_ += (long long)(held.file.file.capacity() + held.decoded.pixels.capacity() +
-                        held.sized.pixels.capacity());
-  bytes_ += (long long)(held.resize.rows.capacity() + held.resize.acc.capacity() +
-                        held.resize.x.weights.capacity() + held.resize.y.weights.capacity()) * 4;
-  if (!options_.decode) {
-    Scratch* s = scratch_.get();
-    options_.decode = [s](const std::string& path, int w, int h, std::uint8_t* out) {
-      loadImageInto(path, s->file, s->decoded);
-      resizeInto(s->decoded, w, h, s->resize, s->sized);
-      toRgb(s->sized, out);
-    };
-  }
+  if (!options_.decode)
+    options_.decode = imageDecoder(options_.width, options_.height, options_.source_width,
+                                   options_.source_height, options_.source_channels);
   if (options_.threaded) worker_ = std::thread([this] { run(); });
 }
 

@@ -9,14 +9,13 @@
 // only while it is Decoding, the caller reads them only while it is Done (and gives the buffer
 // back with release()), so the lock/unlock around each change orders the two: no data race.
 //
-// The worker's scratch (file bytes, decoded pixels, resampling) is sized at start-up from the
-// largest page the book declares (PageDecoderOptions::source_*), so decoding such pages allocates
-// nothing of folio's own (libpng and libjpeg keep their own allocations inside themselves).
+// The default decoder's scratch (file bytes, decoded pixels, resampling) is sized at start-up
+// from the largest page the book declares (PageDecoderOptions::source_*), so decoding such pages
+// allocates nothing of folio's own (libpng and libjpeg keep their allocations inside themselves).
 #include <array>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <mutex>
 #include <span>
 #include <string>
@@ -29,6 +28,12 @@ namespace folio::render {
 // width x height; throws (std::exception::what() is the warning) when the file cannot be read.
 using PageDecodeFn =
     std::function<void(const std::string& path, int width, int height, std::uint8_t* rgb)>;
+
+// The default decoder: loadImage, resize, RGB. Its scratch (owned by the function) is sized for
+// a source of up to source_* (0: unknown, it grows with the first pages decoded); one thread at
+// a time may call it.
+PageDecodeFn imageDecoder(int width, int height, int source_width, int source_height,
+                          int source_channels);
 
 struct PageDecoderOptions {
   int buffers = 3;                  // decodes in flight or waiting to be uploaded, at most
@@ -76,7 +81,7 @@ class PageDecoder {
 
   int buffers() const { return int(buffers_.size()); }
   bool threaded() const { return worker_.joinable(); }
-  long long bytes() const { return bytes_; }  // heap the pool and the scratch took at start-up
+  long long bytes() const { return bytes_; }  // heap of the pool's buffers
 
  private:
   enum class State { Free, Queued, Decoding, Done };
@@ -89,13 +94,11 @@ class PageDecoder {
     std::array<char, 256> error{};
     std::vector<std::uint8_t> rgb;
   };
-  struct Scratch;  // the default decoder's working memory (page_decoder.cpp)
   void run();
   void decode(Buffer& b);
   int oldest(State s) const;
 
   PageDecoderOptions options_;
-  std::unique_ptr<Scratch> scratch_;
   std::vector<Buffer> buffers_;
   mutable std::mutex mutex_;
   std::condition_variable work_, done_;

@@ -220,6 +220,11 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   cache_->prepare(visible, ahead, 4);
+  // Start-up, not a frame: the opening shows its pages (a few rounds: the pool is small).
+  for (int round = 0; options_.wait_for_opening && round < 8; ++round)
+    if (cache_->finishDecodes(visible, ahead) + cache_->prepare(visible, ahead, 4) == 0 &&
+        !cache_->decoding())
+      break;
   if (glGetError() != GL_NO_ERROR) throw RenderError("renderer: GL error during set-up");
 }
 
@@ -522,6 +527,14 @@ int Renderer::prefetch(const mesh::BookMesh& mesh, int budget) {
   return cache_->prepare(visible, ahead, budget);
 }
 
+bool Renderer::pagesArrived(const mesh::BookMesh& mesh) {
+  if (missing_count_ == 0) return false;
+  prefetch(mesh, 0);
+  for (int k = 0; k < missing_count_; ++k)
+    if (cache_->resident(missing_[k]) || cache_->failed(missing_[k])) return true;
+  return false;
+}
+
 int Renderer::finishDecodes(const mesh::BookMesh& mesh) {
   int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
@@ -543,6 +556,11 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   stats.uploads = cache_->prepare(visible, ahead, 1);
+  missing_count_ = 0;
+  // (With fewer slots than pages in view some never arrive: then it is never incomplete.)
+  if (options_.decode_thread && cache_->slots() >= kVisiblePages)
+    for (int page : visible)
+      if (cache_->awaited(page)) missing_[missing_count_++] = page;
   // Show-through from the paper's opacity (show_through.h): the grip as thick as it holds.
   const int held = std::max(1, mesh.images().held);
   const ShowThrough opaque{1.0f, 0.0f};

@@ -48,6 +48,7 @@ struct RendererOptions {
   bool decode_thread = false;           // decode page images off the frame path (a live device)
   int decode_buffers = 3;               // decodes in flight at once with decode_thread
   PageDecodeFn decode;                  // empty: the image decoder (tests slow it down)
+  bool wait_for_opening = true;         // the constructor waits for the opening's pages
   int page_texture_size = 0;            // longest side; 0: from the display (pageTextureSize)
   int shadow_size = 1024;               // shadow map, square; 0: from the display (shadowMapSize)
   bool shadows = true;
@@ -109,6 +110,12 @@ class Renderer {
   // book at rest draws nothing but can get ready). Returns the uploads made. With decode_thread
   // it queues their decodes and uploads finished ones; it never waits (waitForDecode does).
   int prefetch(const mesh::BookMesh& mesh, int budget);
+  // The last draw() showed blank paper for a page in view whose decode had not finished
+  // (decode_thread only): the view is incomplete until pagesArrived() says so.
+  bool viewIncomplete() const { return missing_count_ > 0; }
+  // Collects finished decodes (never waits) and says whether a page the last draw() lacked is
+  // resident now: the caller should redraw the whole view.
+  bool pagesArrived(const mesh::BookMesh& mesh);
   // A page decode is queued or under way (decode_thread only).
   bool decoding() const { return cache_->decoding(); }
   // For a loop at rest: waits up to timeout_ms for a decode to finish (false: none in flight).
@@ -157,6 +164,8 @@ class Renderer {
   float shadow_bias_ = 0.002f;
   ShowThrough grip_{}, leaf_{}, block_{};  // the page in hand, the travelling leaf, a block's top
   int page_tex_w_ = 0, page_tex_h_ = 0;
+  int missing_[kVisiblePages] = {};  // pages in view the last draw lacked (decode_thread)
+  int missing_count_ = 0;
   GLint depth_bits_ = 24;
   int off_depth_bytes_ = 2;
   Eigen::AlignedBox3f book_box_, changed_reach_;

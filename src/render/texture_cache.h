@@ -72,6 +72,12 @@ class TextureCache {
   // (past the end, or not resident: the caller asked without prepare()).
   GLuint texture(int page) const;
   bool resident(int page) const;
+  bool failed(int page) const { return page >= 0 && page < pageCount() && failed_[std::size_t(page)]; }
+  // Has a file, has not failed, is not resident: shows blank paper only until it arrives.
+  bool awaited(int page) const {
+    return page >= 0 && page < pageCount() && !pages_[std::size_t(page)].path.empty() &&
+           !failed(page) && !resident(page);
+  }
 
   int pageCount() const { return int(pages_.size()); }
   int slots() const { return int(slots_.size()); }
