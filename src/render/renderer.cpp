@@ -228,6 +228,46 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   if (glGetError() != GL_NO_ERROR) throw RenderError("renderer: GL error during set-up");
 }
 
+float Renderer::pageOffset(const view::Camera& camera) const {
+  const float dist = std::max(camera.zNear() * 1.01f, camera.depth({0.0f, 0.0f, 0.5f * float(options_.page_height)}));
+  const float n = camera.zNear(), f = camera.zFar();
+  const float depth_per_m = n * f / ((f - n) * dist * dist);
+  return 0.4e-3f * depth_per_m * float(1 << std::clamp(depth_bits_, 8, 24));
+}
+
+// llvmpipe builds a shader variant (LLVM: seconds on a slow ARM core) at the first draw that uses
+// it, keyed by the program and the rasterizer state, the polygon offset's value included. So the
+// first lift of a page would pay for the page in hand's. Before the first frame's scene (and
+// again if the camera changes the offset): one triangle with each scene program, with and without
+// that offset, scissored to one pixel the frame's clear then paints over. (Measured on llvmpipe
+// 15 at 320x240: the first lift's first frame 254-285 ms -> 63-75 ms; its second frame still
+// builds something shadow-related, 235 ms, not covered here.)
+void Renderer::warmUpShaders(const view::Camera& camera, float page_offset, const Rect& region) {
+  glScissor(region.x, options_.height - region.bottom(), 1, 1);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, shadow_tex_);
+  glActiveTexture(GL_TEXTURE3);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, env_tex_);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, cache_->texture(-1));
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, cache_->texture(-1));
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+  bindMeshAttributes(false);
+  for (int m = 0; m < shaders::kSceneMaterials; ++m) {
+    glUseProgram(scene_prog_[m]);
+    setFrameUniforms(m, camera);
+    glDrawElements(GL_TRIANGLES, 3, GL_UNSIGNED_SHORT, indexOffset(0));
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(0.0f, -page_offset);
+    glDrawElements(GL_TRIANGLES, 3, GL_UNSIGNED_SHORT, indexOffset(0));
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  glScissor(region.x, options_.height - region.bottom(), region.w, region.h);
+  warmed_offset_ = page_offset;
+}
+
 Renderer::~Renderer() {
   const GLuint buffers[] = {vbo_, ibo_, post_vbo_};
   glDeleteBuffers(3, buffers);
@@ -468,10 +508,7 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
   // lifted it lies on the block, and the two meshes can cross by a fraction of a millimetre
   // near the binding (the block top and the page are offset from different node sets). The
   // offset is that distance in window-depth units at the book's distance.
-  const float dist = std::max(camera.zNear() * 1.01f, camera.depth({0.0f, 0.0f, 0.5f * float(options_.page_height)}));
-  const float n = camera.zNear(), f = camera.zFar();
-  const float depth_per_m = n * f / ((f - n) * dist * dist);
-  const float page_offset = 0.4e-3f * depth_per_m * float(1 << std::clamp(depth_bits_, 8, 24));
+  const float page_offset = pageOffset(camera);
   bool set[shaders::kSceneMaterials] = {};
   int current = -1;
   const int front_page = mesh.range(Part::PageFront).page, back_page = mesh.range(Part::PageBack).page;
@@ -587,6 +624,7 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);  // thin parts are seen from both sides; the shader flips the normal
+  if (const float offset = pageOffset(camera); offset != warmed_offset_) warmUpShaders(camera, offset, r);
   const Eigen::Vector3f& bg = options_.clear_color;
   glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);

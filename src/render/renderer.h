@@ -11,8 +11,8 @@
 // (seed Eq. 15-17 with the environment light and the shadow map; shaders.cpp), and — for e-ink
 // output or a target without a depth buffer — a last full-screen pass from an offscreen buffer
 // that dithers to 16 or 2 grays (the display branch's snippet, eink::ditherGlsl()) or copies.
-// Everything GL is allocated in the constructor, which also draws every shader variant once
-// off-screen (llvmpipe compiles a variant on its first draw: seconds on a slow ARM core, which
+// Everything GL is allocated in the constructor; the first frame first draws every scene shader
+// variant once (llvmpipe compiles a variant on its first draw: seconds on a slow ARM core, which
 // would otherwise be the first page lift's). draw() allocates nothing on the heap; page images
 // are decoded into buffers made at start-up, on a worker thread with decode_thread
 // (texture_cache.h, page_decoder.h).
@@ -137,6 +137,8 @@ class Renderer {
         shadow_texel, shadow_bias, exposure, block_top;
   };
   void buildShadowMap();
+  float pageOffset(const view::Camera& camera) const;  // the page in hand's depth offset
+  void warmUpShaders(const view::Camera& camera, float page_offset, const Rect& region);
   void warmUpShaders(const mesh::BookMesh& mesh);
   void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
   void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls);
@@ -166,6 +168,8 @@ class Renderer {
   int page_tex_w_ = 0, page_tex_h_ = 0;
   int missing_[kVisiblePages] = {};  // pages in view the last draw lacked (decode_thread)
   int missing_count_ = 0;
+  float warmed_offset_ = -1.0f;
+  int warm_count_ = 3;  // the page offset the shader variants were built for
   GLint depth_bits_ = 24;
   int off_depth_bytes_ = 2;
   Eigen::AlignedBox3f book_box_, changed_reach_;

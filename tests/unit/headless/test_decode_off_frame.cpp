@@ -4,7 +4,7 @@
 // pages a turn either way would show are prefetched without any draw.
 //
 // The decoder is gated (it blocks until the test opens the gate), so nothing here depends on
-// timing: a frame that waited for a decode would return only after the gate's 30 s safety
+// timing: a frame that waited for a decode would return only after the gate's 5 s safety
 // timeout, with the decode done, which the first test catches.
 #include <gtest/gtest.h>
 
@@ -35,7 +35,7 @@ struct Gate {
     return [this](const std::string& path, int w, int h, std::uint8_t* rgb) {
       {
         std::unique_lock<std::mutex> lock(m);
-        cv.wait_for(lock, std::chrono::seconds(30), [this] { return open; });
+        cv.wait_for(lock, std::chrono::seconds(5), [this] { return open; });
       }
       real(path, w, h, rgb);
       std::lock_guard<std::mutex> lock(m);
