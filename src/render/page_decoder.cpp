@@ -191,19 +191,10 @@ void PageDecoder::release(int buffer) {
 
 bool PageDecoder::waitForOne(double timeout_ms) {
   std::unique_lock<std::mutex> lock(mutex_);
-  auto busy = [this] {
-    for (const Buffer& b : buffers_)
-      if (b.state == State::Queued || b.state == State::Decoding) return true;
-    return false;
-  };
+  auto busy = [this] { return oldest(State::Queued) >= 0 || oldest(State::Decoding) >= 0; };
   if (!busy()) return false;
-  long long done_before = 0;
-  for (const Buffer& b : buffers_) done_before += b.state == State::Done;
-  return done_.wait_for(lock, std::chrono::duration<double, std::milli>(timeout_ms), [&] {
-    long long done_now = 0;
-    for (const Buffer& b : buffers_) done_now += b.state == State::Done;
-    return done_now > done_before || !busy();
-  });
+  return done_.wait_for(lock, std::chrono::duration<double, std::milli>(timeout_ms),
+                        [&] { return oldest(State::Done) >= 0 || !busy(); });
 }
 
 void PageDecoder::drain() {

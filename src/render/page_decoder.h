@@ -73,8 +73,9 @@ class PageDecoder {
   int finished(std::span<FinishedDecode> out) const;
   const std::uint8_t* pixels(int buffer) const { return buffers_[std::size_t(buffer)].rgb.data(); }
   void release(int buffer);
-  // Blocks until a queued or running decode finishes, at most timeout_ms; false when nothing
-  // was in flight or the time ran out. For a loop at rest and for tests, never for a frame.
+  // Blocks until a decode has finished (returns at once if one has, unreleased), at most
+  // timeout_ms; false when nothing was queued or decoding, or the time ran out. For a loop at
+  // rest and for tests, never for a frame.
   bool waitForOne(double timeout_ms);
   // Blocks until nothing is queued or decoding (tests and replays that want every page).
   void drain();
