@@ -7,6 +7,9 @@
 // per frame (operator new and malloc/calloc/realloc wrapped at link time, as folio-bench counts,
 // on every thread: the worker's decodes included).
 //
+// The first mode in a process also builds the GL driver's state (llvmpipe's shader variants), so
+// `--only frame` and `--only worker`, each in its own process, give the fair cold figures.
+//
 // The book (200 leaves of synthetic text pages, 990x1404 gray PNG, the sample book's size) is made
 // once in --dir. Not a test: it prints figures.
 //   cmake --build build/host --target folio-frame-bench && build/host/folio-frame-bench
@@ -117,6 +120,7 @@ struct Run {
   std::vector<double> ms;         // every frame's wall time
   long uploads_in_frames = 0;     // page textures uploaded by frames (decoded there, or finished by the worker)
   long frames_with_uploads = 0;
+  double upload_frame_max = 0.0;  // the slowest frame that uploaded a page
   long allocations = 0, alloc_frames_max = 0;
 };
 
@@ -145,6 +149,7 @@ Run tour(folio::reader::FrameLoop& loop, folio::render::Renderer& renderer,
     const long up = renderer.cache().uploads() - up0;
     r.uploads_in_frames += up;
     r.frames_with_uploads += up > 0;
+    if (up > 0) r.upload_frame_max = std::max(r.upload_frame_max, ms);
     r.allocations += allocs;
     r.alloc_frames_max = std::max(r.alloc_frames_max, allocs);
     if (source.finished() && now >= last && !loop.busy()) break;
@@ -153,22 +158,24 @@ Run tour(folio::reader::FrameLoop& loop, folio::render::Renderer& renderer,
 }
 
 void print(const char* mode, const char* run, const Run& r) {
-  std::printf("| %-22s | %-4s | %6zu | %7.2f | %7.2f | %7.2f | %5ld in %3ld frames | %6ld |\n", mode, run,
-              r.ms.size(), percentile(r.ms, 0.5), percentile(r.ms, 0.99),
+  std::printf("| %-22s | %-4s | %6zu | %7.2f | %7.2f | %7.2f | %ld in %ld frames | %7.2f | %ld |\n", mode,
+              run, r.ms.size(), percentile(r.ms, 0.5), percentile(r.ms, 0.99),
               *std::max_element(r.ms.begin(), r.ms.end()), r.uploads_in_frames, r.frames_with_uploads,
-              r.allocations);
+              r.upload_frame_max, r.allocations);
 }
 
 int run(int argc, char** argv) {
   std::string dir = "/tmp/folio-frame-bench-book", gesture = std::string(FOLIO_SOURCE_DIR) + "/assets/sample/tour.gesture";
   int w = 936, h = 702;
+  std::string only;  // "frame" or "worker": one mode (each in a fresh process is the fair cold)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--dir" && i + 1 < argc) dir = argv[++i];
     else if (a == "--gesture" && i + 1 < argc) gesture = argv[++i];
+    else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--size" && i + 1 < argc && std::sscanf(argv[++i], "%dx%d", &w, &h) == 2) {
     } else {
-      std::fprintf(stderr, "usage: folio-frame-bench [--dir DIR] [--gesture FILE] [--size WxH]\n");
+      std::fprintf(stderr, "usage: folio-frame-bench [--dir DIR] [--gesture FILE] [--size WxH] [--only frame|worker]\n");
       return 2;
     }
   }
@@ -179,9 +186,10 @@ int run(int argc, char** argv) {
   std::printf("folio-frame-bench: the tour (%s) on a %zu-page book (%dx%d px pages), %dx%d, %s\n\n",
               fs::path(gesture).filename().c_str(), folder.pages.size(), folder.page_width_px,
               folder.page_height_px, w, h, display->rendererName().c_str());
-  std::printf("| page decode            | run  | frames | median ms | p99 ms | max ms | page uploads | allocations |\n"
-              "|---|---|---|---|---|---|---|---|\n");
+  std::printf("| page decode            | run  | frames | median ms | p99 ms | max ms | page uploads | slowest frame with an upload, ms | allocations |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
   for (const Mode mode : {Mode{"in the frame (before)", false}, Mode{"decode worker", true}}) {
+    if ((only == "frame" && mode.thread) || (only == "worker" && !mode.thread)) continue;
     auto sim = folio::sim::createSimulation(folder.scene);
     const auto& book = *folder.scene.book;
     const float page_w = float(book.width_mm * 1e-3), page_h = float(book.height_mm * 1e-3);

@@ -56,7 +56,11 @@ FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refr
   }
   const int w = display_.width(), h = display_.height();
   // A page in view whose decode finished since the last draw: the whole view again.
-  const bool arrived = !first_ && renderer_.pagesArrived(mesh_);
+  bool arrived = false;
+  if (!first_ && renderer_.viewIncomplete()) {
+    display_.beginFrame();  // collecting a finished decode uploads it
+    arrived = renderer_.pagesArrived(mesh_);
+  }
   const Rect damage = first_ || arrived ? Rect{0, 0, w, h} : renderer_.damage(mesh_, camera_);
 
   render::Output output = render::Output::Color;
