@@ -356,6 +356,11 @@ std::vector<Case> cases() {
   for (const auto& [tag, f] : {std::pair<const char*, double>{"MassX0_01", 0.01}, {"MassX0_1", 0.1}, {"MassX100", 100.0}}) {
     const double factor = f;
     v.push_back(turn(tag, [factor](SimParams& p) { p.areal_density *= factor; }));
+    // As a book file's grammage does it (deriveParams: the hand's weight is per unit mass).
+    v.push_back(turn(std::string(tag) + "WithHand", [factor](SimParams& p) {
+      p.areal_density *= factor;
+      p.pos *= factor;
+    }));
   }
   for (int hz : {240, 120, 60, 30, 15})
     v.push_back(turn("Dt1_" + std::to_string(hz), [hz](SimParams& p) { p.dt = 1.0 / hz; }));
@@ -383,10 +388,15 @@ std::vector<Case> cases() {
       {"PosX0_1", "not turned: a 10x weaker hand lags the arc and the page falls back"},
       {"AllWeightsX1000", "not turned: the page falls back right after the release"},
       {"MassX0_01", "dog residual 0.24 in the last 10 drag frames: the line search halves 2-4 "
-                    "times a frame (the hand's spring against 100x less inertia); 0.005 at release"},
+                    "times a frame (the hand's spring against 100x less inertia; with the hand "
+                    "scaled like the mass, MassX0_01WithHand, the residual is 1.4e-4)"},
+      {"MassX0_01WithHand", "not turned, merged lying only by the 4 s time-out (no time-out "
+                            "check): the light page stays up after the release"},
+      {"MassX0_1WithHand", "not turned, merged lying only by the 4 s time-out (no time-out check), "
+                           "as MassX0_01WithHand"},
       {"MassX0_1", "dog residual 0.29, as MassX0_01"},
       {"MassX100", "not turned: the hand's spring is not scaled with the mass here, a 100x heavier "
-                   "page sags back"},
+                   "page sags back (MassX100WithHand turns)"},
       {"Dt1_15", "not turned: 11 frames of drag at 1/15 s, the page falls back"},
   };
   for (const auto& [name, note] : open)
