@@ -86,19 +86,23 @@ TEST_P(BookSizes, MidTurnShowsTheSideFacingTheCamera) {
   ASSERT_TRUE(b.sim->beginActivePage(sim::Side::Right));
   b.step();
   const float front_sign = sideNormal().y() > 0.0f ? 1.0f : -1.0f;
-  int checked = 0;
-  for (double s : {0.25, 0.75}) {
+  int checked = 0, fronts = 0;
+  // s = 0.85, not 0.75: at 0.75 the page is within ~6 degrees of edge-on to the camera and its
+  // centre pixel may be the block behind it (it was, once the free edges got their bending term).
+  for (double s : {0.25, 0.85}) {
     b.turn(s, 40);
     b.draw();
     EXPECT_GT(silhouetteIoU(b), 0.96) << "s = " << s;
     const Eigen::Vector3f c = b.sim->pageNode(ci, cj).cast<float>();
     const bool front = (front_sign * sideNormal()).dot(b.camera.eye() - c) > 0.0f;
     const int expect = front ? 2 * kOpen : 2 * kOpen + 1;
+    fronts += front;
     EXPECT_EQ(pageAt(b, c), expect) << "s = " << s << (front ? " (front)" : " (back)");
     // The right block's new top (recto of leaf L+1) shows beside the lifted page.
     ++checked;
   }
   EXPECT_EQ(checked, 2);
+  EXPECT_EQ(fronts, 1) << "one turn position shows the front, the other the back";
 }
 
 // Just after the page is taken in hand it lies on the block: all of it shows its own image, none
