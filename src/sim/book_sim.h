@@ -87,9 +87,12 @@ class BookSim final : public SimulationProbe {
   solver::SkylineLdlt<S>& solverInUse() { return cur().ldlt; }
   // Makes the current nodes the start of a step (x_prev = x, v = 0) for probing.
   void freezeVelocities();
+  // How the KKT values reach the solver: through the slot lists recorded at start-up (the step),
+  // or through SkylineLdlt::add's lookups (the reference the tests compare the lists with).
+  enum class Assembly { Slots, Lookups };
   // Assembles the KKT system of the next step's first Newton iteration into solverInUse()
   // (unfactored) and returns its right-hand side; the state is left as it was.
-  void assembleStepSystem(std::vector<double>& rhs);
+  void assembleStepSystem(std::vector<double>& rhs, Assembly how = Assembly::Slots);
 
  private:
   enum class RowKind : std::uint8_t { Dog, Iso2D, BindX, BindY, FixX };
@@ -119,6 +122,9 @@ class BookSim final : public SimulationProbe {
     solver::SkylineLdlt<S> ldlt;
     std::vector<S> rhs, grad, cval, mu;
     std::vector<std::int16_t> free_nodes;  // nodes with at least one free coordinate
+    // Where each add of the potentials pass / the constraints pass (Jacobian, constraint
+    // Hessian) writes in ldlt, in the order of the pass: recorded once by recordSlots.
+    std::vector<std::int32_t> hessian_slots, constraint_slots;
   };
   static constexpr int kBlocksOnly = 0, kWithPage = 1;
 
@@ -141,7 +147,11 @@ class BookSim final : public SimulationProbe {
   void placePageOnBlock(Side side);
   void presettle();
 
+  void recordSlots(System& sys);  // after sys.ldlt.analyze
+
   // Per-step pieces.
+  // The Newton system at x_ into sys (solver values, grad, cval); returns the energy at x_.
+  S assembleNewtonSystem(System& sys, Assembly how);
   template <class Sink>
   S evalPotentials(const V3* x, System* sys, S* grad, Sink* hess) const;
   S energy(const V3* x) const;

@@ -1,17 +1,47 @@
 #pragma once
 // BookSim: the potentials and constraints the Newton system is assembled from (part of
 // book_sim.h, which includes it).
+#include <cassert>
+#include <cstdint>
 #include <vector>
 
 namespace folio::sim {
 
 namespace detail {
 
-// Adds KKT entries to the solver.
+// The sinks an assembly pass adds its KKT entries to. add(i, j, v) is an entry whose place is fixed
+// for the life of the scene; addLookedUp(i, j, v) one whose place moves at runtime (the grab's
+// node), which the slot lists leave out and the frame path looks up every time.
+
+// Adds KKT entries to the solver through SkylineLdlt::add (a lookup per entry).
 template <class S>
 struct SolverSink {
   solver::SkylineLdlt<S>* ldlt;
   void add(int i, int j, S v) { ldlt->add(i, j, v); }
+  void addLookedUp(int i, int j, S v) { ldlt->add(i, j, v); }
+};
+
+// Start-up: the slot of every add() of one pass, in the order the pass makes them.
+template <class S>
+struct SlotRecorder {
+  const solver::SkylineLdlt<S>* ldlt;
+  std::vector<std::int32_t>* slots;
+  void add(int i, int j, S) { slots->push_back(ldlt->slot(i, j)); }
+  void addLookedUp(int, int, S) {}
+};
+
+// The frame path: the k-th add() of the pass goes to the k-th recorded slot; the indices are not
+// looked at. The pass must make the same adds in the same order as when it was recorded.
+template <class S>
+struct SlotSink {
+  solver::SkylineLdlt<S>* ldlt;
+  const std::int32_t* next;
+  const std::int32_t* end;
+  void add(int, int, S v) {
+    assert(next < end && "SlotSink: more adds than recorded");
+    ldlt->addAt(*next++, v);
+  }
+  void addLookedUp(int i, int j, S v) { ldlt->add(i, j, v); }
 };
 
 // Records the structure (values ignored) at start-up.
@@ -19,6 +49,7 @@ template <class S>
 struct PatternSink {
   std::vector<std::pair<int, int>>* entries;
   void add(int i, int j, S) { entries->emplace_back(i, j); }
+  void addLookedUp(int i, int j, S) { entries->emplace_back(i, j); }
 };
 
 // Dense symmetric accumulation, for tests.
@@ -29,11 +60,13 @@ struct DenseSink {
     (*m)(i, j) += double(v);
     if (i != j) (*m)(j, i) += double(v);
   }
+  void addLookedUp(int i, int j, S v) { add(i, j, v); }
 };
 
 template <class S>
 struct NullSink {
   void add(int, int, S) {}
+  void addLookedUp(int, int, S) {}
 };
 
 }  // namespace detail
@@ -46,12 +79,16 @@ S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* he
     const int d = dof[n][c];
     if (grad && d >= 0) grad[d] += v;
   };
-  auto addH = [&](int a, int b, const auto& block, int dims) {
+  auto addH = [&](int a, int b, const auto& block, int dims, bool moving = false) {
     if (!hess) return;
     for (int r = 0; r < dims; ++r)
       for (int c = (a == b ? r : 0); c < dims; ++c) {
         const int i = dof[a][r], j = dof[b][c];
-        if (i >= 0 && j >= 0) hess->add(i, j, block(r, c));
+        if (i < 0 || j < 0) continue;
+        if (moving)
+          hess->addLookedUp(i, j, block(r, c));
+        else
+          hess->add(i, j, block(r, c));
       }
   };
   S energy = 0;
@@ -109,7 +146,7 @@ S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* he
       energy += pos_w_ * d.squaredNorm();
       for (int c = 0; c < 3; ++c) addG(n, c, 2 * pos_w_ * d[c]);
       const M3 hh = 2 * pos_w_ * M3::Identity();
-      addH(n, n, hh, 3);
+      addH(n, n, hh, 3, /*moving=*/true);  // the grab moves between nodes: not in the slot lists
     }
   }
   if (nm_ > 0) {
@@ -233,6 +270,41 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
 template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::constraintValuesAt(const V3* x, const System& sys, S* cval) const {
   evalConstraints<detail::NullSink<S>>(x, sys, cval, nullptr, false, nullptr, nullptr);
+}
+
+template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::recordSlots(System& sys) {
+  // The same two passes the step makes (the values do not matter, only which adds happen).
+  std::vector<S> grad(sys.nprimal), cval(sys.rows.size()), lambda(sys.rows.size(), S(0));
+  sys.hessian_slots.clear();
+  sys.constraint_slots.clear();
+  detail::SlotRecorder<S> potentials{&sys.ldlt, &sys.hessian_slots};
+  evalPotentials(x_.data(), &sys, grad.data(), &potentials);
+  detail::SlotRecorder<S> constraints{&sys.ldlt, &sys.constraint_slots};
+  evalConstraints(x_.data(), sys, cval.data(), &constraints, p_.constraint_hessian, lambda.data(),
+                  &constraints);
+}
+
+template <class S, int QX, int QY>
+S BookSim<S, QX, QY>::assembleNewtonSystem(System& sys, Assembly how) {
+  sys.ldlt.setZero();
+  std::fill(sys.grad.begin(), sys.grad.end(), S(0));
+  const bool ch = p_.constraint_hessian;
+  if (how == Assembly::Lookups) {
+    detail::SolverSink<S> sink{&sys.ldlt};
+    const S e = evalPotentials(x_.data(), &sys, sys.grad.data(), &sink);
+    evalConstraints(x_.data(), sys, sys.cval.data(), &sink, ch, lambda_.data(), &sink);
+    return e;
+  }
+  const auto& hs = sys.hessian_slots;
+  detail::SlotSink<S> potentials{&sys.ldlt, hs.data(), hs.data() + hs.size()};
+  const S e = evalPotentials(x_.data(), &sys, sys.grad.data(), &potentials);
+  assert(potentials.next == potentials.end && "SlotSink: fewer adds than recorded");
+  const auto& cs = sys.constraint_slots;
+  detail::SlotSink<S> constraints{&sys.ldlt, cs.data(), cs.data() + cs.size()};
+  evalConstraints(x_.data(), sys, sys.cval.data(), &constraints, ch, lambda_.data(), &constraints);
+  assert(constraints.next == constraints.end && "SlotSink: fewer adds than recorded");
+  return e;
 }
 
 template <class S, int QX, int QY>

@@ -54,6 +54,7 @@ std::size_t BookSim<S, QX, QY>::stateBytes() const {
     bytes += s.rows.capacity() * sizeof(Row) + s.free_nodes.capacity() * sizeof(std::int16_t);
     bytes += (s.rhs.capacity() + s.grad.capacity() + s.cval.capacity() + s.mu.capacity()) * sizeof(S);
     bytes += std::size_t(s.ldlt.envelopeSize()) * 2 * sizeof(S) + std::size_t(s.ldlt.size()) * 48;
+    bytes += (s.hessian_slots.capacity() + s.constraint_slots.capacity()) * sizeof(std::int32_t);
   }
   return bytes;
 }
@@ -106,18 +107,14 @@ void BookSim<S, QX, QY>::denseBlocks(Eigen::MatrixXd& h, Eigen::MatrixXd& j, con
 }
 
 template <class S, int QX, int QY>
-void BookSim<S, QX, QY>::assembleStepSystem(std::vector<double>& rhs) {
+void BookSim<S, QX, QY>::assembleStepSystem(std::vector<double>& rhs, Assembly how) {
   System& sys = cur();
   const auto prev = xprev_, pred = xpred_;
   for (std::int16_t n : sys.free_nodes) {
     xprev_[n] = x_[n];
     xpred_[n] = x_[n] + h_ * vel_[n];
   }
-  detail::SolverSink<S> sink{&sys.ldlt};
-  sys.ldlt.setZero();
-  std::fill(sys.grad.begin(), sys.grad.end(), S(0));
-  evalPotentials(x_.data(), &sys, sys.grad.data(), &sink);
-  evalConstraints(x_.data(), sys, sys.cval.data(), &sink, p_.constraint_hessian, lambda_.data(), &sink);
+  assembleNewtonSystem(sys, how);
   const int np = sys.nprimal, nr = int(sys.rows.size());
   rhs.assign(np + nr, 0.0);
   for (int i = 0; i < np; ++i) rhs[i] = -double(sys.grad[i]);

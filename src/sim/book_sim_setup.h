@@ -355,6 +355,7 @@ void BookSim<S, QX, QY>::buildSystem(System& sys, bool with_page) {
   evalConstraints(x_.data(), sys, scratch_c.data(), &sink, p_.constraint_hessian, zero_l.data(),
                   &sink);
   sys.ldlt.analyze(pattern);
+  recordSlots(sys);
   sys.rhs.assign(pattern.n, 0);
   sys.grad.assign(sys.nprimal, 0);
   sys.cval.assign(sys.rows.size(), 0);

@@ -38,14 +38,9 @@ StepInfo BookSim<S, QX, QY>::step() {
   }
   xtrial_ = x_;  // fixed nodes (a clamp) take part in the trial energies as they are
   keepGrabTargetsOutOfBlocks();
-  detail::SolverSink<S> sink{&sys.ldlt};
-  const bool ch = p_.constraint_hessian;
   for (int it = 0; it < p_.newton_iterations; ++it) {
     const auto t0 = clock::now();
-    sys.ldlt.setZero();
-    std::fill(sys.grad.begin(), sys.grad.end(), S(0));
-    const S e0 = evalPotentials(x_.data(), &sys, sys.grad.data(), &sink);
-    evalConstraints(x_.data(), sys, sys.cval.data(), &sink, ch, lambda_.data(), &sink);
+    const S e0 = assembleNewtonSystem(sys, Assembly::Slots);
     for (int i = 0; i < np; ++i) sys.rhs[i] = -sys.grad[i];
     for (int r = 0; r < nr; ++r) sys.rhs[np + r] = -sys.cval[r];
     const auto t1 = clock::now();

@@ -269,6 +269,8 @@ void SkylineLdlt<Scalar>::analyze(const KktPattern& pattern, const std::vector<i
     panel_start_[b + 1] = panel_start_[b] + static_cast<std::int64_t>(columns) * kB;
   }
   const std::int64_t stored = panel_start_[num_blocks_];
+  if (stored > std::numeric_limits<std::int32_t>::max())  // slot() hands out 32-bit offsets
+    throw std::invalid_argument("SkylineLdlt::analyze: envelope too large");
 
   // Flops as the kernel runs them.
   double flops = 0.0;
@@ -320,6 +322,17 @@ void SkylineLdlt<Scalar>::add(int i, int j, Scalar v) {
   const std::int64_t at = offset(r, c);
   assert(in_pattern_[at] && "SkylineLdlt::add: entry outside the pattern");
   values_[at] += v;
+}
+
+template <class Scalar>
+std::int32_t SkylineLdlt<Scalar>::slot(int i, int j) const {
+  if (i < 0 || j < 0 || i >= n_ || j >= n_)
+    throw std::invalid_argument("SkylineLdlt::slot: index out of range");
+  int r = perm_[i], c = perm_[j];
+  if (r < c) std::swap(r, c);
+  if (c < block_first_[r / kB] || !in_pattern_[offset(r, c)])
+    throw std::invalid_argument("SkylineLdlt::slot: entry outside the pattern");
+  return static_cast<std::int32_t>(offset(r, c));
 }
 
 template <class Scalar>

@@ -197,6 +197,55 @@ TYPED_TEST(SkylineTyped, RefactorAccumulateMultiply) {
   }
 }
 
+// addAt(slot(i, j), v) is add(i, j, v): the same values bit for bit, in either triangle, on the
+// grid-shaped KKT system; and slot() refuses what add() may not be given.
+TYPED_TEST(SkylineTyped, SlotsAddLikeLookups) {
+  using Scalar = TypeParam;
+  const test::GridKkt g = test::gridKkt();
+  const KktSystem& s = g.system;
+  SkylineLdlt<Scalar> by_add, by_slot;
+  by_add.analyze(s.pattern);
+  by_slot.analyze(s.pattern);
+  std::vector<std::int32_t> slots;
+  for (const auto& e : s.entries) {
+    EXPECT_EQ(by_slot.slot(e.i, e.j), by_slot.slot(e.j, e.i));
+    slots.push_back(by_slot.slot(e.i, e.j));
+  }
+  by_add.setZero();
+  by_slot.setZero();
+  for (std::size_t k = 0; k < s.entries.size(); ++k) {
+    by_add.add(s.entries[k].i, s.entries[k].j, static_cast<Scalar>(s.entries[k].v));
+    by_slot.addAt(slots[k], static_cast<Scalar>(s.entries[k].v));
+  }
+  std::vector<KktEntry> a, b;
+  by_add.exportLower(a);
+  by_slot.exportLower(b);
+  ASSERT_EQ(a.size(), b.size());
+  int nonzero = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].row, b[k].row);
+    EXPECT_EQ(a[k].col, b[k].col);
+    EXPECT_EQ(a[k].value, b[k].value) << "(" << a[k].row << ", " << a[k].col << ")";
+    nonzero += a[k].value != 0.0;
+  }
+  EXPECT_GT(nonzero, s.pattern.n);
+  EXPECT_THROW(static_cast<void>(by_slot.slot(-1, 0)), std::invalid_argument);
+  EXPECT_THROW(static_cast<void>(by_slot.slot(0, s.pattern.n)), std::invalid_argument);
+}
+
+TEST(SkylineLdlt, SlotOutsideThePatternThrows) {
+  KktPattern p;  // 0-1 coupled, 2 alone: (2, 0) and (2, 1) are stored (one block of 8 rows), not in the pattern
+  p.n = 3;
+  p.num_primal = 3;
+  p.entries = {{0, 1}};
+  SkylineLdlt<float> solver;
+  solver.analyze(p, test::identity(3));
+  EXPECT_GE(solver.slot(1, 0), 0);
+  EXPECT_GE(solver.slot(2, 2), 0);
+  EXPECT_THROW(static_cast<void>(solver.slot(2, 0)), std::invalid_argument);
+  EXPECT_THROW(static_cast<void>(solver.slot(1, 2)), std::invalid_argument);
+}
+
 // A badly scaled system (rows differing by 1e6): equilibration keeps the float solve accurate.
 TYPED_TEST(SkylineTyped, BadlyScaled) {
   using Scalar = TypeParam;
