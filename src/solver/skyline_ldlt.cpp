@@ -336,6 +336,11 @@ std::int32_t SkylineLdlt<Scalar>::slot(int i, int j) const {
 }
 
 template <class Scalar>
+void SkylineLdlt<Scalar>::addAt(std::int32_t slot, Scalar v) {
+  values_[static_cast<std::size_t>(slot)] += v;
+}
+
+template <class Scalar>
 void SkylineLdlt<Scalar>::exportLower(std::vector<KktEntry>& out) const {
   for (int r = 0; r < n_; ++r)
     for (int c = block_first_[r / kB]; c <= r; ++c) {

@@ -50,9 +50,11 @@ class SkylineLdlt {
   // Assembly without lookups: slot(i, j) is where add(i, j, .) writes (start-up: it throws
   // std::invalid_argument for an entry outside the pattern); addAt(slot(i, j), v) is add(i, j, v)
   // without the permutation and the envelope arithmetic, for a caller that keeps the slots of
-  // its fixed sequence of adds (the frame path).
+  // its fixed sequence of adds (the frame path). Out of line on purpose, as add(): inlined into
+  // the caller, GCC (C++ contracts by default) fuses the caller's last multiply with this add
+  // into an FMA on FMA targets, and the sums no longer round as add()'s do.
   std::int32_t slot(int i, int j) const;
-  void addAt(std::int32_t slot, Scalar v) { values_[static_cast<std::size_t>(slot)] += v; }
+  void addAt(std::int32_t slot, Scalar v);
 
   // Factors A + diag(0 on primal, -eps on constraint rows), equilibrated. Checks the inertia
   // (negative pivots must equal the number of constraint rows); when it is wrong or a pivot is
