@@ -74,7 +74,8 @@ file(GLOB folio_bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/b
 add_executable(folio-bench tools/folio_bench_main.cpp ${folio_bench_srcs})
 target_link_libraries(folio-bench PRIVATE folio_input folio_turn folio_sim folio_warnings)
 target_compile_definitions(folio-bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_sources(folio-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
+target_sources(folio-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter_wrap.cpp)
 target_include_directories(folio-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(folio-bench PRIVATE FOLIO_ALLOC_COUNTER_WRAPS_MALLOC)
 target_link_options(folio-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
