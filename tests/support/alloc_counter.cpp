@@ -1,5 +1,8 @@
 // Counting replacements of the global allocation functions, so a test can assert that a frame path
 // (solver calls, the simulation step, mesh update, rendering) never allocates.
+// With alloc_counter_wrap.cpp (malloc/calloc/realloc wrapped at link time) operator new, which
+// calls malloc, counts twice; a binary that reports how many allocations a step makes
+// (folio-bench) defines FOLIO_ALLOC_COUNTER_WRAPS_MALLOC so that malloc alone counts them.
 #include "support/alloc_counter.h"
 
 #include <atomic>
@@ -11,13 +14,15 @@ namespace {
 std::atomic<long> g_allocations{0};
 
 void* allocate(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+#ifndef FOLIO_ALLOC_COUNTER_WRAPS_MALLOC
+  countAllocation();
+#endif
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
 
 void* allocateAligned(std::size_t size, std::size_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  countAllocation();  // aligned_alloc is not wrapped
   if (align < sizeof(void*)) align = sizeof(void*);
   const std::size_t rounded = (size + align - 1) / align * align;
   if (void* p = std::aligned_alloc(align, rounded == 0 ? align : rounded)) return p;
