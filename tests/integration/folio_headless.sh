@@ -7,7 +7,10 @@ w=${FOLIO_WORK_DIR:-$(mktemp -d)}
 src=$FOLIO_SOURCE_DIR
 run() { ${FOLIO_EMULATOR:-} "$FOLIO" "$@"; }
 # Reading positions go to the scratch directory, never the user's ~/.local/state.
+# Fresh each run: the turns below advance the saved position, and a work directory reused by
+# earlier runs would open at the book's end, where a forward turn turns nothing.
 export STATE_DIRECTORY=$w/state
+rm -rf "$STATE_DIRECTORY"
 
 rm -rf "$w/frames" "$w/sheet.png"
 out=$(run --book "$src/assets/sample" --headless --gesture "$src/assets/sample/tour.gesture" \
