@@ -136,25 +136,18 @@ ImageInfo probeJpeg(const std::string& path) {
 }
 
 Image loadJpeg(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  Image out;
-  loadJpegInto(path, bytes, out);
-  return out;
-}
-
-void loadJpegInto(const std::string& path, const std::vector<std::uint8_t>& bytes, Image& out) {
-  JpegContext c{};  // on the stack: a decode allocates nothing of folio's own
+  auto c = std::make_unique<JpegContext>();
   JpegHeader h{};
-  const int rc = readJpegHeader(&c, nullptr, bytes.data(), bytes.size(), &h);
-  headerOrThrow(path, rc, c, h);
+  const int rc = readJpegHeader(c.get(), nullptr, bytes.data(), bytes.size(), &h);
+  headerOrThrow(path, rc, *c, h);
   checkSize(path, h.width, h.height, h.channels);
-  out.width = h.width;
-  out.height = h.height;
-  out.channels = h.channels;
-  out.pixels.resize(std::size_t(h.width) * h.height * h.channels);
-  if (decodeJpeg(&c, bytes.data(), bytes.size(), h.channels, out.pixels.data(),
+  Image out{h.width, h.height, h.channels,
+            std::vector<std::uint8_t>(std::size_t(h.width) * h.height * h.channels)};
+  if (decodeJpeg(c.get(), bytes.data(), bytes.size(), h.channels, out.pixels.data(),
                  out.pixels.size()) != 0) {
-    throw InputError(path, 0, std::string("corrupt or truncated JPEG (libjpeg: ") + c.message + ")");
+    throw InputError(path, 0, std::string("corrupt or truncated JPEG (libjpeg: ") + c->message + ")");
   }
+  return out;
 }
 
 }  // namespace folio::image_detail
