@@ -31,6 +31,7 @@ void* allocateAligned(std::size_t size, std::size_t align) {
 }  // namespace
 
 long allocationCount() { return g_allocations.load(std::memory_order_relaxed); }
+void countAllocation() { g_allocations.fetch_add(1, std::memory_order_relaxed); }
 
 }  // namespace folio::test
 

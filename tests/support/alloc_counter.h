@@ -4,4 +4,6 @@
 // allocation" compiles it in: see tests/CMakeLists.txt and tests/unit/<folder>/CMakeLists.txt).
 namespace folio::test {
 long allocationCount();
+// One more allocation (alloc_counter_wrap.cpp: a malloc/calloc/realloc of folio's own code).
+void countAllocation();
 }
