@@ -53,7 +53,7 @@
 #   SYSTEM_LIMIT=1500           seconds for the whole system test (its own steps have their own limits)
 #   FOLIO_ALLOW_SKIP=0          1: a skipped test (missing dependency) is not a failure (partial runs)
 #   Time limits in seconds (each command is killed with SIGKILL when over):
-#   CONFIGURE_LIMIT=300 BUILD_LIMIT=1200 TEST_LIMIT=1200 DEPS_LIMIT=900
+#   CONFIGURE_LIMIT=300 BUILD_LIMIT=1200 TEST_LIMIT=1200 ARMHF_TEST_LIMIT=1800 DEPS_LIMIT=900
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -78,6 +78,7 @@ ALLOW_SKIP=${FOLIO_ALLOW_SKIP:-0}
 CONFIGURE_LIMIT=${CONFIGURE_LIMIT:-300}
 BUILD_LIMIT=${BUILD_LIMIT:-1200}
 TEST_LIMIT=${TEST_LIMIT:-1200}
+ARMHF_TEST_LIMIT=${ARMHF_TEST_LIMIT:-1800}
 DEPS_LIMIT=${DEPS_LIMIT:-900}
 SYSTEM_LIMIT=${SYSTEM_LIMIT:-1500}
 
@@ -236,7 +237,8 @@ fi
 
 if stage_enabled armhf; then
   if [ "$ARMHF_TESTS" = 1 ]; then
-    build_stage armhf test --no-tests=error "${armhf_filter[@]}"
+    # qemu-arm without NEON is the slowest emulation here: its tests get ARMHF_TEST_LIMIT.
+    TEST_LIMIT=$ARMHF_TEST_LIMIT build_stage armhf test --no-tests=error "${armhf_filter[@]}"
     # The NEON build registers only the solver and simulation tests (FOLIO_TESTS_ONLY).
     [ "$ARMHF_NEON" != 1 ] || build_stage armhf-neon test --no-tests=error -E "$ARMHF_NEON_EXCLUDE"
   else
