@@ -88,7 +88,7 @@ TEST_P(BookSizes, MidTurnShowsTheSideFacingTheCamera) {
   const float front_sign = sideNormal().y() > 0.0f ? 1.0f : -1.0f;
   int checked = 0, fronts = 0;
   // s = 0.85, not 0.75: at 0.75 the page is within ~6 degrees of edge-on to the camera and its
-  // centre pixel may be the block behind it (it was, once the free edges got their bending term).
+  // centre pixel may be the block behind it (it was with the free-edge bending term, branch physics).
   for (double s : {0.25, 0.85}) {
     b.turn(s, 40);
     b.draw();
