@@ -48,9 +48,15 @@ void checkTurnFrames(double float_bound, double target, int refinements) {
       // dependent, so the matrix is singular up to round-off and the floor is how consistent the
       // float-evaluated right-hand side is: 3e-13 on x86-64, 2.5e-9 in the NEON armhf build
       // (refinement leaves that unchanged: the system is inconsistent, not badly solved).
-      const Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
-      Eigen::VectorXd xd = lu.solve(bv);
-      xd += lu.solve(bv - a * xd);
+      // Frame 0 takes the rank-revealing full-pivoting LU; the others are regular and partial
+      // pivoting (blocked, several times faster under emulation) is the standard reference.
+      auto denseSolve = [&](const auto& lu) {
+        Eigen::VectorXd y = lu.solve(bv);
+        y += lu.solve(bv - a * y);
+        return y;
+      };
+      const Eigen::VectorXd xd = f == 0 ? denseSolve(Eigen::FullPivLU<Eigen::MatrixXd>(a))
+                                        : denseSolve(Eigen::PartialPivLU<Eigen::MatrixXd>(a));
       const double res_dense = (a * xd - bv).norm() / bv.norm();
       EXPECT_LE(res_dense, f == 0 ? 1e-8 : 1e-9) << "frame " << f;
       // The primal step itself: the KKT matrix is nearly singular where DOG rows are nearly
