@@ -8,7 +8,11 @@
 #            only the solver and simulation unit tests are built and run, on a Cortex-A7)
 #   fuzz     configure + build + ctest, preset fuzz (clang libFuzzer targets, 20 s each)
 #   system   tests/system/run.sh: an emulated arm64 device (qemu-system-aarch64) boots, installs
-#            folio's arm64 .deb (from the aarch64 stage's build) and is driven by touch
+#            folio's arm64 .deb (from the aarch64 stage's build) and is driven by touch. It starts
+#            in the background as soon as the aarch64 stage is done and runs beside the armhf and
+#            fuzz stages (SYSTEM_OVERLAP): the device uses about one core, mostly waiting on its
+#            own emulated clock, and the stages beside it run under `nice -n 19` meanwhile, so it
+#            keeps that core (its steps have real-time limits). Its lines are printed when it ends.
 # Every stage runs even if an earlier one failed; the exit status is non-zero if any stage failed.
 # The last line is "N passed, N failed": ctest results summed over the stages, where a step that
 # failed without producing ctest results (configure, build, a ctest run killed by its time limit)
@@ -51,6 +55,8 @@
 #                               the other integration scripts. ARMHF_EXCLUDE='^$' adds nothing.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
 #   SYSTEM_LIMIT=1500           seconds for the whole system test (its own steps have their own limits)
+#   SYSTEM_OVERLAP=1            0: the system stage runs last, alone (as before; a stage's time is then
+#                               its own, not shared)
 #   FOLIO_ALLOW_SKIP=0          1: a skipped test (missing dependency) is not a failure (partial runs)
 #   Time limits in seconds (each command is killed with SIGKILL when over):
 #   CONFIGURE_LIMIT=300 BUILD_LIMIT=1200 TEST_LIMIT=1200 ARMHF_TEST_LIMIT=1800 DEPS_LIMIT=900
@@ -81,6 +87,9 @@ TEST_LIMIT=${TEST_LIMIT:-1200}
 ARMHF_TEST_LIMIT=${ARMHF_TEST_LIMIT:-1800}
 DEPS_LIMIT=${DEPS_LIMIT:-900}
 SYSTEM_LIMIT=${SYSTEM_LIMIT:-1500}
+SYSTEM_OVERLAP=${SYSTEM_OVERLAP:-1}
+# Commands of the stages that run beside the background system stage get this prefix.
+NICE=()
 
 LOGDIR=$ROOT/build/logs
 mkdir -p "$LOGDIR"
@@ -116,7 +125,7 @@ run_step() {
   local limit=$1 log=$2; shift 2
   echo "+ $*" | tee -a "$log"
   local t0=$SECONDS
-  timeout -s KILL "$limit" "$@" </dev/null 2>&1 | tee -a "$log"
+  timeout -s KILL "$limit" "${NICE[@]}" "$@" </dev/null 2>&1 | tee -a "$log"
   local rc=${PIPESTATUS[0]} dt=$((SECONDS - t0))
   if [ "$rc" -eq 137 ] || [ "$rc" -eq 124 ]; then
     if [ "$dt" -ge "$limit" ]; then
@@ -235,6 +244,41 @@ if stage_enabled aarch64; then
   fi
 fi
 
+# system_stage_run: the system test itself, output to its log (and the terminal when in front).
+system_stage_run() {
+  run_step "$SYSTEM_LIMIT" "$LOGDIR/system.log" bash tests/system/run.sh
+}
+
+# system_stage_finish RC START NOTE: counts the system test's "system: N passed, N failed" line.
+system_stage_finish() {
+  local rc=$1 start=$2 note=${3:-} line
+  line=$(grep -E '^system: [0-9]+ passed, [0-9]+ failed' "$LOGDIR/system.log" | tail -n1)
+  if [ -n "$line" ]; then
+    stage_passed=$(sed -E 's/^system: ([0-9]+) passed.*/\1/' <<<"$line")
+    stage_failed=$(sed -E 's/.* ([0-9]+) failed.*/\1/' <<<"$line")
+  fi
+  if [ "$rc" -ne 0 ] && [ "$stage_failed" -eq 0 ]; then stage_failed=1; fi
+  if [ "$rc" -eq 0 ] && [ "$stage_failed" -eq 0 ] && [ -n "$line" ]; then
+    finish_stage system PASS "$start" "$note"
+  else
+    finish_stage system FAIL "$start" "exit $rc${note:+, $note}"
+  fi
+}
+
+# The system test prints one line per scenario step and ends with "system: N passed, N failed"
+# (a step it could not run, a missing qemu or package among them, is a failed step). It needs
+# only the aarch64 build, so by default it starts in the background here, beside the armhf and
+# fuzz stages, which are niced meanwhile.
+system_pid=""
+if stage_enabled system && [ "$SYSTEM_OVERLAP" = 1 ]; then
+  system_epoch=$(date +%s)
+  banner "stage system: tests/system/run.sh, in the background beside the next stages (log build/logs/system.log)   ($(date +%T))"
+  : >"$LOGDIR/system.log"
+  ( system_stage_run >/dev/null; echo "$? $(date +%s)" >"$LOGDIR/.system.rc" ) &
+  system_pid=$!
+  NICE=(nice -n 19)
+fi
+
 if stage_enabled armhf; then
   if [ "$ARMHF_TESTS" = 1 ]; then
     # qemu-arm without NEON is the slowest emulation here: its tests get ARMHF_TEST_LIMIT.
@@ -251,24 +295,25 @@ if stage_enabled fuzz; then
 fi
 
 if stage_enabled system; then
-  # The system test prints one line per scenario step and ends with "system: N passed, N failed"
-  # (a step it could not run, a missing qemu or package among them, is a failed step).
-  start=$SECONDS; stage_passed=0; stage_failed=0; stage_skipped=0; cpu_now; stage_cpu0=$CPU_NOW
-  banner "stage system: tests/system/run.sh   ($(date +%T))"
-  log=$LOGDIR/system.log
-  : >"$log"
-  run_step "$SYSTEM_LIMIT" "$log" bash tests/system/run.sh
-  rc=$?
-  line=$(grep -E '^system: [0-9]+ passed, [0-9]+ failed' "$log" | tail -n1)
-  if [ -n "$line" ]; then
-    stage_passed=$(sed -E 's/^system: ([0-9]+) passed.*/\1/' <<<"$line")
-    stage_failed=$(sed -E 's/.* ([0-9]+) failed.*/\1/' <<<"$line")
-  fi
-  if [ "$rc" -ne 0 ] && [ "$stage_failed" -eq 0 ]; then stage_failed=1; fi
-  if [ "$rc" -eq 0 ] && [ "$stage_failed" -eq 0 ] && [ -n "$line" ]; then
-    finish_stage system PASS "$start"
+  stage_passed=0; stage_failed=0; stage_skipped=0
+  if [ -n "$system_pid" ]; then
+    NICE=()
+    echo
+    echo "== waiting for the background system stage ($(date +%T))"
+    cpu_now; stage_cpu0=$CPU_NOW
+    wait "$system_pid"
+    read -r rc system_end <"$LOGDIR/.system.rc" || { rc=1; system_end=$(date +%s); }
+    banner "stage system: its lines (it ran beside the armhf and fuzz stages)"
+    grep -E '^(system|build-guest):' "$LOGDIR/system.log"
+    [ "$rc" -eq 0 ] || { echo "-- the end of build/logs/system.log:"; tail -n 30 "$LOGDIR/system.log"; }
+    # Its time is from its start to its own end, not to this wait.
+    system_stage_finish "$rc" "$((SECONDS - (system_end - system_epoch)))" "beside armhf and fuzz"
   else
-    finish_stage system FAIL "$start" "exit $rc"
+    start=$SECONDS; cpu_now; stage_cpu0=$CPU_NOW
+    banner "stage system: tests/system/run.sh   ($(date +%T))"
+    : >"$LOGDIR/system.log"
+    system_stage_run
+    system_stage_finish $? "$start"
   fi
 fi
 
