@@ -4,14 +4,16 @@
 #   scripts/install-deps.sh cross   host + aarch64/armhf cross compilers, multiarch libs, qemu-user
 #   scripts/install-deps.sh system  cross + what the emulated device needs (tests/system/):
 #                                   qemu-system-arm, cpio, kmod, mkfs.ext4, mkfs.vfat
+#   scripts/install-deps.sh device  cross + what scripts/device-cost.sh needs: llvm (llvm-mca,
+#                                   llvm-objdump, llvm-nm), valgrind, gcc (the TCG plugin), python3
 # Idempotent: packages already present are skipped quickly. Needs root (or sudo) and Debian apt.
 # Note: installing :arm64/:armhf library packages that depend on libc6 (Multi-Arch: same) makes apt
 # upgrade the host's libc6 to the same version, if the installed one is older than the archive's.
 set -euo pipefail
 mode=${1:-cross}
 case "$mode" in
-  host|cross|system) ;;
-  *) echo "usage: $0 host|cross|system" >&2; exit 2 ;;
+  host|cross|system|device) ;;
+  *) echo "usage: $0 host|cross|system|device" >&2; exit 2 ;;
 esac
 
 host_pkgs=(cmake ninja-build pkg-config g++ clang libclang-rt-14-dev libeigen3-dev libgtest-dev
@@ -25,10 +27,14 @@ cross_libs=(libgtest-dev libdrm-dev libgbm-dev libegl-dev libgles-dev libpng-dev
 cross_pkgs=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user qemu-user-static
             "${cross_libs[@]/%/:arm64}" "${cross_libs[@]/%/:armhf}")
 system_pkgs=(qemu-system-arm cpio kmod e2fsprogs dosfstools python3)
+device_pkgs=(llvm valgrind gcc python3 binutils-aarch64-linux-gnu binutils-arm-linux-gnueabihf)
 # Commands the build and test scripts call; checked after installing.
 host_cmds=(cmake ninja pkg-config g++ clang++ timeout systemd-analyze cpack dpkg-deb)
-cross_cmds=(aarch64-linux-gnu-g++ arm-linux-gnueabihf-g++ qemu-aarch64-static qemu-arm-static)
+# qemu-aarch64 / qemu-arm (qemu-user, dynamically linked) load TCG plugins; the -static ones cannot.
+cross_cmds=(aarch64-linux-gnu-g++ arm-linux-gnueabihf-g++ qemu-aarch64-static qemu-arm-static qemu-aarch64
+            qemu-arm aarch64-linux-gnu-as arm-linux-gnueabihf-as)
 system_cmds=(qemu-system-aarch64 cpio depmod modprobe mkfs.ext4 mkfs.vfat python3)
+device_cmds=(llvm-mca llvm-objdump llvm-nm valgrind gcc python3)
 
 need=()
 missing() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q 'install ok installed' || need+=("$1"); }
@@ -41,6 +47,9 @@ check_cmds() {
   fi
   if [ "$mode" = system ]; then
     for c in "${system_cmds[@]}"; do command -v "$c" >/dev/null || PATH=$PATH:/usr/sbin:/sbin command -v "$c" >/dev/null || bad+=("$c"); done
+  fi
+  if [ "$mode" = device ]; then
+    for c in "${device_cmds[@]}"; do command -v "$c" >/dev/null || bad+=("$c"); done
   fi
   if [ ${#bad[@]} -ne 0 ]; then
     echo "install-deps: ERROR: still missing after install: ${bad[*]}" >&2
@@ -68,6 +77,9 @@ if [ "$mode" != host ]; then
 fi
 if [ "$mode" = system ]; then
   for p in "${system_pkgs[@]}"; do missing "$p"; done
+fi
+if [ "$mode" = device ]; then
+  for p in "${device_pkgs[@]}"; do missing "$p"; done
 fi
 
 if [ ${#need[@]} -eq 0 ]; then

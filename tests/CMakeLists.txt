@@ -70,6 +70,9 @@ if(FOLIO_TESTS_ONLY)
   return()
 endif()
 
+# The instruction-counting TCG plugin of scripts/device-cost.sh, checked on a loop of known length.
+add_subdirectory(device_cost)
+
 # gles_probe: exact floor/fract/mod/conversions on this GLES2 (docs/armhf-llvmpipe.md).
 add_subdirectory(gles_probe)
 

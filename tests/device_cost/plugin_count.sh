@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# plugin_count.sh PLUGIN.so ARCH AS LD QEMU   (ARCH: aarch64 | armhf | armhf-thumb)
+# A loop of known length: 1 instruction before it, 3 per iteration (add, subs, branch), 3 after it
+# (the exit system call). Under qemu-user with the plugin, N iterations must count exactly
+# 3 N + 4 instructions and 2N exactly 6 N + 4: the difference of the two runs is what
+# scripts/device-cost.sh divides into one step, so it must be exact.
+set -euo pipefail
+plugin=$1 arch=$2 as=$3 ld=$4 qemu=$5
+N=${INSN_COUNT_N:-100000}
+prog() {  # prog ITERATIONS FILE
+  case $arch in
+    aarch64) cat <<ASM
+  .global _start
+_start: ldr x0, =$1
+1: add x1, x1, #3
+  subs x0, x0, #1
+  b.ne 1b
+  mov x0, #0
+  mov x8, #93
+  svc #0
+ASM
+    ;;
+    armhf|armhf-thumb) cat <<ASM
+  .syntax unified
+  $([ $arch = armhf-thumb ] && echo ".thumb" || echo ".arm")
+  .global _start
+  $([ $arch = armhf-thumb ] && echo ".thumb_func")
+_start: ldr r0, =$1
+1: add r1, r1, #3
+  subs r0, r0, #1
+  bne 1b
+  mov r0, #0
+  mov r7, #1
+  svc #0
+ASM
+    ;;
+    *) echo "plugin_count: unknown arch $arch" >&2; exit 2 ;;
+  esac > $2.S
+  "$as" -o $2.o $2.S
+  "$ld" -o $2 $2.o
+}
+count() {  # count PROGRAM -> the plugin's total
+  rm -f $1.txt
+  timeout -s KILL 60 "$qemu" -plugin "$plugin",out=$1.txt ./$1 || { echo "FAIL: $qemu -plugin ... $1 failed" >&2; exit 1; }
+  awk '/^insns / {print $2}' $1.txt
+}
+prog $N loop1
+prog $((2 * N)) loop2
+c1=$(count loop1)
+c2=$(count loop2)
+echo "$arch: $N iterations: $c1 instructions (expected $((3 * N + 4))); $((2 * N)): $c2 (expected $((6 * N + 4)))"
+echo "$arch: difference $((c2 - c1)) (expected $((3 * N)))"
+[ "$c1" = $((3 * N + 4)) ] && [ "$c2" = $((6 * N + 4)) ] || { echo "FAIL: the plugin's count is not exact" >&2; exit 1; }
+echo PASS
