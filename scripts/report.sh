@@ -7,8 +7,9 @@
 # build); peak
 # RSS of folio-sim; the stripped size of the aarch64 release binary (when the cross compiler is
 # installed). Then report/report.md and the README's report section are rewritten.
-# Then the "Device cost" section (scripts/device-cost.sh: aarch64/armhf instruction counts under
-# qemu-user, Cortex-A53/A9 estimates from llvm-mca, x86 callgrind) is added to report/report.md.
+# Then the "Device cost" section (scripts/device-cost.sh: aarch64/armhf/armhf-neon instruction
+# counts under qemu-user, Cortex-A53/A9 estimates from llvm-mca, x86 callgrind) is added to
+# report/report.md and its summary to the README (after the report section).
 #   scripts/report.sh device     only the Device cost section (the rest of report/ stays as it is)
 # Knobs: REPORT_DIR (default report), REPORT_SKIP_AARCH64=1, REPORT_SKIP_CALLGRIND=1,
 # REPORT_SKIP_DEVICE=1 (and scripts/device-cost.sh's own).

@@ -35,6 +35,8 @@ ap.add_argument("--cover", type=float, default=0.95)
 ap.add_argument("--max-blocks", type=int, default=600)
 ap.add_argument("--mca", default="llvm-mca")
 ap.add_argument("--objdump", default="llvm-objdump")
+ap.add_argument("--mattr", default="", help="extra target features for llvm-objdump and llvm-mca, e.g. "
+                "+neon,+vfp4 for the armhf-neon build (LLVM's Cortex-A9 model has neither by default)")
 a = ap.parse_args()
 
 if a.arch == "aarch64":
@@ -71,7 +73,8 @@ in_binary = {v: nd for v, nd in window.items() if base <= v < end}
 ranked = sorted(in_binary.items(), key=lambda kv: -kv[1][0] * kv[1][1])
 
 # The binary's disassembly: address -> (function, instruction text).
-dis = subprocess.run([a.objdump, "-d", "--no-show-raw-insn", "-C", "--triple=" + odtriple, a.binary],
+mattr = ["--mattr=" + a.mattr] if a.mattr else []
+dis = subprocess.run([a.objdump, "-d", "--no-show-raw-insn", "-C", "--triple=" + odtriple] + mattr + [a.binary],
                      check=True, capture_output=True, text=True).stdout
 insn_at, order, func_of = {}, [], {}
 func = "?"
@@ -161,8 +164,8 @@ def run_mca(regions):
 # replace each rejected line by a nop and run again.
 for attempt in range(50):
     src, _ = run_mca(regions)
-    p = subprocess.run([a.mca, "-mtriple=" + mtriple, "-mcpu=" + mcpu, "-iterations=100", "-all-views=false",
-                        "-summary-view"], input="\n".join(src) + "\n", capture_output=True, text=True)
+    p = subprocess.run([a.mca, "-mtriple=" + mtriple, "-mcpu=" + mcpu] + (["-mattr=" + a.mattr] if a.mattr else [])
+                       + ["-iterations=100", "-all-views=false", "-summary-view"], input="\n".join(src) + "\n", capture_output=True, text=True)
     bad = [int(m.group(1)) for m in re.finditer(r"<stdin>:(\d+):\d+: error", p.stderr)]
     if p.returncode == 0 and not bad:
         break
@@ -212,6 +215,7 @@ for r, cyc in zip(regions, cycles):
 top = sorted(per_func.items(), key=lambda kv: -kv[1][1])[:6]
 print(json.dumps({
     "cpu": mcpu,
+    "mattr": a.mattr,
     "cpi": wc / wi,
     "coverage": wi / total_window if total_window else 0.0,
     "in_binary_share": sum(n * c for n, c in in_binary.values()) / total_window if total_window else 0.0,
