@@ -44,11 +44,12 @@
 #                               emulated core or llvmpipe computes floor(x) == x: the armhf toolchain
 #                               gives it one (toolchains/qemu-arm-root.cmake, docs/armhf-llvmpipe.md).
 #                               CROSS_EXCLUDE='^$' runs everything.
-#   ARMHF_EXCLUDE=REGEX         ctest -E for the armhf run on top of CROSS_EXCLUDE. Default: three
+#   ARMHF_EXCLUDE=REGEX         ctest -E for the armhf run on top of CROSS_EXCLUDE. Default: the
 #                               scripts that drive the whole binary and together took 11 min under
 #                               qemu-arm here (machine loaded; folio_headless, the 363-frame tour through llvmpipe;
 #                               bench_smoke, the bench's output format; idle, the rest loop's
-#                               poll), which the 45-minute budget cannot hold twice. They run on the
+#                               poll), which the 45-minute budget cannot hold twice (bench_smoke is
+#                               not even registered: the armhf preset does not build folio-bench). They run on the
 #                               host and under qemu-aarch64; what differs on armhf (the FPU, the
 #                               32-bit ABI: time_t in input_event, size_t in book files, llvmpipe's
 #                               ARM32 JIT) is covered there by the unit tests, which all run, and

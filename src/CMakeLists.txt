@@ -69,14 +69,18 @@ if(TARGET folio_image)
 endif()
 
 # folio-bench: the error-against-run-time report (scripts/report.sh). It counts heap allocations
-# with the tests' counter, wrapping malloc/calloc/realloc at link time.
-file(GLOB folio_bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/*.cpp)
-add_executable(folio-bench tools/folio_bench_main.cpp ${folio_bench_srcs})
-target_link_libraries(folio-bench PRIVATE folio_input folio_turn folio_sim folio_warnings)
-target_compile_definitions(folio-bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_sources(folio-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
-  ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter_wrap.cpp)
-target_include_directories(folio-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(folio-bench PRIVATE FOLIO_ALLOC_COUNTER_WRAPS_MALLOC)
-target_link_options(folio-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
-set_target_properties(folio-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# with the tests' counter, wrapping malloc/calloc/realloc at link time. FOLIO_BUILD_BENCH=OFF (the
+# armhf preset: its bench_smoke does not run there, see scripts/test.sh) leaves it out.
+option(FOLIO_BUILD_BENCH "Build folio-bench" ON)
+if(FOLIO_BUILD_BENCH)
+  file(GLOB folio_bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/*.cpp)
+  add_executable(folio-bench tools/folio_bench_main.cpp ${folio_bench_srcs})
+  target_link_libraries(folio-bench PRIVATE folio_input folio_turn folio_sim folio_warnings)
+  target_compile_definitions(folio-bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_sources(folio-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter_wrap.cpp)
+  target_include_directories(folio-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(folio-bench PRIVATE FOLIO_ALLOC_COUNTER_WRAPS_MALLOC)
+  target_link_options(folio-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+  set_target_properties(folio-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

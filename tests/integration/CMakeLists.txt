@@ -83,6 +83,10 @@ foreach(script IN LISTS folio_integration_scripts)
   if(stem STREQUAL "sample_book" AND NOT TARGET folio-typeset)
     continue()
   endif()
+  # Likewise bench_smoke where folio-bench is not built (FOLIO_BUILD_BENCH=OFF).
+  if(stem STREQUAL "bench_smoke" AND NOT TARGET folio-bench)
+    continue()
+  endif()
   folio_integration_test(${stem} ${file})
 endforeach()
 
