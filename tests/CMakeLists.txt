@@ -41,9 +41,18 @@ function(folio_unit_tests folder)
   endif()
   # Discovery runs the binary (under qemu for cross builds) right after it is linked; a hang there
   # is cut off by DISCOVERY_TIMEOUT, a hang in a test by TIMEOUT (CTest kills the process).
+  # COST: ctest -j starts the costly first. A fresh build tree has no timing data, and under
+  # qemu the simulation and GL suites (minutes each) would otherwise start in folder order and
+  # leave one job running alone at the end. Integration scripts have 100.
+  set(cost 0)
+  if(folder MATCHES "^(sim|headless|render|reader)$")
+    set(cost 50)
+  elseif(folder MATCHES "^(solver|mesh|eink)$")
+    set(cost 20)
+  endif()
   gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 120
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES LABELS unit TIMEOUT 600)
+    PROPERTIES LABELS unit TIMEOUT 600 COST ${cost})
 endfunction()
 
 folio_unit_tests(core folio_core)
