@@ -274,7 +274,7 @@ system_pid=""
 if stage_enabled system && [ "$SYSTEM_OVERLAP" = 1 ]; then
   system_epoch=$(date +%s)
   banner "stage system: tests/system/run.sh, in the background beside the next stages (log build/logs/system.log)   ($(date +%T))"
-  : >"$LOGDIR/system.log"
+  : >"$LOGDIR/system.log"; rm -f "$LOGDIR/.system.rc"
   ( system_stage_run >/dev/null; echo "$? $(date +%s)" >"$LOGDIR/.system.rc" ) &
   system_pid=$!
   NICE=(nice -n 19)
