@@ -6,3 +6,15 @@ add_library(folio_headless STATIC headless_display.cpp contact_sheet.cpp)
 target_include_directories(folio_headless PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(folio_headless PUBLIC folio_core folio_image PkgConfig::EGL PkgConfig::GLESV2
   PRIVATE folio_warnings)
+
+# folio-frame-bench: the tour's frame-time distribution on a 400-page book, page decodes in the
+# frame against the decode worker (prints figures; not a test). Counts heap allocations as
+# folio-bench does, by wrapping malloc/calloc/realloc at link time.
+if(TARGET folio_reader)
+  add_executable(folio-frame-bench frame_bench_main.cpp)
+  target_link_libraries(folio-frame-bench PRIVATE folio_headless folio_reader folio_render folio_input
+    folio_book folio_warnings)
+  target_compile_definitions(folio-frame-bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(folio-frame-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+  set_target_properties(folio-frame-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

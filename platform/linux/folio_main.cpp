@@ -253,8 +253,13 @@ int run(const Options& o) {
   ro.page_height = page_h;
   ro.opacity = folder.scene.paper.opacity;
   for (const auto& p : folder.pages)
-    ro.pages.push_back({p.path, p.state == folio::book::PageImage::State::Missing ||
-                                    p.state == folio::book::PageImage::State::Unreadable});
+    ro.pages.push_back({p.path,
+                        p.state == folio::book::PageImage::State::Missing ||
+                            p.state == folio::book::PageImage::State::Unreadable,
+                        p.width, p.height, p.channels});
+  // Live, page images decode on a worker thread (a frame never waits for one); replays decode
+  // in the frame that needs them, so their frames never depend on the machine's load.
+  ro.decode_thread = replay == nullptr;
   ro.shadow_size = 0;  // from the display
   ro.eink = o.eink != "off";
   ro.soft_cover = folder.scene.cover.type == folio::book::CoverType::Soft;

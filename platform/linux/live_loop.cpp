@@ -165,7 +165,7 @@ LoopEnd runLive(reader::FrameLoop& loop, DeviceTouchSource* device, double dt_ms
       more = loop.prefetch();
       if (more && waitOnce(fds, device, 0, stop, refresh) != kNothing) wake = true;
     }
-    if (stop || wake || refresh) continue;
+    if (stop || wake || refresh || loop.busy()) continue;  // busy: a page in view arrived
     if (!rest_announced) {
       rest_announced = true;
       if (at_rest) at_rest();

@@ -42,8 +42,14 @@ File openOrThrow(const std::string& path) {
 }  // namespace
 
 std::vector<std::uint8_t> readFile(const std::string& path) {
-  File f = openOrThrow(path);
   std::vector<std::uint8_t> bytes;
+  readFileInto(path, bytes);
+  return bytes;
+}
+
+void readFileInto(const std::string& path, std::vector<std::uint8_t>& bytes) {
+  File f = openOrThrow(path);
+  bytes.clear();
   std::uint8_t buf[1 << 16];
   for (;;) {
     const std::size_t n = std::fread(buf, 1, sizeof buf, f.get());
@@ -54,7 +60,6 @@ std::vector<std::uint8_t> readFile(const std::string& path) {
   if (std::ferror(f.get())) {  // also a directory: fopen succeeds, fread fails with EISDIR
     throw InputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
   }
-  return bytes;
 }
 
 std::vector<std::uint8_t> readHead(const std::string& path, std::size_t n) {
@@ -95,6 +100,13 @@ Image loadImage(const std::string& path) {
   notAnImage(path, bytes.size());
 }
 
+void loadImageInto(const std::string& path, DecodeScratch& scratch, Image& out) {
+  readFileInto(path, scratch.file);
+  if (isPng(scratch.file)) return loadPngInto(path, scratch.file, out, scratch.wide);
+  if (isJpeg(scratch.file)) return loadJpegInto(path, scratch.file, out);
+  notAnImage(path, scratch.file.size());
+}
+
 ImageInfo probeImage(const std::string& path) {
   const std::vector<std::uint8_t> head = readHead(path, 8);
   if (isPng(head)) return probePng(path);
@@ -104,25 +116,21 @@ ImageInfo probeImage(const std::string& path) {
 
 namespace {
 
-// One output pixel along one axis: the source pixels it reads and their weights (sum 1).
-struct Tap {
-  int first = 0;                // first source index
-  std::vector<float> weights;   // for first, first + 1, ...
-};
-
 // Area filter when shrinking: output pixel i covers [i, i + 1) * src / dst of the source and
 // takes each source pixel by its overlap. Bilinear otherwise: the output pixel's centre mapped
 // into the source, between the two nearest source centres, clamped at the borders.
-std::vector<Tap> taps(int src, int dst) {
-  std::vector<Tap> out(dst);
+void taps(int src, int dst, ResizeScratch::Taps& t) {
+  t.first.resize(std::size_t(dst));
+  t.begin.resize(std::size_t(dst) + 1);
+  t.weights.clear();
   const double scale = double(src) / dst;
   for (int i = 0; i < dst; ++i) {
-    Tap& t = out[i];
+    t.begin[std::size_t(i)] = int(t.weights.size());
     if (dst < src) {
       const double lo = i * scale, hi = (i + 1) * scale;
       const int first = int(std::floor(lo));
       const int last = std::min(src - 1, int(std::ceil(hi)) - 1);
-      t.first = first;
+      t.first[std::size_t(i)] = first;
       for (int s = first; s <= last; ++s) {
         const double overlap = std::min(hi, s + 1.0) - std::max(lo, double(s));
         t.weights.push_back(float(std::max(0.0, overlap) / scale));
@@ -131,51 +139,66 @@ std::vector<Tap> taps(int src, int dst) {
       const double c = std::clamp((i + 0.5) * scale - 0.5, 0.0, double(src - 1));
       const int s0 = std::min(int(std::floor(c)), src - 1);
       const double f = c - s0;
-      t.first = s0;
+      t.first[std::size_t(i)] = s0;
       t.weights.push_back(float(1.0 - f));
       if (s0 + 1 < src) t.weights.push_back(float(f));
     }
   }
-  return out;
+  t.begin[std::size_t(dst)] = int(t.weights.size());
 }
 
 }  // namespace
 
 Image resized(const Image& image, int w, int h) {
+  ResizeScratch scratch;
+  Image result;
+  resizeInto(image, w, h, scratch, result);
+  return result;
+}
+
+void resizeInto(const Image& image, int w, int h, ResizeScratch& scratch, Image& result) {
   if (w < 1 || h < 1 || image.width < 1 || image.height < 1 || image.channels < 1 ||
       image.pixels.size() != std::size_t(image.width) * image.height * image.channels) {
     throw std::invalid_argument("resized: empty or inconsistent image, or target size < 1");
   }
   const int c = image.channels, sw = image.width, sh = image.height;
-  const std::vector<Tap> tx = taps(sw, w), ty = taps(sh, h);
+  taps(sw, w, scratch.x);
+  taps(sh, h, scratch.y);
+  const ResizeScratch::Taps &tx = scratch.x, &ty = scratch.y;
   // Rows first (source height x target width, in float), then columns.
-  std::vector<float> rows(std::size_t(sh) * w * c, 0.0f);
+  std::vector<float>& rows = scratch.rows;
+  rows.assign(std::size_t(sh) * w * c, 0.0f);
   for (int y = 0; y < sh; ++y) {
     const std::uint8_t* in = &image.pixels[std::size_t(y) * sw * c];
     float* out = &rows[std::size_t(y) * w * c];
     for (int x = 0; x < w; ++x) {
-      const Tap& t = tx[x];
-      for (std::size_t k = 0; k < t.weights.size(); ++k) {
-        const std::uint8_t* p = in + std::size_t(t.first + int(k)) * c;
-        for (int ch = 0; ch < c; ++ch) out[x * c + ch] += t.weights[k] * p[ch];
+      const int first = tx.first[std::size_t(x)];
+      for (int k = tx.begin[std::size_t(x)], e = tx.begin[std::size_t(x) + 1]; k < e; ++k) {
+        const float wk = tx.weights[std::size_t(k)];
+        const std::uint8_t* p = in + std::size_t(first + (k - tx.begin[std::size_t(x)])) * c;
+        for (int ch = 0; ch < c; ++ch) out[x * c + ch] += wk * p[ch];
       }
     }
   }
-  Image result{w, h, c, std::vector<std::uint8_t>(std::size_t(w) * h * c)};
-  std::vector<float> acc(std::size_t(w) * c);
+  result.width = w;
+  result.height = h;
+  result.channels = c;
+  result.pixels.resize(std::size_t(w) * h * c);
+  std::vector<float>& acc = scratch.acc;
+  acc.resize(std::size_t(w) * c);
   for (int y = 0; y < h; ++y) {
     std::fill(acc.begin(), acc.end(), 0.0f);
-    const Tap& t = ty[y];
-    for (std::size_t k = 0; k < t.weights.size(); ++k) {
-      const float* r = &rows[std::size_t(t.first + int(k)) * w * c];
-      for (std::size_t i = 0; i < acc.size(); ++i) acc[i] += t.weights[k] * r[i];
+    const int first = ty.first[std::size_t(y)];
+    for (int k = ty.begin[std::size_t(y)], e = ty.begin[std::size_t(y) + 1]; k < e; ++k) {
+      const float wk = ty.weights[std::size_t(k)];
+      const float* r = &rows[std::size_t(first + (k - ty.begin[std::size_t(y)])) * w * c];
+      for (std::size_t i = 0; i < acc.size(); ++i) acc[i] += wk * r[i];
     }
     std::uint8_t* out = &result.pixels[std::size_t(y) * w * c];
     for (std::size_t i = 0; i < acc.size(); ++i) {
       out[i] = std::uint8_t(std::clamp(std::lround(acc[i]), 0l, 255l));
     }
   }
-  return result;
 }
 
 }  // namespace folio

@@ -38,4 +38,28 @@ void writePng(const std::string& path, const Image& image);
 // its size) uses bilinear interpolation between pixel centres, clamped at the edges.
 Image resized(const Image& image, int w, int h);
 
+// The working memory of resizeInto, kept between calls: once it has served the largest page of a
+// book it serves every other page without allocating (the page decoder sizes it at start-up).
+struct ResizeScratch {
+  struct Taps {  // output pixel i reads first[i], first[i] + 1, ... with weights[begin[i]..begin[i+1])
+    std::vector<int> first, begin;
+    std::vector<float> weights;
+  };
+  Taps x, y;
+  std::vector<float> rows, acc;
+};
+
+// resized() into out, reusing out.pixels' and scratch's capacity (the same pixels as resized).
+void resizeInto(const Image& image, int w, int h, ResizeScratch& scratch, Image& out);
+
+// The working memory of loadImageInto: the file's bytes and a 16-bit PNG's wide pixels.
+struct DecodeScratch {
+  std::vector<std::uint8_t> file;
+  std::vector<std::uint16_t> wide;
+};
+
+// loadImage() into out, reusing out.pixels' and scratch's capacity: nothing of folio's own is
+// allocated when they are large enough (libpng and libjpeg allocate inside themselves).
+void loadImageInto(const std::string& path, DecodeScratch& scratch, Image& out);
+
 }  // namespace folio

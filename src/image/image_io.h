@@ -18,6 +18,8 @@ void checkSize(const std::string& path, std::uint64_t w, std::uint64_t h, int ch
 
 // The whole file, or InputError(path) when it is missing, a directory or unreadable.
 std::vector<std::uint8_t> readFile(const std::string& path);
+// The same into bytes (cleared first), within its capacity when the file fits.
+void readFileInto(const std::string& path, std::vector<std::uint8_t>& bytes);
 
 // Up to n leading bytes (fewer for a short file); InputError(path) when it cannot be opened.
 std::vector<std::uint8_t> readHead(const std::string& path, std::size_t n);
@@ -27,7 +29,11 @@ bool isJpeg(const std::vector<std::uint8_t>& head);
 
 ImageInfo probePng(const std::string& path);
 Image loadPng(const std::string& path, const std::vector<std::uint8_t>& bytes);
+// Decodes into out (its capacity reused); wide holds a 16-bit file's pixels on the way.
+void loadPngInto(const std::string& path, const std::vector<std::uint8_t>& bytes, Image& out,
+                 std::vector<std::uint16_t>& wide);
 ImageInfo probeJpeg(const std::string& path);
 Image loadJpeg(const std::string& path, const std::vector<std::uint8_t>& bytes);
+void loadJpegInto(const std::string& path, const std::vector<std::uint8_t>& bytes, Image& out);
 
 }  // namespace folio::image_detail

@@ -136,18 +136,25 @@ ImageInfo probeJpeg(const std::string& path) {
 }
 
 Image loadJpeg(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  auto c = std::make_unique<JpegContext>();
-  JpegHeader h{};
-  const int rc = readJpegHeader(c.get(), nullptr, bytes.data(), bytes.size(), &h);
-  headerOrThrow(path, rc, *c, h);
-  checkSize(path, h.width, h.height, h.channels);
-  Image out{h.width, h.height, h.channels,
-            std::vector<std::uint8_t>(std::size_t(h.width) * h.height * h.channels)};
-  if (decodeJpeg(c.get(), bytes.data(), bytes.size(), h.channels, out.pixels.data(),
-                 out.pixels.size()) != 0) {
-    throw InputError(path, 0, std::string("corrupt or truncated JPEG (libjpeg: ") + c->message + ")");
-  }
+  Image out;
+  loadJpegInto(path, bytes, out);
   return out;
+}
+
+void loadJpegInto(const std::string& path, const std::vector<std::uint8_t>& bytes, Image& out) {
+  JpegContext c{};  // on the stack: a decode allocates nothing of folio's own
+  JpegHeader h{};
+  const int rc = readJpegHeader(&c, nullptr, bytes.data(), bytes.size(), &h);
+  headerOrThrow(path, rc, c, h);
+  checkSize(path, h.width, h.height, h.channels);
+  out.width = h.width;
+  out.height = h.height;
+  out.channels = h.channels;
+  out.pixels.resize(std::size_t(h.width) * h.height * h.channels);
+  if (decodeJpeg(&c, bytes.data(), bytes.size(), h.channels, out.pixels.data(),
+                 out.pixels.size()) != 0) {
+    throw InputError(path, 0, std::string("corrupt or truncated JPEG (libjpeg: ") + c.message + ")");
+  }
 }
 
 }  // namespace folio::image_detail

@@ -62,6 +62,14 @@ ImageInfo probePng(const std::string& path) {
 }
 
 Image loadPng(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  Image out;
+  std::vector<std::uint16_t> wide;
+  loadPngInto(path, bytes, out, wide);
+  return out;
+}
+
+void loadPngInto(const std::string& path, const std::vector<std::uint8_t>& bytes, Image& out,
+                 std::vector<std::uint16_t>& wide) {
   png_image img;
   std::memset(&img, 0, sizeof img);
   img.version = PNG_IMAGE_VERSION;
@@ -70,9 +78,7 @@ Image loadPng(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   }
   const bool narrow = sixteenBitWithoutGamma(bytes);
   img.format = deliveredFormat(img.format) | (narrow ? PNG_FORMAT_FLAG_LINEAR : 0);
-  Image out;
   out.channels = int(PNG_IMAGE_PIXEL_CHANNELS(img.format));
-  std::vector<std::uint16_t> wide;
   try {
     checkSize(path, img.width, img.height, out.channels);
     out.width = int(img.width);
@@ -90,7 +96,7 @@ Image loadPng(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   if (narrow) {
     // The 16-bit "linear" layout has premultiplied alpha; undo it while narrowing to 8 bits.
     const int c = out.channels;
-    for (std::size_t p = 0; p < wide.size(); p += std::size_t(c)) {
+    for (std::size_t p = 0; p < out.pixels.size(); p += std::size_t(c)) {
       const std::uint32_t a = c == 4 ? wide[p + 3] : 65535;
       for (int k = 0; k < c; ++k) {
         std::uint32_t v = wide[p + std::size_t(k)];
@@ -99,7 +105,6 @@ Image loadPng(const std::string& path, const std::vector<std::uint8_t>& bytes) {
       }
     }
   }
-  return out;
 }
 
 }  // namespace image_detail

@@ -55,11 +55,17 @@ FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refr
     renderer_.upload(mesh_);
   }
   const int w = display_.width(), h = display_.height();
-  const Rect damage = first_ ? Rect{0, 0, w, h} : renderer_.damage(mesh_, camera_);
+  // A page in view whose decode finished since the last draw: the whole view again.
+  bool arrived = false;
+  if (!first_ && renderer_.viewIncomplete()) {
+    display_.beginFrame();  // collecting a finished decode uploads it
+    arrived = renderer_.pagesArrived(mesh_);
+  }
+  const Rect damage = first_ || arrived ? Rect{0, 0, w, h} : renderer_.damage(mesh_, camera_);
 
   render::Output output = render::Output::Color;
   if (policy_) {
-    const eink::Update u = policy_->next({r.changed, damage, r.info.merged, refresh});
+    const eink::Update u = policy_->next({r.changed || arrived, damage, r.info.merged, refresh});
     r.drawn = u.draw;
     r.region = u.region;
     output = o_.eink_output;
@@ -83,7 +89,11 @@ FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refr
 
 bool FrameLoop::prefetch() {
   display_.beginFrame();
-  return renderer_.prefetch(mesh_, 1) > 0;
+  if (renderer_.prefetch(mesh_, 1) > 0) return !busy();
+  if (!renderer_.decoding()) return false;
+  // A decode under way: wait a slice for it (the caller checks input between slices).
+  renderer_.waitForDecode(kRestWaitMs);
+  return !busy();
 }
 
 }  // namespace folio::reader

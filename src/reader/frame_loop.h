@@ -46,6 +46,7 @@ struct FrameResult {
 class FrameLoop {
  public:
   static constexpr int kMaxEventsPerRead = 64;
+  static constexpr double kRestWaitMs = 8.0;  // prefetch(): longest wait for a decode
 
   // Everything is owned by the caller and outlives the loop. camera: the one the screen shows.
   FrameLoop(Reader& reader, sim::Simulation& sim, mesh::BookMesh& mesh, render::Renderer& renderer,
@@ -58,11 +59,15 @@ class FrameLoop {
   // The next frame would change something (the reader is busy, the first frame is not drawn
   // yet, or the last frame moved: a still frame must follow a moving one, where the e-ink policy
   // draws its rest update). False: block until input, a timer (nextDeadlineMs) or a signal.
-  bool busy() const { return first_ || moved_ || reader_.busy(); }
+  // A page in view still decoding (render::Renderer::viewIncomplete) keeps the loop busy too:
+  // the frame that finds it arrived redraws the view.
+  bool busy() const { return first_ || moved_ || reader_.busy() || renderer_.viewIncomplete(); }
   double nextDeadlineMs() const { return reader_.nextDeadlineMs(); }
 
-  // Work for a loop at rest: uploads one page texture a turn either way would show next.
-  // Returns false once there is nothing left to prepare.
+  // Work for a loop at rest: uploads one page texture a turn either way would show next (with
+  // the decode thread: queues its decode, or waits a few ms for one under way, so the loop
+  // checks input between). Returns false once there is nothing left to prepare, or when the
+  // loop became busy (a page in view arrived and must be drawn).
   bool prefetch();
 
  private:

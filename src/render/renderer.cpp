@@ -112,9 +112,14 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
                             std::max(64, max_tex));
   page_tex_h_ = side;
   page_tex_w_ = std::min(side, nearestPowerOfTwo(side * options_.page_width / options_.page_height));
-  cache_ = std::make_unique<TextureCache>(
-      options_.pages, TextureCacheOptions{std::max(4, options_.cache_slots), page_tex_w_, page_tex_h_},
-      options_.warn);
+  TextureCacheOptions co;
+  co.slots = std::max(4, options_.cache_slots);
+  co.width = page_tex_w_;
+  co.height = page_tex_h_;
+  co.decode_thread = options_.decode_thread;
+  co.decode_buffers = options_.decode_buffers;
+  co.decode = options_.decode;
+  cache_ = std::make_unique<TextureCache>(options_.pages, co, options_.warn);
 
   // Programs: the scene shader once per material (shaders.h), the shadow and the last passes.
   for (int m = 0; m < shaders::kSceneMaterials; ++m) {
@@ -215,7 +220,52 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   cache_->prepare(visible, ahead, 4);
+  // Start-up, not a frame: the opening shows its pages (a few rounds: the pool is small).
+  for (int round = 0; options_.wait_for_opening && round < 8; ++round)
+    if (cache_->finishDecodes(visible, ahead) + cache_->prepare(visible, ahead, 4) == 0 &&
+        !cache_->decoding())
+      break;
   if (glGetError() != GL_NO_ERROR) throw RenderError("renderer: GL error during set-up");
+}
+
+float Renderer::pageOffset(const view::Camera& camera) const {
+  const float dist = std::max(camera.zNear() * 1.01f, camera.depth({0.0f, 0.0f, 0.5f * float(options_.page_height)}));
+  const float n = camera.zNear(), f = camera.zFar();
+  const float depth_per_m = n * f / ((f - n) * dist * dist);
+  return 0.4e-3f * depth_per_m * float(1 << std::clamp(depth_bits_, 8, 24));
+}
+
+// llvmpipe builds a shader variant (LLVM: seconds on a slow ARM core) at the first draw that uses
+// it, keyed by the program and the rasterizer state, the polygon offset's value included. So the
+// first lift of a page would pay for the page in hand's. Before the first frame's scene (and
+// again if the camera changes the offset): one triangle with each scene program, with and without
+// that offset, scissored to one pixel the frame's clear then paints over. (Measured on llvmpipe
+// 15 at 320x240: the first lift's first frame 254-285 ms -> 63-75 ms; its second frame still
+// builds something shadow-related, 235 ms, not covered here.)
+void Renderer::warmUpShaders(const view::Camera& camera, float page_offset, const Rect& region) {
+  glScissor(region.x, options_.height - region.bottom(), 1, 1);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, shadow_tex_);
+  glActiveTexture(GL_TEXTURE3);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, env_tex_);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, cache_->texture(-1));
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, cache_->texture(-1));
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
+  bindMeshAttributes(false);
+  for (int m = 0; m < shaders::kSceneMaterials; ++m) {
+    glUseProgram(scene_prog_[m]);
+    setFrameUniforms(m, camera);
+    glDrawElements(GL_TRIANGLES, 3, GL_UNSIGNED_SHORT, indexOffset(0));
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(0.0f, -page_offset);
+    glDrawElements(GL_TRIANGLES, 3, GL_UNSIGNED_SHORT, indexOffset(0));
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
+  glScissor(region.x, options_.height - region.bottom(), region.w, region.h);
+  warmed_offset_ = page_offset;
 }
 
 Renderer::~Renderer() {
@@ -458,10 +508,7 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
   // lifted it lies on the block, and the two meshes can cross by a fraction of a millimetre
   // near the binding (the block top and the page are offset from different node sets). The
   // offset is that distance in window-depth units at the book's distance.
-  const float dist = std::max(camera.zNear() * 1.01f, camera.depth({0.0f, 0.0f, 0.5f * float(options_.page_height)}));
-  const float n = camera.zNear(), f = camera.zFar();
-  const float depth_per_m = n * f / ((f - n) * dist * dist);
-  const float page_offset = 0.4e-3f * depth_per_m * float(1 << std::clamp(depth_bits_, 8, 24));
+  const float page_offset = pageOffset(camera);
   bool set[shaders::kSceneMaterials] = {};
   int current = -1;
   const int front_page = mesh.range(Part::PageFront).page, back_page = mesh.range(Part::PageBack).page;
@@ -517,6 +564,20 @@ int Renderer::prefetch(const mesh::BookMesh& mesh, int budget) {
   return cache_->prepare(visible, ahead, budget);
 }
 
+bool Renderer::pagesArrived(const mesh::BookMesh& mesh) {
+  if (missing_count_ == 0) return false;
+  prefetch(mesh, 0);
+  for (int k = 0; k < missing_count_; ++k)
+    if (cache_->resident(missing_[k]) || cache_->failed(missing_[k])) return true;
+  return false;
+}
+
+int Renderer::finishDecodes(const mesh::BookMesh& mesh) {
+  int visible[kVisiblePages], ahead[4];
+  pagesInView(mesh, visible, ahead);
+  return cache_->finishDecodes(visible, ahead);
+}
+
 FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect* region,
                           Output output) {
   FrameStats stats;
@@ -532,6 +593,11 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   int visible[kVisiblePages], ahead[4];
   pagesInView(mesh, visible, ahead);
   stats.uploads = cache_->prepare(visible, ahead, 1);
+  missing_count_ = 0;
+  // (With fewer slots than pages in view some never arrive: then it is never incomplete.)
+  if (options_.decode_thread && cache_->slots() >= kVisiblePages)
+    for (int page : visible)
+      if (cache_->awaited(page)) missing_[missing_count_++] = page;
   // Show-through from the paper's opacity (show_through.h): the grip as thick as it holds.
   const int held = std::max(1, mesh.images().held);
   const ShowThrough opaque{1.0f, 0.0f};
@@ -558,6 +624,7 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);  // thin parts are seen from both sides; the shader flips the normal
+  if (const float offset = pageOffset(camera); offset != warmed_offset_) warmUpShaders(camera, offset, r);
   const Eigen::Vector3f& bg = options_.clear_color;
   glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);

@@ -11,8 +11,11 @@
 // (seed Eq. 15-17 with the environment light and the shadow map; shaders.cpp), and — for e-ink
 // output or a target without a depth buffer — a last full-screen pass from an offscreen buffer
 // that dithers to 16 or 2 grays (the display branch's snippet, eink::ditherGlsl()) or copies.
-// Everything GL is allocated in the constructor; draw() allocates nothing on the heap (page
-// images entering the texture cache are decoded, which allocates: see texture_cache.h).
+// Everything GL is allocated in the constructor; the first frame first draws every scene shader
+// variant once (llvmpipe compiles a variant on its first draw: seconds on a slow ARM core, which
+// would otherwise be the first page lift's). draw() allocates nothing on the heap; page images
+// are decoded into buffers made at start-up, on a worker thread with decode_thread
+// (texture_cache.h, page_decoder.h).
 //
 // The GL context must be current (display.beginFrame() called) for construction, every call
 // and destruction.
@@ -42,6 +45,10 @@ struct RendererOptions {
   double opacity = 0.93;                // the paper's ISO 2471 opacity: show-through (show_through.h)
   std::vector<PageSource> pages;        // by image number (2k recto, 2k+1 verso of leaf k)
   int cache_slots = 10;                 // page textures resident at once (>= 4)
+  bool decode_thread = false;           // decode page images off the frame path (a live device)
+  int decode_buffers = 3;               // decodes in flight at once with decode_thread
+  PageDecodeFn decode;                  // empty: the image decoder (tests slow it down)
+  bool wait_for_opening = true;         // the constructor waits for the opening's pages
   int page_texture_size = 0;            // longest side; 0: from the display (pageTextureSize)
   int shadow_size = 1024;               // shadow map, square; 0: from the display (shadowMapSize)
   bool shadows = true;
@@ -100,8 +107,22 @@ class Renderer {
                   Output output = Output::Color);
 
   // Uploads up to `budget` of the pages a turn either way would show next (for idle frames: a
-  // book at rest draws nothing but can get ready). Returns the uploads made.
+  // book at rest draws nothing but can get ready). Returns the uploads made. With decode_thread
+  // it queues their decodes and uploads finished ones; it never waits (waitForDecode does).
   int prefetch(const mesh::BookMesh& mesh, int budget);
+  // The last draw() showed blank paper for a page in view whose decode had not finished
+  // (decode_thread only): the view is incomplete until pagesArrived() says so.
+  bool viewIncomplete() const { return missing_count_ > 0; }
+  // Collects finished decodes (never waits) and says whether a page the last draw() lacked is
+  // resident now: the caller should redraw the whole view.
+  bool pagesArrived(const mesh::BookMesh& mesh);
+  // A page decode is queued or under way (decode_thread only).
+  bool decoding() const { return cache_->decoding(); }
+  // For a loop at rest: waits up to timeout_ms for a decode to finish (false: none in flight).
+  bool waitForDecode(double timeout_ms) { return cache_->waitForDecode(timeout_ms); }
+  // Waits for the decodes under way and uploads those in view or ahead (tests: a frame whose
+  // textures are all resident, whatever the worker's timing).
+  int finishDecodes(const mesh::BookMesh& mesh);
 
   const TextureCache& cache() const { return *cache_; }
   bool depthTextureShadows() const { return !packed_; }
@@ -116,6 +137,9 @@ class Renderer {
         shadow_texel, shadow_bias, exposure, block_top;
   };
   void buildShadowMap();
+  float pageOffset(const view::Camera& camera) const;  // the page in hand's depth offset
+  void warmUpShaders(const view::Camera& camera, float page_offset, const Rect& region);
+  void warmUpShaders(const mesh::BookMesh& mesh);
   void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
   void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls);
   void setFrameUniforms(int material, const view::Camera& camera);
@@ -142,6 +166,10 @@ class Renderer {
   float shadow_bias_ = 0.002f;
   ShowThrough grip_{}, leaf_{}, block_{};  // the page in hand, the travelling leaf, a block's top
   int page_tex_w_ = 0, page_tex_h_ = 0;
+  int missing_[kVisiblePages] = {};  // pages in view the last draw lacked (decode_thread)
+  int missing_count_ = 0;
+  float warmed_offset_ = -1.0f;
+  int warm_count_ = 3;  // the page offset the shader variants were built for
   GLint depth_bits_ = 24;
   int off_depth_bytes_ = 2;
   Eigen::AlignedBox3f book_box_, changed_reach_;

@@ -1,10 +1,9 @@
 #include "render/texture_cache.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 
-#include "core/error.h"
-#include "image/image.h"
 
 namespace folio::render {
 namespace {
@@ -41,18 +40,20 @@ void uploadRgb(GLuint t, int w, int h, const std::uint8_t* rgb) {
   glGenerateMipmap(GL_TEXTURE_2D);
 }
 
-// Any 1-, 3- or 4-channel image as tightly packed RGB (alpha composited over white paper).
-std::vector<std::uint8_t> toRgb(const Image& img) {
-  std::vector<std::uint8_t> rgb(std::size_t(img.width) * img.height * 3);
-  for (std::size_t p = 0, n = std::size_t(img.width) * img.height; p < n; ++p) {
-    const std::uint8_t* s = &img.pixels[p * img.channels];
-    for (int c = 0; c < 3; ++c) {
-      int v = img.channels >= 3 ? s[c] : s[0];
-      if (img.channels == 4) v = (v * s[3] + 255 * (255 - s[3]) + 127) / 255;
-      rgb[p * 3 + c] = std::uint8_t(v);
-    }
+// The decoder for a cache: its buffers at the texture size, its scratch for the largest page.
+PageDecoderOptions decoderOptions(const std::vector<PageSource>& pages, const TextureCacheOptions& o) {
+  PageDecoderOptions d;
+  d.threaded = o.decode_thread;
+  d.buffers = o.decode_thread ? std::max(1, o.decode_buffers) : 1;
+  d.width = o.width;
+  d.height = o.height;
+  d.decode = o.decode;
+  for (const PageSource& p : pages) {
+    d.source_width = std::max(d.source_width, p.width);
+    d.source_height = std::max(d.source_height, p.height);
+    d.source_channels = std::max(d.source_channels, p.channels);
   }
-  return rgb;
+  return d;
 }
 
 }  // namespace
@@ -60,7 +61,7 @@ std::vector<std::uint8_t> toRgb(const Image& img) {
 TextureCache::TextureCache(std::vector<PageSource> pages, const TextureCacheOptions& options,
                            WarningSink warn)
     : pages_(std::move(pages)), failed_(pages_.size(), 0), options_(options),
-      warn_(std::move(warn)) {
+      warn_(std::move(warn)), decoder_(decoderOptions(pages_, options_)) {
   for (std::size_t i = 0; i < pages_.size(); ++i) failed_[i] = pages_[i].failed ? 1 : 0;
   options_.slots = std::max(1, options_.slots);
   slots_.resize(std::size_t(options_.slots));
@@ -107,65 +108,93 @@ int TextureCache::victim(std::span<const int> keep_a, std::span<const int> keep_
   return best;
 }
 
-bool TextureCache::upload(Slot& slot, int page) {
-  Image img;
-  try {
-    img = resized(loadImage(pages_[std::size_t(page)].path), options_.width, options_.height);
-  } catch (const std::exception& e) {
-    failed_[std::size_t(page)] = 1;
-    ++warnings_;
-    if (warn_) warn_(std::string("warning: ") + e.what() + " (showing a placeholder page)");
-    return false;
-  }
-  const std::vector<std::uint8_t> rgb = toRgb(img);
+void TextureCache::upload(Slot& slot, int page, const std::uint8_t* rgb) {
   glBindTexture(GL_TEXTURE_2D, slot.texture);  // storage was made at start-up: refill it
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.width, img.height, GL_RGB, GL_UNSIGNED_BYTE,
-                  rgb.data());
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, options_.width, options_.height, GL_RGB,
+                  GL_UNSIGNED_BYTE, rgb);
   glGenerateMipmap(GL_TEXTURE_2D);
   slot.page = page;
   ++uploads_;
+}
+
+bool TextureCache::wanted(int page) {
+  // A page that has a file, has not failed and is not resident (a resident one is marked used).
+  if (page < 0 || page >= pageCount() || pages_[std::size_t(page)].path.empty()) return false;
+  if (failed_[std::size_t(page)]) return false;
+  const int s = slotOf(page);
+  if (s >= 0) {
+    slots_[std::size_t(s)].used = frame_;
+    return false;
+  }
   return true;
+}
+
+int TextureCache::collect(std::span<const int> visible, std::span<const int> ahead, int budget) {
+  std::array<FinishedDecode, 16> done;
+  const int n = decoder_.finished(std::span(done).first(
+      std::size_t(std::min<int>(int(done.size()), decoder_.buffers()))));
+  int uploaded = 0;
+  // Visible pages first, then the ones ahead, each in the order they were asked for.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int k = 0; k < n; ++k) {
+      FinishedDecode& d = done[std::size_t(k)];
+      if (d.buffer < 0) continue;
+      if (!d.ok) {
+        failed_[std::size_t(d.page)] = 1;
+        ++warnings_;
+        if (warn_) warn_(std::string("warning: ") + d.error + " (showing a placeholder page)");
+      } else {
+        const bool seen = contains(visible, d.page);
+        const bool soon = seen || contains(ahead, d.page);
+        if (pass == 0 && !seen && soon) continue;  // a page ahead: after the visible ones
+        if (soon && slotOf(d.page) < 0) {
+          if (uploaded >= budget) continue;  // stays finished: a later call uploads it
+          const int v = seen ? victim(visible, {}) : victim(visible, ahead);
+          if (v >= 0) {
+            Slot& slot = slots_[std::size_t(v)];
+            upload(slot, d.page, decoder_.pixels(d.buffer));
+            // a page ahead is wanted soon, but the first to go if a visible page needs room
+            slot.used = seen ? frame_ : frame_ - 1;
+            ++uploaded;
+          }
+        }
+        // else: no longer wanted (the book moved on), or no room: dropped
+      }
+      decoder_.release(d.buffer);
+      d.buffer = -1;
+    }
+  }
+  return uploaded;
 }
 
 int TextureCache::prepare(std::span<const int> visible, std::span<const int> ahead, int prefetch) {
   ++frame_;
+  const bool sync = !decoder_.threaded();
   int uploaded = 0;
-  auto wants = [&](int page) {  // a page that has a file, has not failed and is not resident
-    if (page < 0 || page >= pageCount() || pages_[std::size_t(page)].path.empty()) return false;
-    if (failed_[std::size_t(page)]) return false;
-    const int s = slotOf(page);
-    if (s >= 0) {
-      slots_[std::size_t(s)].used = frame_;
-      return false;
-    }
+  const int unlimited = 1 << 20;
+  if (!sync) {
+    decoder_.cancelUnless(visible, ahead);
+    uploaded += collect(visible, ahead, std::max(1, options_.uploads_per_call));
+  }
+  auto ask = [&](int page, bool seen) {  // true: a decode was started
+    if (!wanted(page) || decoder_.inFlight(page)) return false;
+    if ((seen ? victim(visible, {}) : victim(visible, ahead)) < 0) return false;  // no room
+    if (!decoder_.request(page, &pages_[std::size_t(page)].path)) return false;
+    if (sync) uploaded += collect(visible, ahead, unlimited);  // decoded already: upload it
     return true;
   };
-  for (int page : visible) {
-    if (!wants(page)) continue;
-    const int v = victim(visible, {});
-    if (v < 0) break;  // more visible pages than slots: the rest show blank paper
-    Slot& slot = slots_[std::size_t(v)];
-    slot.page = -1;
-    if (upload(slot, page)) {
-      slot.used = frame_;
-      ++uploaded;
-    }
-  }
+  for (int page : visible) ask(page, true);
   for (int page : ahead) {
     if (prefetch <= 0) break;
-    if (!wants(page)) continue;
-    const int v = victim(visible, ahead);
-    if (v < 0) break;
-    Slot& slot = slots_[std::size_t(v)];
-    slot.page = -1;
-    --prefetch;
-    if (upload(slot, page)) {
-      slot.used = frame_ - 1;  // wanted soon, but the first to go if a visible page needs room
-      ++uploaded;
-    }
+    if (ask(page, false)) --prefetch;
   }
   return uploaded;
+}
+
+int TextureCache::finishDecodes(std::span<const int> visible, std::span<const int> ahead) {
+  decoder_.drain();
+  return collect(visible, ahead, 1 << 20);
 }
 
 GLuint TextureCache::texture(int page) const {

@@ -30,6 +30,14 @@ std::vector<PageSource> pagesInTemp(int count, int broken) {
   return pages;
 }
 
+TextureCacheOptions slotsOf(int slots, int w, int h) {
+  TextureCacheOptions o;
+  o.slots = slots;
+  o.width = w;
+  o.height = h;
+  return o;
+}
+
 TEST(TextureCache, HoldsWhatIsAskedForAndWarnsOnce) {
   std::unique_ptr<platform::HeadlessDisplay> d;
   try {
@@ -39,7 +47,7 @@ TEST(TextureCache, HoldsWhatIsAskedForAndWarnsOnce) {
   }
   d->beginFrame();
   std::vector<std::string> warnings;
-  TextureCache cache(pagesInTemp(12, 5), {4, 64, 64}, [&](const std::string& w) { warnings.push_back(w); });
+  TextureCache cache(pagesInTemp(12, 5), slotsOf(4, 64, 64), [&](const std::string& w) { warnings.push_back(w); });
   EXPECT_EQ(cache.slots(), 4);
   const int visible[] = {2, 3}, ahead[] = {4, 5, 6};
   EXPECT_EQ(cache.prepare(visible, ahead, 1), 3);  // 2 visible + 1 prefetch
@@ -68,7 +76,7 @@ TEST(TextureCache, HoldsWhatIsAskedForAndWarnsOnce) {
   auto pages = pagesInTemp(3, -1);
   pages[1].failed = true;
   std::vector<std::string> quiet;
-  TextureCache cache2(pages, {4, 64, 64}, [&](const std::string& w) { quiet.push_back(w); });
+  TextureCache cache2(pages, slotsOf(4, 64, 64), [&](const std::string& w) { quiet.push_back(w); });
   cache2.prepare(std::vector<int>{0, 1, 2}, {}, 0);
   EXPECT_TRUE(quiet.empty());
   EXPECT_FALSE(cache2.resident(1));
