@@ -23,5 +23,10 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/${FOLIO_TRIPLET}/pkgconfig:/usr/share/pkgconfig)
 set(ENV{PKG_CONFIG_PATH} "")
 
-# Run target binaries (gtest discovery, ctest) with qemu-user; no binfmt_misc needed.
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64-static;-L;/usr/${FOLIO_TRIPLET})
+# Run target binaries (gtest discovery, ctest) with qemu-user; no binfmt_misc needed. -L / (no
+# prefix): the loader is the multiarch /lib/ld-linux-aarch64.so.1 (libc6:arm64), the same build as
+# the libc.so.6 that ld.so.cache gives. With -L /usr/aarch64-linux-gnu qemu loaded the cross ld.so
+# (libc6-arm64-cross, 2.36-8) next to that libc (2.36-9+deb12uN): they disagree on ld.so's private
+# data (_rtld_global is 0x11a0 bytes in one, 0x11a8 in the other), and the first pthread_create
+# spins forever walking a wrong list (issue 11 part 4). The cross libc is only for linking.
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64-static;-L;/)

@@ -41,8 +41,9 @@ set(ENV{PKG_CONFIG_PATH} "")
 # Run target binaries (gtest discovery, ctest) with qemu-user; no binfmt_misc needed. The emulated
 # core is a real one, so an instruction the build's FPU setting does not allow fails as on a device:
 # Cortex-A9 for the Debian default (VFPv3-D16 code; the A9 has no VFPv4), Cortex-A7 for vfpv4 FPUs.
-# -L points at a prefix with the cross libc and a /proc/cpuinfo for that core (qemu-arm-root.cmake:
-# without it Mesa's llvmpipe computes floor(x) == x under qemu-arm).
+# -L points at a prefix that holds only a /proc/cpuinfo for that core (qemu-arm-root.cmake: without it
+# Mesa's llvmpipe computes floor(x) == x under qemu-arm; and no cross libc in it, whose loader does
+# not match the multiarch libc).
 if(FOLIO_ARMHF_FPU MATCHES "vfpv4")
   set(FOLIO_QEMU_CPU cortex-a7)
 else()

@@ -7,10 +7,16 @@
 # docs/armhf-llvmpipe.md has the reproduction (tests/gles_probe).
 #
 # The workaround lives here and only affects the emulated test runs: qemu -L PREFIX opens
-# PREFIX/<path> instead of /<path> when that file exists, /proc/cpuinfo included. So the prefix is
-# the cross libc's directories (symlinks to /usr/arm-linux-gnueabihf/*) plus a proc/cpuinfo that
-# describes the very core qemu emulates (-cpu), as its Linux kernel would. A real device has a real
-# /proc/cpuinfo and needs nothing.
+# PREFIX/<path> instead of /<path> when that file exists, /proc/cpuinfo included. So the prefix
+# holds only a proc/cpuinfo that describes the very core qemu emulates (-cpu), as its Linux kernel
+# would. A real device has a real /proc/cpuinfo and needs nothing.
+#
+# Nothing else goes in the prefix, in particular not the cross libc (/usr/arm-linux-gnueabihf, as
+# it once did): qemu would then load that ld-linux-armhf.so.3 (libc6-armhf-cross, 2.36-8) while
+# ld.so.cache still gives the multiarch libc.so.6 (libc6:armhf, 2.36-9+deb12uN), and the two
+# disagree on ld.so's private data (_rtld_global is 0x930 bytes in one, 0x938 in the other):
+# pthread_create then walks a wrong list and crashes or spins forever (issue 11 part 4). Without
+# the prefix's lib/ the loader is the multiarch one, from the same build as the libc.
 #
 # folio_qemu_arm_root(DIR CPU): creates DIR for CPU, qemu's -cpu argument: cortex-a9, cortex-a7 or
 # cortex-a9,neon=off. Script mode (tests/gles_probe/matrix.sh):
@@ -38,11 +44,13 @@ function(folio_qemu_arm_root dir cpu)
     message(FATAL_ERROR "folio_qemu_arm_root: no /proc/cpuinfo written for CPU '${cpu}'")
   endif()
   file(MAKE_DIRECTORY ${dir}/proc)
+  # A prefix made by an older configure linked the cross libc's directories: unlink them (the
+  # links only, never what they point to).
   file(GLOB entries /usr/arm-linux-gnueabihf/*)
   foreach(entry IN LISTS entries)
     get_filename_component(name ${entry} NAME)
-    if(NOT IS_SYMLINK ${dir}/${name})
-      file(CREATE_LINK ${entry} ${dir}/${name} SYMBOLIC)
+    if(IS_SYMLINK ${dir}/${name})
+      file(REMOVE ${dir}/${name})
     endif()
   endforeach()
   file(CONFIGURE OUTPUT ${dir}/proc/cpuinfo CONTENT "processor\t: 0

@@ -11,7 +11,7 @@
 #   FOLIO_BINARY_DIR  the build tree (FOLIO_BUILD_DIR: the same; package.sh runs cpack there)
 #   FOLIO_WORK_DIR    the scratch directory (= working directory)
 #   FOLIO_EMULATOR    command prefix to run target binaries: empty on a host build,
-#                     "qemu-aarch64-static -L /usr/aarch64-linux-gnu" (etc.) on a cross build.
+#                     "qemu-aarch64-static -L /" (etc.) on a cross build.
 #                     Run the tool as:   $FOLIO_EMULATOR "$FOLIO_SIM" args...   (prefix unquoted)
 # Cross builds also get LP_NUM_THREADS=0 and MESA_SHADER_CACHE_DISABLE=true (Mesa under qemu-user).
 # Exit status 0 = pass, 77 = skipped (scripts/test.sh counts a skip as a failure), anything else =
