@@ -8,10 +8,13 @@ target_link_libraries(folio_headless PUBLIC folio_core folio_image PkgConfig::EG
   PRIVATE folio_warnings)
 
 # folio-frame-bench: the tour's frame-time distribution on a 400-page book, page decodes in the
-# frame against the decode worker (prints figures; not a test). Counts heap allocations as
-# folio-bench does, by wrapping malloc/calloc/realloc at link time.
+# frame against the decode worker (prints figures; not a test). Counts heap allocations with
+# folio-bench's counter, wrapping malloc/calloc/realloc at link time.
 if(TARGET folio_reader)
-  add_executable(folio-frame-bench frame_bench_main.cpp)
+  add_executable(folio-frame-bench frame_bench_main.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter_wrap.cpp)
+  target_include_directories(folio-frame-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(folio-frame-bench PRIVATE FOLIO_ALLOC_COUNTER_WRAPS_MALLOC)
   target_link_libraries(folio-frame-bench PRIVATE folio_headless folio_reader folio_render folio_input
     folio_book folio_warnings)
   target_compile_definitions(folio-frame-bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,8 +4,8 @@
 // resident), replays the tour, lets the book rest and prefetch as the live loop does, and replays
 // it again (warm). A frame's time is the wall time of reader::FrameLoop::frame(): input, step,
 // mesh, draw, present (the headless present reads the frame back). Also counts heap allocations
-// per frame (operator new and malloc/calloc/realloc wrapped at link time, as folio-bench counts,
-// on every thread: the worker's decodes included).
+// per frame with folio-bench's counter (tests/support/alloc_counter*.cpp: operator new and
+// malloc/calloc/realloc wrapped at link time, on every thread: the worker's decodes included).
 //
 // The first mode in a process also builds the GL driver's state (llvmpipe's shader variants), so
 // `--only frame` and `--only worker`, each in its own process, give the fair cold figures.
@@ -14,14 +14,11 @@
 // once in --dir. Not a test: it prints figures.
 //   cmake --build build/host --target folio-frame-bench && build/host/folio-frame-bench
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -36,41 +33,8 @@
 #include "reader/reader.h"
 #include "render/renderer.h"
 #include "sim/simulation.h"
+#include "support/alloc_counter.h"
 #include "tools/tool_main.h"
-
-// ---------------------------------------------------------------- heap allocation counter
-// As in folio-bench: the link wraps malloc/calloc/realloc (see platform/headless/CMakeLists.txt)
-// and operator new is replaced so C++ allocations in shared libraries count too.
-extern "C" {
-void* __real_malloc(std::size_t);
-void* __real_calloc(std::size_t, std::size_t);
-void* __real_realloc(void*, std::size_t);
-std::atomic<long> g_folio_allocations{0};
-void* __wrap_malloc(std::size_t n) {
-  g_folio_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __real_malloc(n);
-}
-void* __wrap_calloc(std::size_t n, std::size_t s) {
-  g_folio_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __real_calloc(n, s);
-}
-void* __wrap_realloc(void* p, std::size_t n) {
-  g_folio_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __real_realloc(p, n);
-}
-}
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace {
 
@@ -140,11 +104,11 @@ Run tour(folio::reader::FrameLoop& loop, folio::render::Renderer& renderer,
   for (long f = 0; f < 4000; ++f) {
     const double now = start_ms + double(f) * dt_ms;
     const long up0 = renderer.cache().uploads();
-    const long a0 = g_folio_allocations.load(std::memory_order_relaxed);
+    const long a0 = folio::test::allocationCount();
     const auto t0 = Clock::now();
     loop.frame(now, source);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    const long allocs = g_folio_allocations.load(std::memory_order_relaxed) - a0;
+    const long allocs = folio::test::allocationCount() - a0;
     r.ms.push_back(ms);
     const long up = renderer.cache().uploads() - up0;
     r.uploads_in_frames += up;
