@@ -4,16 +4,15 @@
 // pages a turn either way would show are prefetched without any draw.
 //
 // The decoder is gated (it blocks until the test opens the gate), so nothing here depends on
-// timing: a frame that waited for a decode would return only after the gate's 5 s safety
-// timeout, with the decode done, which the first test catches.
+// timing: a frame that waited for a decode would return only after the gate's patience
+// (support/decode_gate.h: counted from the test's last beat, so a slow frame never opens it),
+// with the decode done, which the first test catches.
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <condition_variable>
 #include <fstream>
-#include <mutex>
 
 #include "render/page_decoder.h"
+#include "support/decode_gate.h"
 #include "unit/headless/book_scene.h"
 
 namespace folio {
@@ -23,37 +22,7 @@ using test::BookOnScreen;
 
 constexpr int kLeaves = 8, kOpen = 4, kImages = 2 * kLeaves;
 
-// Decodes through the real image decoder once open; counts the decodes that finished.
-struct Gate {
-  std::mutex m;
-  std::condition_variable cv;
-  bool open = false;
-  int finished = 0;
-  render::PageDecodeFn real = render::imageDecoder(64, 64, 0, 0, 0);
-
-  render::PageDecodeFn fn() {
-    return [this](const std::string& path, int w, int h, std::uint8_t* rgb) {
-      {
-        std::unique_lock<std::mutex> lock(m);
-        cv.wait_for(lock, std::chrono::seconds(5), [this] { return open; });
-      }
-      real(path, w, h, rgb);
-      std::lock_guard<std::mutex> lock(m);
-      ++finished;
-    };
-  }
-  void set(bool o) {
-    {
-      std::lock_guard<std::mutex> lock(m);
-      open = o;
-    }
-    cv.notify_all();
-  }
-  int done() {
-    std::lock_guard<std::mutex> lock(m);
-    return finished;
-  }
-};
+using Gate = test::DecodeGate;
 
 render::RendererOptions threaded(Gate& gate) {
   render::RendererOptions o;
@@ -91,22 +60,24 @@ TEST(DecodeOffFrame, AFrameNeverWaitsForADecode) {
 
   Gate gate;
   BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), pages, false, threaded(gate));
+  gate.beat();
   const int right = b.mesh->images().right_top;
   ASSERT_GE(right, 0);
   b.draw();  // the gate is shut: this returns only if the frame does not wait
-  EXPECT_EQ(gate.done(), 0) << "the frame waited for a decode";
+  gate.beat();
+  EXPECT_EQ(gate.finished(), 0) << "the frame waited for a decode";
   EXPECT_TRUE(b.renderer->decoding());
   EXPECT_TRUE(b.renderer->viewIncomplete());
   EXPECT_FALSE(b.renderer->cache().resident(right));
   EXPECT_EQ(b.renderer->cache().texture(right), b.renderer->cache().texture(-1));  // blank paper
   EXPECT_EQ(differing(d->frame(), blank_frame), 0);
   b.draw();  // still shut: another frame, still not waiting
-  EXPECT_EQ(gate.done(), 0);
+  EXPECT_EQ(gate.finished(), 0);
   EXPECT_FALSE(b.renderer->pagesArrived(*b.mesh));
 
   gate.set(true);
   waitIdle(*b.renderer);
-  EXPECT_GT(gate.done(), 0);
+  EXPECT_GT(gate.finished(), 0);
   // A later frame finds the decodes finished: the view is redrawn with the pages, a few uploads
   // a frame, until it is the synchronous renderer's picture exactly.
   int frames = 0;

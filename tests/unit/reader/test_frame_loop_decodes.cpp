@@ -1,14 +1,11 @@
 // The frame loop with page decodes on the worker: after a turn into pages whose decodes have not
 // finished the book is at rest but the loop stays busy (its view is incomplete), frames return
 // without them, and the frame that finds them finished redraws the whole view; then the loop
-// rests. The decoder is gated by the test: nothing depends on timing.
+// rests. The decoder is gated by the test (support/decode_gate.h): nothing depends on timing.
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <condition_variable>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 
 #include "book/book_file.h"
 #include "image/image.h"
@@ -21,6 +18,7 @@
 #include "render/page_decoder.h"
 #include "render/renderer.h"
 #include "sim/simulation.h"
+#include "support/decode_gate.h"
 
 namespace folio::reader {
 namespace {
@@ -32,17 +30,8 @@ TEST(FrameLoop, RedrawsWhenAPageInViewArrives) {
   } catch (const platform::NoDisplayError& e) {
     GTEST_SKIP() << "EGL surfaceless is unavailable: " << e.what();
   }
-  std::mutex m;
-  std::condition_variable cv;
-  bool open = true;
-  const render::PageDecodeFn real = render::imageDecoder(64, 64, 0, 0, 0);
-  auto set = [&](bool o) {
-    {
-      std::lock_guard<std::mutex> lock(m);
-      open = o;
-    }
-    cv.notify_all();
-  };
+  test::DecodeGate gate;
+  gate.set(true);
 
   const auto scene = book::parseSceneText("[book]\nleaves = 8\nopen_at_leaf = 4\n", "arrive.ini");
   auto sim = sim::createSimulation(scene);
@@ -58,13 +47,7 @@ TEST(FrameLoop, RedrawsWhenAPageInViewArrives) {
     ro.pages.push_back({path, false});
   }
   ro.decode_thread = true;
-  ro.decode = [&](const std::string& path, int w, int h, std::uint8_t* rgb) {
-    {
-      std::unique_lock<std::mutex> lock(m);
-      cv.wait_for(lock, std::chrono::seconds(5), [&] { return open; });
-    }
-    real(path, w, h, rgb);
-  };
+  ro.decode = gate.fn();
   display->beginFrame();
   render::Renderer renderer(ro, mesh);  // waits for the opening's pages (the gate is open)
   const view::Camera camera = input::GestureDriver::defaultCamera(*sim, float(ro.width) / float(ro.height));
@@ -80,13 +63,16 @@ TEST(FrameLoop, RedrawsWhenAPageInViewArrives) {
   for (int f = 0; f < 10 && (f == 0 || loop.busy()); ++f, now += fo.step_ms) loop.frame(now, none);
   ASSERT_FALSE(loop.busy());
 
-  set(false);  // from here no decode finishes
+  gate.set(false);  // from here no decode finishes
   input::TouchEvent key;
   key.kind = input::TouchKind::KeyForward;
   key.t_ms = now;
   input::ReplayTouchSource keys({key});
   bool moved = true;
-  for (int f = 0; f < 2000 && moved; ++f, now += fo.step_ms) moved = loop.frame(now, keys).changed || reader.busy();
+  for (int f = 0; f < 2000 && moved; ++f, now += fo.step_ms) {
+    moved = loop.frame(now, keys).changed || reader.busy();
+    gate.beat();
+  }
   ASSERT_EQ(sim->leftLeaves(), 5);
   ASSERT_FALSE(reader.busy());
   // The right block's top leaf's verso (seen through it) was never decoded: still awaited.
@@ -96,7 +82,7 @@ TEST(FrameLoop, RedrawsWhenAPageInViewArrives) {
   now += fo.step_ms;
   EXPECT_FALSE(waiting.drawn);
 
-  set(true);
+  gate.set(true);
   for (int k = 0; k < 100 && renderer.decoding(); ++k) renderer.waitForDecode(100.0);
   int redraws = 0;
   for (int f = 0; f < 20 && loop.busy(); ++f, now += fo.step_ms) {
