@@ -106,25 +106,31 @@ template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::buildStencils() {
   stencils_.clear();
   edges_.clear();
-  // Page bending. Physical: (B/2) sum_v A_v |D2x p + D2y p|^2 with central second differences
-  // where both neighbours exist (a free edge carries no moment), A_v the vertex's area. It
-  // converges to (B/2) int (k1 + k2)^2 dA. Seed: w sum over inner vertices of
-  // |sum_n (p - p_n) / l0|^2 (the DOG Laplacian of Rabinovich et al.).
+  // Page bending. Physical: (B/2) sum_v A_v |D2x p + D2y p|^2 with central second differences,
+  // A_v the vertex's area, which converges to (B/2) int (k1 + k2)^2 dA. On a free edge the
+  // difference across it is the inward neighbour's (one-sided), in a square of its own: without it
+  // the edges' half cells stored no curvature across the edge and the energy was first order (-1/QX
+  // on a roll); summed with the along-edge difference it would mix two points in one |D2x + D2y|
+  // and let an anticlastic edge cancel itself (a cantilever ~2 % too soft). The split drops the
+  // cross term 2 p_xx . p_yy on the half cells: exact for rolls along the grid, first order (small)
+  // for twisted ones. Seed: w sum over inner vertices of |sum_n (p - p_n) / l0|^2 (the DOG
+  // Laplacian of Rabinovich et al.).
+  const bool clamped = p_.sheet && p_.clamp == book::Clamp::X0;
   for (int i = 0; i < kNx; ++i)
     for (int j = 0; j < kNy; ++j) {
       const bool ix = i > 0 && i < QX, iy = j > 0 && j < QY;
+      const int c = pageIndex(i, j);
       Stencil st;
       st.owner = 0;
-      auto put = [&](int n, S c) {
+      auto put = [&](int n, S coef) {
         for (int k = 0; k < st.count; ++k)
           if (st.node[k] == n) {
-            st.coef[k] += c;
+            st.coef[k] += coef;
             return;
           }
         st.node[st.count] = std::int16_t(n);
-        st.coef[st.count++] = c;
+        st.coef[st.count++] = coef;
       };
-      const int c = pageIndex(i, j);
       if (p_.seed_model) {
         if (!(ix && iy)) continue;
         put(c, S(2) / hx_ + S(2) / hy_);
@@ -133,29 +139,48 @@ void BookSim<S, QX, QY>::buildStencils() {
         put(pageIndex(i, j + 1), -S(1) / hy_);
         put(pageIndex(i, j - 1), -S(1) / hy_);
         st.weight = 1;
-      } else {
-        if (!ix && !iy) continue;
-        // At a clamped column (i = 1 of a clamped sheet) the clamp fixes the slope: a mirrored
-        // ghost node doubles the second difference over half the vertex's area, which puts the
-        // clamp at column 1 to second order (a plain stencil would clamp at column 1/2).
-        const bool clamp_edge = p_.sheet && p_.clamp == book::Clamp::X0 && i == 1;
-        if (ix) {
-          const S k = (clamp_edge ? S(2) : S(1)) / (hx_ * hx_);
-          put(c, -2 * k);
-          put(pageIndex(i + 1, j), k);
-          put(pageIndex(i - 1, j), k);
-        }
-        if (iy) {
-          const S k = S(1) / (hy_ * hy_);
-          put(c, -2 * k);
-          put(pageIndex(i, j + 1), k);
-          put(pageIndex(i, j - 1), k);
-        }
-        const S area = hx_ * hy_ * (i == 0 || i == QX || clamp_edge ? S(0.5) : S(1)) *
-                       (j == 0 || j == QY ? S(0.5) : S(1));
-        st.weight = S(0.5) * area;
+        stencils_.push_back(st);
+        continue;
       }
-      stencils_.push_back(st);
+      if (clamped && i == 0) continue;  // behind the clamp (column 1)
+      // At a clamped column (i = 1 of a clamped sheet) the clamp fixes the slope: a mirrored
+      // ghost node doubles the second difference over half the vertex's area, which puts the
+      // clamp at column 1 to second order (a plain stencil would clamp at column 1/2).
+      const bool clamp_edge = clamped && i == 1;
+      const S kx = (clamp_edge ? S(2) : S(1)) / (hx_ * hx_), ky = S(1) / (hy_ * hy_);
+      const S area = hx_ * hy_ * (i == 0 || i == QX || clamp_edge ? S(0.5) : S(1)) *
+                     (j == 0 || j == QY ? S(0.5) : S(1));
+      // Second differences along x centred on column ci of row j, along y on row cj of column i.
+      auto dxx = [&](int ci) {
+        put(pageIndex(ci, j), -2 * kx);
+        put(pageIndex(ci + 1, j), kx);
+        put(pageIndex(ci - 1, j), kx);
+      };
+      auto dyy = [&](int cj) {
+        put(pageIndex(i, cj), -2 * ky);
+        put(pageIndex(i, cj + 1), ky);
+        put(pageIndex(i, cj - 1), ky);
+      };
+      auto push = [&] {
+        st.weight = S(0.5) * area;
+        stencils_.push_back(st);
+        st = Stencil{};
+        st.owner = 0;
+      };
+      if (ix) dxx(i);
+      if (iy) dyy(j);
+      push();
+      // A book's binding column (i = 0) is no free edge: it hangs on the binding, whose glue and
+      // blocks hold the gutter. A term there made a 1000x stiff upright page fight the collision
+      // projection at the gutter (stability AllWeightsX1000: residual 1.18, 27 mm deep).
+      if (!ix && (p_.sheet || i == QX)) {
+        dxx(i == 0 ? 1 : QX - 1);
+        push();
+      }
+      if (!iy) {
+        dyy(j == 0 ? 1 : QY - 1);
+        push();
+      }
     }
   // Block bending: the turning vector L_i = (x_{i+1} - x_i)/l_b - (x_i - x_{i-1})/l_a at inner
   // nodes of each chain. Physical: (B_block H / 2) sum |L_i|^2 / lbar, i.e. (B H/2) int k^2 ds.

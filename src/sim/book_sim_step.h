@@ -118,8 +118,19 @@ StepInfo BookSim<S, QX, QY>::step() {
   }
   S cres = 0;
   constraintValuesAt(x_.data(), sys, scratch_.data());
-  for (int r = 0; r < nr; ++r) cres = std::max(cres, std::abs(scratch_[r]));
+  S dres = 0, mres = 0;
+  for (int r = 0; r < nr; ++r) {
+    const S v = std::abs(scratch_[r]);
+    cres = std::max(cres, v);
+    const Row& row = sys.rows[r];
+    if (row.kind == RowKind::Dog)
+      dres = std::max(dres, v);
+    else  // Iso2D holds |e|^2 - l0^2: its length defect is about that over 2 l0
+      mres = std::max(mres, row.kind == RowKind::Iso2D ? v / (2 * row.l0) : v);
+  }
   info.constraint_residual = double(cres);
+  info.dog_residual = double(dres);
+  info.metric_residual = double(mres);
   info.max_speed = double(vmax);
 
   if (page_active_ && !p_.sheet) {

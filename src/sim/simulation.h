@@ -28,6 +28,10 @@ struct StepInfo {
   int inertia_corrections = 0;
   double kkt_residual = 0.0;  // relative residual of the last linear solve
   double constraint_residual = 0.0;  // max |C| after the step (DOG rows in their own units)
+  // The same split by units: the DOG rows (cosine differences, dimensionless) and the metric
+  // rows (binding, fix and block segment lengths, as a length defect in m).
+  double dog_residual = 0.0;
+  double metric_residual = 0.0;
   bool finite = true;         // every node coordinate finite after the step
   double max_speed = 0.0;     // fastest node after the step (m/s)
   // Wall time of the parts (seconds), filled by the step itself.

@@ -154,6 +154,19 @@ TEST(SimDerivatives, ClampedSheet) {
   expectMatches(check(sim));
 }
 
+// A free sheet: every edge and corner carries the free-edge bending stencils (curvature across
+// the edge in a square of its own).
+TEST(SimDerivatives, FreeSheetEdgeBending) {
+  SimParams p = bookParams(book::CoverType::None, false);
+  p.sheet = true;
+  p.clamp = book::Clamp::None;
+  Sim sim(p);
+  perturb(sim, 0.006, 13);
+  sim.freezeVelocities();
+  perturb(sim, 0.002, 14);
+  expectMatches(check(sim));
+}
+
 // The line search and the step's residual take the rows' values from a values-only pass; it must
 // give what the assembly puts in the right-hand side (one formula for every row kind).
 TEST(SimDerivatives, RowValuesMatchTheAssembledRows) {

@@ -2,14 +2,17 @@
 // parameters and hostile hands. Every case runs one scripted drag of the right block's top page,
 // releases it and steps until the page has merged and the scene is at rest, then checks:
 //   - every step finite (StepInfo::finite) and every node finite, every frame;
-//   - the constraint residual (StepInfo::constraint_residual, max |C|; DOG rows are cosine
-//     differences, dimensionless) after the first kWarmupFrames frames below kResidualBound;
+//   - the residual after the first kWarmupFrames frames, split by units: the DOG rows
+//     (StepInfo::dog_residual, cosine differences) below kDogBound and the metric rows (binding,
+//     fix, block segments; StepInfo::metric_residual, m) below kMetricBound;
 //   - the page's max edge stretch |l/l0 - 1| (FrameMetrics::stretch_max) below kStretchBound;
 //   - the page merges and the scene comes to rest within kRestLimitSeconds after the release;
+//   - a turn script turns the page: it ends one leaf further left, merged lying on the block, not
+//     by the simulation's 4 s time-out;
 //   - no leaf is lost; the presettled blocks each stay on their side of the binding and the new page
 //     starts above the table.
-// Reported, not asserted: where the page merged (L/R end; a turn that ends with the page back in
-// the right block did not follow the hand) and whether it merged by the 4 s time-out (T).
+// The knobs are swept alone from the default (weights x0.1 .. x1e4, mass x0.01 .. x100, dt 1/240 ..
+// 1/15). A case with an expected failure asserts that the checks its note names still fail.
 // One line a case (and a table at the end of the suite) gives the measured maxima.
 //
 // Scripts (the grabbed node is pageIndex(QX - 1, QY / 2), the one the KKT test uses):
@@ -45,7 +48,10 @@ namespace {
 
 using Sim = BookSim<float, 11, 8>;
 
-constexpr double kResidualBound = 0.2;
+// The rows have two units: the DOG rows are cosine differences (dimensionless), the binding, fix
+// and block segment rows are lengths (m). One bound over both compared metres with cosines.
+constexpr double kDogBound = 0.2;
+constexpr double kMetricBound = 1e-3;  // m
 constexpr double kStretchBound = 0.5;
 constexpr double kRestLimitSeconds = 20.0;  // simulated, after the release
 constexpr int kWarmupFrames = 3;            // frames after beginActivePage not in the residual max
@@ -57,9 +63,12 @@ struct Case {
   std::string name;
   std::function<void(SimParams&)> tweak;
   Script script = Script::Turn;
-  // Non-empty: a known open defect (see the issue notes). The residual and stretch figures are
-  // printed but not asserted; finiteness, merge, rest and leaf conservation still are.
-  std::string known_issue = {};
+  // The drag should turn the page: it ends one leaf further left, merged lying on the block (not by
+  // the 4 s time-out).
+  bool turns = false;
+  // Non-empty: a known open defect. The bounds it breaks are asserted to fail (so a fix shows up
+  // as a failure to update); everything else is asserted as for any case.
+  std::string expected_failure = {};
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
@@ -69,6 +78,7 @@ struct Result {
   int nonfinite_steps = 0, first_nonfinite = -1;  // StepInfo::finite false
   int nonfinite_nodes = 0;                         // frames with a non-finite node read-out
   double residual_max = 0, residual_all = 0;       // after the warm-up / over every frame
+  double dog_max = 0, metric_max = 0;              // the same split by units, after the warm-up
   int residual_frame = -1;                         // frame of residual_max
   double stretch_max = 0;
   int stretch_frame = -1;
@@ -76,6 +86,7 @@ struct Result {
   int merge_frame = -1;  // frames after the release until the merge
   int rest_frame = -1;   // frames after the release until at rest (-1: never)
   bool merge_timeout = false;  // merged by the simulation's 4 s time-out, not lying still
+  bool turned = false;         // ended one leaf further left
   int left = 0, right = 0, leaves = 0;
   int flipped_nodes = 0;      // midline nodes on the other block's side after the presettle
   double page_low = 0;        // lowest page node below the table after beginActivePage (m, >= 0)
@@ -137,6 +148,7 @@ Result run(const Case& c) {
   c.tweak(p);
   Result r;
   r.name = c.name;
+  int left0 = 0;
   r.dt = p.dt;
   r.leaves = p.leaves;
   Sim sim(p);
@@ -149,6 +161,7 @@ Result run(const Case& c) {
     const double x = sim.midlineNode(k).x();
     if ((k < nm / 2 && x > 1e-3) || (k >= nm / 2 && x < -1e-3)) ++r.flipped_nodes;
   }
+  left0 = sim.leftLeaves();
   if (!sim.beginActivePage(Side::Right)) {
     ADD_FAILURE() << c.name << ": no page to turn";
     return r;
@@ -179,6 +192,10 @@ Result run(const Case& c) {
     if (!nodesFinite(sim)) ++r.nonfinite_nodes;
     r.max_halvings = std::max(r.max_halvings, info.line_search_halvings);
     r.residual_all = std::max(r.residual_all, info.constraint_residual);
+    if (frame >= kWarmupFrames) {
+      r.dog_max = std::max(r.dog_max, info.dog_residual);
+      r.metric_max = std::max(r.metric_max, info.metric_residual);
+    }
     if (frame >= kWarmupFrames && info.constraint_residual > r.residual_max) {
       r.residual_max = info.constraint_residual;
       r.residual_frame = frame;
@@ -225,16 +242,17 @@ Result run(const Case& c) {
   }
   r.left = sim.leftLeaves();
   r.right = sim.rightLeaves();
+  r.turned = r.left == left0 + 1;
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
 void printRow(const Result& r) {
   std::printf(
-      "STABILITY %-22s dt 1/%-3.0f drag %3d | residual %.3e (f%4d, all %.3e) | stretch %.3e "
+      "STABILITY %-22s dt 1/%-3.0f drag %3d | dog %.3e metric %.2e m | residual %.3e (f%4d, all %.3e) | stretch %.3e "
       "(f%4d) | pen %.2e mm | merge %4d%s rest %5d (%.2f s) | L/R %d/%d | flipped %d | "
       "page below table %.1f mm | nonfinite %d/%d | ls<=%d | %.2f s wall\n",
-      r.name.c_str(), 1.0 / r.dt, r.drag_frames, r.residual_max, r.residual_frame, r.residual_all,
+      r.name.c_str(), 1.0 / r.dt, r.drag_frames, r.dog_max, r.metric_max, r.residual_max, r.residual_frame, r.residual_all,
       r.stretch_max, r.stretch_frame, 1e3 * r.penetration_max, r.merge_frame,
       r.merge_timeout ? "T" : " ", r.rest_frame, r.rest_frame >= 0 ? r.rest_frame * r.dt : -1.0,
       r.left, r.right, r.flipped_nodes, 1e3 * r.page_low, r.nonfinite_steps, r.nonfinite_nodes,
@@ -269,13 +287,31 @@ TEST_P(StabilityTurn, TurnStaysFiniteBoundedAndComesToRest) {
   table().push_back(r);
   EXPECT_EQ(r.nonfinite_steps, 0) << c.name << ": first non-finite step at frame " << r.first_nonfinite;
   EXPECT_EQ(r.nonfinite_nodes, 0) << c.name;
-  if (c.known_issue.empty()) {
-    EXPECT_LT(r.residual_max, kResidualBound) << c.name << " at frame " << r.residual_frame;
-    EXPECT_LT(r.stretch_max, kStretchBound) << c.name << " at frame " << r.stretch_frame;
-  } else {
-    std::printf("KNOWN ISSUE %s: %s (residual %.3g vs bound %.3g, stretch %.3g vs bound %.3g)\n",
-                c.name.c_str(), c.known_issue.c_str(), r.residual_max, kResidualBound,
-                r.stretch_max, kStretchBound);
+  // Each check a case can break; an expected failure asserts that it still breaks the ones its
+  // note names and passes the rest.
+  struct Check {
+    const char* what;
+    bool ok;
+    double value, bound;
+  };
+  const Check checks[] = {
+      {"dog residual", r.dog_max < kDogBound, r.dog_max, kDogBound},
+      {"metric residual (m)", r.metric_max < kMetricBound, r.metric_max, kMetricBound},
+      {"stretch", r.stretch_max < kStretchBound, r.stretch_max, kStretchBound},
+      {"not turned", !c.turns || r.turned, double(r.left), double(r.left)},
+      {"no time-out", !c.turns || !r.merge_timeout, double(r.merge_frame), 4.0 / r.dt},
+  };
+  for (const Check& k : checks) {
+    const bool expected_bad = !c.expected_failure.empty() &&
+                              c.expected_failure.find(k.what) != std::string::npos;
+    if (expected_bad) {
+      std::printf("EXPECTED FAILURE %s: %s %.3g (bound %.3g): %s\n", c.name.c_str(), k.what,
+                  k.value, k.bound, c.expected_failure.c_str());
+      EXPECT_FALSE(k.ok) << c.name << ": " << k.what << " now passes; drop it from the expected failure";
+    } else {
+      EXPECT_TRUE(k.ok) << c.name << ": " << k.what << " " << k.value << " (bound " << k.bound
+                        << ")";
+    }
   }
   EXPECT_GE(r.merge_frame, 0) << c.name << ": the page never merged";
   EXPECT_GE(r.rest_frame, 0) << c.name << ": not at rest " << kRestLimitSeconds
@@ -285,43 +321,87 @@ TEST_P(StabilityTurn, TurnStaysFiniteBoundedAndComesToRest) {
   EXPECT_LT(r.page_low, 1e-4) << c.name << ": the new page starts below the table";
 }
 
-Case scale(const std::string& name, std::function<void(SimParams&)> f, Script s = Script::Turn) {
-  return Case{name, std::move(f), s};
+
+Case turn(const std::string& name, std::function<void(SimParams&)> f) {
+  Case c{name, std::move(f), Script::Turn};
+  c.turns = true;
+  return c;
 }
 
+// Each knob swept alone from the default: every weight x0.1 .. x1e4, the paper's mass x0.01 .. x100,
+// dt 1/240 .. 1/15, plus hostile hands and extreme books.
 std::vector<Case> cases() {
   std::vector<Case> v;
-  v.push_back(scale("Baseline", [](SimParams&) {}));
-  v.push_back(scale("Bend3dX1000", [](SimParams& p) { p.bend3d *= 1000; }));
-  v.push_back(scale("Bend2dX1000", [](SimParams& p) { p.bend2d *= 1000; }));
-  v.push_back(scale("GlueX1000", [](SimParams& p) { p.glue *= 1000; }));
-  v.push_back(scale("Iso3dX1000", [](SimParams& p) { p.iso3d *= 1000; }));
-  v.push_back(scale("PosX1000", [](SimParams& p) { p.pos *= 1000; }));
-  v.back().known_issue = "a 1000x stiff hand yanks its node at the end of the turn (local stretch)";
-  v.push_back(scale("AllWeightsX1000", [](SimParams& p) {
+  v.push_back(turn("Baseline", [](SimParams&) {}));
+  struct Weight {
+    const char* name;
+    double SimParams::*w;
+  };
+  const Weight weights[] = {{"Bend3d", &SimParams::bend3d}, {"Bend2d", &SimParams::bend2d},
+                            {"Glue", &SimParams::glue},     {"Iso3d", &SimParams::iso3d},
+                            {"Pos", &SimParams::pos}};
+  for (const Weight& w : weights)
+    for (const auto& [tag, f] : {std::pair<const char*, double>{"X0_1", 0.1}, {"X1000", 1e3}, {"X1e4", 1e4}}) {
+      auto member = w.w;
+      const double factor = f;
+      v.push_back(turn(std::string(w.name) + tag, [member, factor](SimParams& p) { p.*member *= factor; }));
+    }
+  v.push_back(turn("AllWeightsX1000", [](SimParams& p) {
     p.bend3d *= 1000;
     p.bend2d *= 1000;
     p.glue *= 1000;
     p.iso3d *= 1000;
     p.pos *= 1000;
   }));
-  v.push_back(scale("MassX0_01", [](SimParams& p) { p.areal_density *= 0.01; }));
-  v.back().known_issue = "with a 100x lighter page the DOG residual peaks at ~0.3 during the turn";
-  v.push_back(scale("MassX100", [](SimParams& p) { p.areal_density *= 100; }));
+  for (const auto& [tag, f] : {std::pair<const char*, double>{"MassX0_01", 0.01}, {"MassX0_1", 0.1}, {"MassX100", 100.0}}) {
+    const double factor = f;
+    v.push_back(turn(tag, [factor](SimParams& p) { p.areal_density *= factor; }));
+    // As a book file's grammage does it (deriveParams: the hand's weight is per unit mass).
+    v.push_back(turn(std::string(tag) + "WithHand", [factor](SimParams& p) {
+      p.areal_density *= factor;
+      p.pos *= factor;
+    }));
+  }
   for (int hz : {240, 120, 60, 30, 15})
-    v.push_back(scale("Dt1_" + std::to_string(hz), [hz](SimParams& p) { p.dt = 1.0 / hz; }));
-  v.push_back(scale("FarTarget", [](SimParams&) {}, Script::Far));
-  v.push_back(scale("JumpingTarget", [](SimParams&) {}, Script::Jump));
-  v.back().known_issue =
-      "a target jumping across the book every frame: DOG residual peaks 0.07 on x86-64, 0.21 on aarch64";
-  v.push_back(scale("Shake30Hz", [](SimParams&) {}, Script::Shake));
+    v.push_back(turn("Dt1_" + std::to_string(hz), [hz](SimParams& p) { p.dt = 1.0 / hz; }));
+  v.push_back(Case{"FarTarget", [](SimParams&) {}, Script::Far});
+  v.push_back(Case{"JumpingTarget", [](SimParams&) {}, Script::Jump});
+  v.push_back(Case{"Shake30Hz", [](SimParams&) {}, Script::Shake});
   for (int n : {2, 2000})
-    v.push_back(scale("Leaves" + std::to_string(n), [n](SimParams& p) {
+    v.push_back(turn("Leaves" + std::to_string(n), [n](SimParams& p) {
       p.leaves = n;
       p.left_leaves = n / 2;
     }));
-  v.push_back(scale("Aspect0_3", [](SimParams& p) { p.height = 0.3 * p.width; }));
-  v.push_back(scale("Aspect3", [](SimParams& p) { p.height = 3.0 * p.width; }));
+  v.push_back(turn("Aspect0_3", [](SimParams& p) { p.height = 0.3 * p.width; }));
+  v.push_back(turn("Aspect3", [](SimParams& p) { p.height = 3.0 * p.width; }));
+  // Open defects, measured on x86-64 (float, one Newton step); each note names the checks it breaks.
+  const std::pair<const char*, const char*> open[] = {
+      {"Bend3dX0_1", "stretch 0.68: a 10x softer page creases at the hand at the end of the turn"},
+      {"Bend3dX1000", "not turned, merged lying only by the 4 s time-out (no time-out check): the "
+                      "page stands upright, the hand's spring cannot bend it over"},
+      {"Bend3dX1e4", "not turned, merged lying only by the 4 s time-out (no time-out check), as "
+                     "Bend3dX1000"},
+      {"Iso3dX1000", "not turned, merged lying only by the 4 s time-out (no time-out check): the "
+                     "page stays upright after the release"},
+      {"Iso3dX1e4", "not turned, merged lying only by the 4 s time-out (no time-out check), as "
+                    "Iso3dX1000"},
+      {"PosX0_1", "not turned: a 10x weaker hand lags the arc and the page falls back"},
+      {"AllWeightsX1000", "not turned: the page falls back right after the release"},
+      {"MassX0_01", "dog residual 0.24 in the last 10 drag frames: the line search halves 2-4 "
+                    "times a frame (the hand's spring against 100x less inertia; with the hand "
+                    "scaled like the mass, MassX0_01WithHand, the residual is 1.4e-4)"},
+      {"MassX0_01WithHand", "not turned, merged lying only by the 4 s time-out (no time-out "
+                            "check): the light page stays up after the release"},
+      {"MassX0_1WithHand", "not turned, merged lying only by the 4 s time-out (no time-out check), "
+                           "as MassX0_01WithHand"},
+      {"MassX0_1", "dog residual 0.29, as MassX0_01"},
+      {"MassX100", "not turned: the hand's spring is not scaled with the mass here, a 100x heavier "
+                   "page sags back (MassX100WithHand turns)"},
+      {"Dt1_15", "not turned: 11 frames of drag at 1/15 s, the page falls back"},
+  };
+  for (const auto& [name, note] : open)
+    for (Case& c : v)
+      if (c.name == name) c.expected_failure = note;
   return v;
 }
 
