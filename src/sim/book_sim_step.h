@@ -16,6 +16,12 @@ inline double seconds(std::chrono::steady_clock::time_point a,
 constexpr double kRestSpeed = 2e-4;   // m/s: below this for kRestFrames the scene is at rest
 constexpr int kRestFrames = 5;
 constexpr int kMaxHalvings = 10;
+// One Newton iteration a step is the default; a step whose DOG rows are still off by more than
+// kCorrectDog after its iterations and the collisions gets up to kMaxCorrections more (a light
+// page dragged onto the left block: the collision projection of single nodes left the cosine rows
+// 0.29 off).
+constexpr double kCorrectDog = 0.05;
+constexpr int kMaxCorrections = 3;
 
 }  // namespace detail
 
@@ -38,7 +44,18 @@ StepInfo BookSim<S, QX, QY>::step() {
   }
   xtrial_ = x_;  // fixed nodes (a clamp) take part in the trial energies as they are
   keepGrabTargetsOutOfBlocks();
-  for (int it = 0; it < p_.newton_iterations; ++it) {
+  for (int it = 0; it < p_.newton_iterations + detail::kMaxCorrections; ++it) {
+    if (it >= p_.newton_iterations) {  // a correction: only while the DOG rows are far off
+      // after the collisions (their projection moves single nodes: the rows it breaks are the
+      // ones a correction must restore, with the contacts where the projection put them).
+      if (!p_.sheet) collide();
+      constraintValuesAt(x_.data(), sys, scratch_.data());
+      S dres = 0;
+      for (int r = 0; r < nr; ++r)
+        if (sys.rows[r].kind == RowKind::Dog) dres = std::max(dres, std::abs(scratch_[r]));
+      if (!(dres > S(detail::kCorrectDog))) break;
+      ++info.corrections;
+    }
     const auto t0 = clock::now();
     const S e0 = assembleNewtonSystem(sys, Assembly::Slots);
     for (int i = 0; i < np; ++i) sys.rhs[i] = -sys.grad[i];

@@ -23,7 +23,8 @@ struct StepInfo {
   double dt = 0.0;            // the time step as the simulation's scalar type holds it (s)
   double page_speed = 0.0;    // fastest page node (m/s); 0 without an active page
   bool fore_edge_lying = false;  // every fore-edge node lies on a block or the table
-  int newton_iterations = 0;
+  int newton_iterations = 0;  // including the corrections
+  int corrections = 0;        // iterations past SimParams::newton_iterations (DOG rows far off)
   int line_search_halvings = 0;
   int inertia_corrections = 0;
   double kkt_residual = 0.0;  // relative residual of the last linear solve
