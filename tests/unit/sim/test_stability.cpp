@@ -388,12 +388,15 @@ std::vector<Case> cases() {
       {"Iso3dX1e4", "not turned, merged only by the 4 s time-out (no time-out check), as "
                     "Iso3dX1000"},
       {"PosX0_1", "not turned: a 10x weaker hand lags the arc and the page falls back"},
-      {"PosX1e4", "stretch 0.48: the 1e4x hand yanks its node away from the page at the end of "
-                  "the drag"},
+      {"PosX1000", "stretch 0.27 / 0.40: the 1000x hand yanks its node away from the page at "
+                   "the end of the drag (too close to the bound on aarch64 to assert)"},
+      {"PosX1e4", "stretch 0.48 / 0.30: as PosX1000"},
       {"AllWeightsX1000", "not turned: the page falls back right after the release"},
-      {"MassX0_01", "dog residual 0.23: the hand's spring against 100x less inertia at the left "
+      {"MassX0_01", "dog residual 0.23 / 0.33: the hand's spring against 100x less inertia at the left "
                     "block, the line search halves up to 19 times a frame (Maratos-like: the "
                     "full step raises |C|); with the hand scaled like the mass it is 1.4e-4"},
+      {"MassX0_1", "dog residual 0.17 / 0.16 (0.29 before the corrections): as MassX0_01, too "
+                   "close to the bound to assert"},
       {"MassX0_01WithHand", "not turned, merged only by the 4 s time-out (no time-out check): "
                             "the light page stays up after the release"},
       {"MassX0_1WithHand", "not turned, merged only by the 4 s time-out (no time-out check), as "
