@@ -308,7 +308,9 @@ if stage_enabled system; then
     grep -E '^(system|build-guest):' "$LOGDIR/system.log"
     [ "$rc" -eq 0 ] || { echo "-- the end of build/logs/system.log:"; tail -n 30 "$LOGDIR/system.log"; }
     # Its time is from its start to its own end, not to this wait.
-    system_stage_finish "$rc" "$((SECONDS - (system_end - system_epoch)))" "beside armhf and fuzz"
+    # Its CPU time is counted in the stage it ended beside (bash reaps it there), not here.
+    system_stage_finish "$rc" "$((SECONDS - (system_end - system_epoch)))" \
+      "beside armhf and fuzz; its cpu is in theirs"
   else
     start=$SECONDS; cpu_now; stage_cpu0=$CPU_NOW
     banner "stage system: tests/system/run.sh   ($(date +%T))"
