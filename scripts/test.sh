@@ -308,9 +308,9 @@ if stage_enabled system; then
     grep -E '^(system|build-guest):' "$LOGDIR/system.log"
     [ "$rc" -eq 0 ] || { echo "-- the end of build/logs/system.log:"; tail -n 30 "$LOGDIR/system.log"; }
     # Its time is from its start to its own end, not to this wait.
-    # Its CPU time is counted in the stage it ended beside (bash reaps it there), not here.
-    system_stage_finish "$rc" "$((SECONDS - (system_end - system_epoch)))" \
-      "beside armhf and fuzz; its cpu is in theirs"
+    # Its CPU time shows here only if it ends during this wait: bash reaps it as it ends, so one
+    # that ended beside a later stage adds its CPU time to that stage's.
+    system_stage_finish "$rc" "$((SECONDS - (system_end - system_epoch)))" "beside armhf and fuzz"
   else
     start=$SECONDS; cpu_now; stage_cpu0=$CPU_NOW
     banner "stage system: tests/system/run.sh   ($(date +%T))"
