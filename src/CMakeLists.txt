@@ -70,7 +70,7 @@ endif()
 
 # folio-bench: the error-against-run-time report (scripts/report.sh). It counts heap allocations
 # with the tests' counter, wrapping malloc/calloc/realloc at link time. FOLIO_BUILD_BENCH=OFF (the
-# armhf preset: its bench_smoke does not run there, see scripts/test.sh) leaves it out.
+# cross presets: bench_smoke runs on the host only, see scripts/test.sh) leaves it out.
 option(FOLIO_BUILD_BENCH "Build folio-bench" ON)
 if(FOLIO_BUILD_BENCH)
   file(GLOB folio_bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/*.cpp)

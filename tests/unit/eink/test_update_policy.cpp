@@ -7,6 +7,7 @@
 #include "eink/eink.h"
 
 namespace folio::test {
+namespace update_policy_test {  // its own: the test binary compiles its files together
 namespace {
 
 using eink::FrameInput;
@@ -245,4 +246,5 @@ TEST(UpdatePolicy, RandomSequencesLeaveNoStaleOrTwoLevelPixelAtRest) {
 }
 
 }  // namespace
+}  // namespace update_policy_test
 }  // namespace folio::test

@@ -16,6 +16,7 @@
 #include "unit/headless/book_scene.h"
 
 namespace folio {
+namespace decode_off_frame_test {  // its own: the test binary compiles its files together
 namespace {
 
 using test::BookOnScreen;
@@ -141,4 +142,5 @@ TEST(DecodeOffFrame, ABrokenPageWarnsOnceFromTheWorker) {
 }
 
 }  // namespace
+}  // namespace decode_off_frame_test
 }  // namespace folio

@@ -9,6 +9,7 @@
 #include "unit/headless/book_scene.h"
 
 namespace folio {
+namespace show_through_test {  // its own: the test binary compiles its files together
 namespace {
 
 using mesh::Part;
@@ -196,4 +197,5 @@ TEST(ShowThrough, SameStateSameFrameWhateverTheHistory) {
 }
 
 }  // namespace
+}  // namespace show_through_test
 }  // namespace folio

@@ -6,6 +6,7 @@
 #include "unit/headless/book_scene.h"
 
 namespace folio {
+namespace transit_render_test {  // its own: the test binary compiles its files together
 namespace {
 
 using mesh::Part;
@@ -150,4 +151,5 @@ TEST(TransitRender, TheLeafShowsBetweenTheBlockAndTheGrip) {
 }
 
 }  // namespace
+}  // namespace transit_render_test
 }  // namespace folio

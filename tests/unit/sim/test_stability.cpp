@@ -48,6 +48,7 @@
 #include "support/scenes.h"
 
 namespace folio::sim {
+namespace stability_test {  // its own: the test binary compiles its files together
 namespace {
 
 using Sim = BookSim<float, 11, 8>;
@@ -415,4 +416,5 @@ INSTANTIATE_TEST_SUITE_P(Stability, StabilityTurn, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& param_info) { return param_info.param.name; });
 
 }  // namespace
+}  // namespace stability_test
 }  // namespace folio::sim
