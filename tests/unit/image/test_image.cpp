@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "image/image.h"
+#include "image/pnm.h"
 
 namespace folio {
 namespace {
@@ -303,6 +304,51 @@ TEST_F(ImageFiles, HugeClaimedSizeIsRefusedBeforeAllocating) {
   writeBytes(p, b);
   EXPECT_EQ(probeImage(p).width, 30000);  // the header itself is valid
   expectInputError([&] { loadImage(p); }, p, "30000x30000");
+}
+
+// Binary PGM/PPM as pdftoppm writes them (pnm.h): "P6\n<w> <h>\n255\n" and the raw pixels.
+std::vector<char> pnmBytes(const std::string& header, const Image& img) {
+  std::vector<char> b(header.begin(), header.end());
+  b.insert(b.end(), img.pixels.begin(), img.pixels.end());
+  return b;
+}
+
+TEST_F(ImageFiles, PnmGrayAndRgbLoadAsWritten) {
+  const Image gray = pattern(5, 3, 1), rgb = pattern(4, 6, 3);
+  writeBytes(path("g.pgm"), pnmBytes("P5\n5 3\n255\n", gray));
+  // Comments and any whitespace between the numbers, as Netpbm allows.
+  writeBytes(path("c.ppm"), pnmBytes("P6 # made by a test\n4\t6\n# maxval next\n255 ", rgb));
+  const Image g = loadPnm(path("g.pgm")), c = loadPnm(path("c.ppm"));
+  EXPECT_EQ(g.width, 5);
+  EXPECT_EQ(g.height, 3);
+  EXPECT_EQ(g.channels, 1);
+  EXPECT_EQ(g.pixels, gray.pixels);
+  EXPECT_EQ(c.width, 4);
+  EXPECT_EQ(c.height, 6);
+  EXPECT_EQ(c.channels, 3);
+  EXPECT_EQ(c.pixels, rgb.pixels);
+  const ImageInfo info = probePnm(path("c.ppm"));
+  EXPECT_EQ(info.width, 4);
+  EXPECT_EQ(info.height, 6);
+  EXPECT_EQ(info.channels, 3);
+}
+
+TEST_F(ImageFiles, BrokenPnmIsAnInputErrorNamingTheFile) {
+  const Image rgb = pattern(4, 4, 3);
+  std::vector<char> b = pnmBytes("P6\n4 4\n255\n", rgb);
+  b.resize(b.size() - 5);
+  writeBytes(path("cut.ppm"), b);
+  EXPECT_EQ(probePnm(path("cut.ppm")).width, 4);  // the header is whole
+  expectInputError([&] { loadPnm(path("cut.ppm")); }, path("cut.ppm"), "truncated PNM");
+  writeBytes(path("wide.pgm"), pnmBytes("P5\n2 2\n65535\n", pattern(4, 2, 1)));
+  expectInputError([&] { loadPnm(path("wide.pgm")); }, path("wide.pgm"), "maxval 65535");
+  writeBytes(path("ascii.pgm"), pnmBytes("P2\n1 1\n255\n", pattern(1, 1, 1)));
+  expectInputError([&] { probePnm(path("ascii.pgm")); }, path("ascii.pgm"), "not a binary PGM or PPM");
+  writeBytes(path("nosize.ppm"), pnmBytes("P6\nx 4\n255\n", rgb));
+  expectInputError([&] { loadPnm(path("nosize.ppm")); }, path("nosize.ppm"), "bad or missing width");
+  writeBytes(path("huge.ppm"), pnmBytes("P6\n30000 30000\n255\n", rgb));
+  expectInputError([&] { loadPnm(path("huge.ppm")); }, path("huge.ppm"), "30000x30000");
+  expectInputError([&] { loadPnm(path("none.ppm")); }, path("none.ppm"), "cannot open");
 }
 
 TEST(Resize, BoxAverageOfAnEvenDownscale) {
