@@ -126,11 +126,10 @@ void writePng(const std::string& path, const Image& image) {
   img.format = image.channels == 1 ? PNG_FORMAT_GRAY
                : image.channels == 3 ? PNG_FORMAT_RGB
                                      : PNG_FORMAT_RGBA;
-  png_alloc_size_t size = 0;
-  if (!png_image_write_get_memory_size(img, size, 0, image.pixels.data(), 0, nullptr)) {
-    fail(path, img, "cannot encode PNG");
-  }
-  std::vector<std::uint8_t> encoded(size);
+  // One encode into a buffer of the worst-case size (png_image_write_get_memory_size would
+  // compress the whole image once more only to count the bytes).
+  std::vector<std::uint8_t> encoded(PNG_IMAGE_PNG_SIZE_MAX(img));
+  png_alloc_size_t size = encoded.size();
   if (!png_image_write_to_memory(&img, encoded.data(), &size, 0, image.pixels.data(), 0,
                                  nullptr)) {
     fail(path, img, "cannot encode PNG");
