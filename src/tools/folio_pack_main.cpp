@@ -14,21 +14,24 @@
 // Everything is written to DIR.partial-PID next to DIR and renamed to DIR at the end, after
 // the finished folder has been loaded back with loadBookFolder; on any error the partial
 // folder is removed. Pages are rendered and written by --jobs threads (default: one per core),
-// each running its own pdftoppm on a run of pages and holding one page image at a time; the
-// progress lines are the same as with one. Bad input (a PDF poppler cannot read, an empty
-// folder, an image that does not decode, an existing DIR) is one line on stderr naming it, exit
-// status 2.
+// each running its own pdftoppm on a run of at most 4 pages (uncompressed PPM/PGM, deleted as
+// each page is written) and holding one page image at a time; the progress lines are the same
+// as with one, and the last line says how long the pack took. Bad input (a PDF poppler cannot
+// read, an empty folder, an image that does not decode, an existing DIR) is one line on stderr
+// naming it, exit status 2; a missing pdftoppm or pdfinfo names the tool.
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <chrono>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -42,6 +45,7 @@
 #include "core/error.h"
 #include "core/ini.h"
 #include "image/image.h"
+#include "image/pnm.h"
 #include "tools/pack/child_process.h"
 #include "tools/pack/work_pool.h"
 
@@ -124,17 +128,11 @@ Options parseArgs(int argc, char** argv) {
 }
 
 // Progress on stdout: one line per step when it is not a terminal (logs), else rewritten in place.
-// Threads report through reach(): every count up to `done` passes the same rule once, in order,
-// so the lines are those of one thread counting one by one.
+// Threads count steps through step(), which prints the running count, never a page number, so
+// the lines do not depend on which thread finished first.
 class Progress {
  public:
   explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(STDOUT_FILENO)) {}
-  void reach(const std::string& what, int done, int total) {
-    const std::lock_guard<std::mutex> lock(m_);
-    if (what != what_) what_ = what, last_ = 0;
-    for (int k = last_ + 1; k <= done; ++k) report(k, total);
-    last_ = std::max(last_, done);
-  }
   // One more step of `what` done.
   void step(const std::string& what, int total) {
     const std::lock_guard<std::mutex> lock(m_);
@@ -245,58 +243,46 @@ PdfInfo pdfInfo(const std::string& pdf, const std::string& scratch) {
   return info;
 }
 
-// Renders every page to PNG in raw_dir with pdftoppm, `workers` at once, each on its own run of
-// pages (a few runs per worker, so a slow stretch of the PDF does not leave a core idle),
-// reporting pages as they appear.
-std::vector<std::string> renderPdf(const std::string& pdf, const PdfInfo& info, int dpi, bool gray,
-                                   const std::string& raw_dir, const std::string& scratch, int workers,
-                                   Progress& progress) {
-  fs::create_directories(raw_dir);
-  auto count = [&] {
-    int n = 0;
-    std::error_code ec;
-    for (auto it = fs::directory_iterator(raw_dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) ++n;
-    return n;
-  };
-  const int per = std::clamp((info.pages + 4 * workers - 1) / (4 * workers), 1, 16);
-  const int runs = (info.pages + per - 1) / per;
-  for (int w = 0; w < workers; ++w) fs::create_directories(scratch + "/w" + std::to_string(w));
-  std::atomic<bool> stop{false};
-  std::string errors;  // stderr of the runs, for a page-count mismatch
-  std::mutex errors_m;
-  runJobs(runs, workers, [&](int run, int worker) {
-    const int first = run * per + 1, last = std::min(info.pages, first + per - 1);
-    std::vector<std::string> argv = {"pdftoppm", "-r", std::to_string(dpi), "-png", "-f", std::to_string(first),
+// pdftoppm for one run of pages: its settings, and where each worker keeps its files.
+struct PdfRenderer {
+  std::string pdf;
+  int dpi = 0;
+  bool gray = false;
+  std::string raw_dir, scratch_dir;  // per worker: raw_dir/wK for pages, scratch_dir/wK for pdftoppm's output
+
+  // Renders pages first..last (1-based) as PPM, or PGM when gray: uncompressed, as a PNG costs
+  // pdftoppm ten times the rendering only to be decoded at once. Returns the files in page
+  // order, in the worker's own folder; keep_going() false stops pdftoppm (returns no files).
+  std::vector<std::string> render(int first, int last, int worker, const std::function<bool()>& keep_going) const {
+    const std::string dir = raw_dir + "/w" + std::to_string(worker);
+    const std::string scratch = scratch_dir + "/w" + std::to_string(worker);
+    fs::create_directories(dir);
+    fs::create_directories(scratch);
+    std::vector<std::string> argv = {"pdftoppm", "-r", std::to_string(dpi), "-f", std::to_string(first),
                                      "-l", std::to_string(last)};
     if (gray) argv.push_back("-gray");
     argv.push_back(pdf);
-    argv.push_back(raw_dir + "/p");
-    const ChildResult r = runChild(argv, scratch + "/w" + std::to_string(worker), [&] {
-      progress.reach("rendered page", count(), info.pages);
-      return !g_interrupted && !stop;
-    });
-    if (r.stopped) return;
+    argv.push_back(dir + "/p");
+    const ChildResult r = runChild(argv, scratch, keep_going);
+    if (r.stopped) return {};
     if (!r.started || r.exit_code != 0) popplerFailed(pdf, "pdftoppm", r);
-    const std::lock_guard<std::mutex> lock(errors_m);
-    errors += r.err;
-  }, stop);
-  stopIfInterrupted();
-  fs::remove_all(scratch);
-  std::vector<std::string> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(raw_dir)) files.push_back(e.path().string());
-  std::sort(files.begin(), files.end(), naturalLess);
-  if (int(files.size()) != info.pages) {
-    throw InputError(pdf, 0, "pdftoppm rendered " + std::to_string(files.size()) + " of " +
-                                 std::to_string(info.pages) + " pages: " + mainErrorLine(errors));
+    std::vector<std::string> files;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) files.push_back(e.path().string());
+    std::sort(files.begin(), files.end(), naturalLess);
+    const int want = last - first + 1;
+    if (int(files.size()) != want) {
+      const std::string why = mainErrorLine(r.err);
+      throw InputError(pdf, 0, "pdftoppm rendered " + std::to_string(files.size()) + " of the " + std::to_string(want) +
+                                   " pages " + std::to_string(first) + ".." + std::to_string(last) + (why.empty() ? "" : ": " + why));
+    }
+    return files;
   }
-  progress.reach("rendered page", info.pages, info.pages);
-  return files;
-}
+};
 
 // Flattens alpha onto white and optionally drops colour: page images are opaque paper.
-Image paperColours(const Image& in, bool gray) {
+Image paperColours(Image in, bool gray) {
   const int out_c = (gray || in.channels == 1) ? 1 : 3;
-  if (in.channels == out_c) return in;
+  if (in.channels == out_c) return in;  // moved, not copied
   Image out{in.width, in.height, out_c, std::vector<std::uint8_t>(std::size_t(in.width) * in.height * out_c)};
   for (std::size_t p = 0; p < std::size_t(in.width) * in.height; ++p) {
     const std::uint8_t* s = &in.pixels[p * in.channels];
@@ -336,6 +322,7 @@ std::string fixed(double v) {
 }
 
 int run(int argc, char** argv) {
+  const auto started = std::chrono::steady_clock::now();
   const Options o = parseArgs(argc, argv);
   std::error_code ec;
   if (fs::exists(o.out, ec)) throw InputError(o.out, 0, "already exists; folio-pack writes a new book folder");
@@ -350,9 +337,14 @@ int run(int argc, char** argv) {
   Progress progress(o.quiet);
   const int workers = o.jobs > 0 ? o.jobs : defaultWorkers();
 
-  // Source pages, and the scale that turns their pixels into millimetres (PDF only).
-  std::vector<std::string> sources;
-  double mm_per_px = 0;
+  // The pages' source: a PDF rendered run by run, or image files. The first page's pixel size
+  // sets the book's page, so for a PDF it is rendered before the others start.
+  std::vector<std::string> sources;  // images only
+  PdfRenderer pdf;
+  std::string first_page;            // PDF: page 1 rendered, waiting to be written
+  ImageInfo first;
+  double mm_per_px = 0;              // PDF only: the scale that turns pixels into millimetres
+  int n = 0;
   if (!o.pdf.empty()) {
     const PdfInfo info = pdfInfo(o.pdf, partial.path());
     int dpi = o.dpi;
@@ -362,20 +354,28 @@ int run(int argc, char** argv) {
       dpi = std::clamp(int(std::ceil(72.0 * 1.5 * need)), 20, 1200);
     }
     if (dpi == 0) dpi = 150;
-    sources = renderPdf(o.pdf, info, dpi, o.gray, partial.path() + "/raw", partial.path() + "/work", workers,
-                        progress);
+    pdf = PdfRenderer{o.pdf, dpi, o.gray, partial.path() + "/raw", partial.path() + "/work"};
+    n = info.pages;
     mm_per_px = 25.4 / dpi;
   } else {
     sources = imageFiles(o.images);
+    n = int(sources.size());
   }
-  const int n = int(sources.size());
   if (n > 10000) throw InputError(o.pdf.empty() ? o.images : o.pdf, 0, std::to_string(n) + " pages; a book has at most 10000");
+  if (!o.pdf.empty()) {
+    const std::vector<std::string> one = pdf.render(1, 1, 0, [] { return !g_interrupted; });
+    stopIfInterrupted();
+    first_page = one.at(0);
+    first = probePnm(first_page);
+  } else {
+    first = probeImage(sources[0]);
+  }
 
   // The book's page: the first page's aspect, as large as fits half the display.
-  const ImageInfo first = probeImage(sources[0]);
   const double aspect = double(first.width) / first.height;
   if (aspect < 1.0 / 3.0 || aspect > 1.0 / 0.3) {
-    throw InputError(sources[0], 0, "page aspect width/height " + fixed(aspect) + " is outside what a book page can be (0.33..3.3)");
+    throw InputError(o.pdf.empty() ? sources[0] : o.pdf, 0,
+                     "page aspect width/height " + fixed(aspect) + " is outside what a book page can be (0.33..3.3)");
   }
   const double box_w = o.display_w / 2.0, box_h = o.display_h;
   int page_w = 0, page_h = 0;
@@ -393,18 +393,40 @@ int run(int argc, char** argv) {
   const double fix = std::max({1.0, 20.0 / width_mm, 20.0 / height_mm}) * std::min({1.0, 1000.0 / width_mm, 1000.0 / height_mm});
   width_mm *= fix, height_mm *= fix;
 
+  // Each worker holds one page image at a time (a PDF's worker also up to `per` rendered pages
+  // on disk); "wrote page" counts finished pages, so the lines are the same with any --jobs.
   const std::string pattern = n > 999 ? "pages/%04d.png" : "pages/%03d.png";
-  std::atomic<bool> stop{false};
-  runJobs(n, workers, [&](int i, int) {
-    if (g_interrupted) return;
-    const Image page = fitPage(paperColours(loadImage(sources[std::size_t(i)]), o.gray), page_w, page_h);
+  auto writePage = [&](Image source, int i) {
+    const Image page = fitPage(paperColours(std::move(source), o.gray), page_w, page_h);
     writePng(partial.path() + "/" + book::formatPagePath(pattern, i + 1), page);
-    std::error_code rm;
-    if (!o.pdf.empty()) fs::remove(sources[std::size_t(i)], rm);
     progress.step("wrote page", n);
-  }, stop);
+  };
+  std::atomic<bool> stop{false};
+  if (!o.pdf.empty()) {
+    writePage(loadPnm(first_page), 0);
+    fs::remove(first_page);
+    // Runs of pages 2..n, a few per worker (so a slow stretch of the PDF does not leave a core
+    // idle) and at most 4 pages long (the rendered pages wait uncompressed on disk).
+    const int rest = n - 1;
+    const int per = std::clamp((rest + 4 * workers - 1) / (4 * workers), 1, 4);
+    const int runs = (rest + per - 1) / per;
+    runJobs(runs, workers, [&](int run, int worker) {
+      const int from = 2 + run * per, to = std::min(n, from + per - 1);
+      const std::vector<std::string> files = pdf.render(from, to, worker, [&] { return !g_interrupted && !stop; });
+      for (std::size_t k = 0; k < files.size() && !g_interrupted; ++k) {
+        writePage(loadPnm(files[k]), from - 1 + int(k));
+        fs::remove(files[k]);
+      }
+    }, stop);
+  } else {
+    runJobs(n, workers, [&](int i, int) {
+      if (g_interrupted) return;
+      writePage(loadImage(sources[std::size_t(i)]), i);
+    }, stop);
+  }
   stopIfInterrupted();
   fs::remove_all(partial.path() + "/raw", ec);
+  fs::remove_all(partial.path() + "/work", ec);
 
   const int leaves = (n + 1) / 2;
   std::ostringstream ini;
@@ -427,8 +449,12 @@ int run(int argc, char** argv) {
   fs::rename(partial.path(), o.out, ec);
   if (ec) throw InputError(o.out, 0, "cannot rename the finished folder to it: " + ec.message());
   partial.keep();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  char timing[96];
+  std::snprintf(timing, sizeof timing, "%.1f s (%.2f s a page, %d job%s)", seconds, seconds / n, workers,
+                workers == 1 ? "" : "s");
   std::cout << "folio-pack: " << o.out << ": pages " << n << ", leaves " << leaves << ", " << page_w << "x" << page_h
-            << " px, " << fixed(width_mm) << " x " << fixed(height_mm) << " mm\n";
+            << " px, " << fixed(width_mm) << " x " << fixed(height_mm) << " mm, packed in " << timing << "\n";
   return 0;
 }
 

@@ -10,7 +10,13 @@ command -v pdftoppm >/dev/null && command -v pdfinfo >/dev/null || { echo "poppl
 # Under qemu-user one worker (--jobs 1; a later --jobs wins): qemu-user emulates the clone() of
 # posix_spawn as a fork of its whole multithreaded process, and two threads spawning pdftoppm at
 # once hung there (seen on aarch64: one thread at 100 % CPU for 10 min, no child running).
-pack() { ${FOLIO_EMULATOR:-} "$FOLIO_PACK" ${FOLIO_EMULATOR:+--jobs 1} "$@"; }
+# With PACK_PATH set, folio-pack runs with PATH=$PACK_PATH alone (env looks the emulator up there).
+pack() { ${PACK_PATH:+env PATH=$PACK_PATH} ${FOLIO_EMULATOR:-} "$FOLIO_PACK" ${FOLIO_EMULATOR:+--jobs 1} "$@"; }
+# bin DIR: a folder for PACK_PATH holding pdfinfo and the emulator, but no pdftoppm.
+bin() {
+  mkdir -p "$1" && ln -sf "$(command -v pdfinfo)" "$1/"
+  if [ -n "${FOLIO_EMULATOR:-}" ]; then ln -sf "$(command -v ${FOLIO_EMULATOR%% *})" "$1/"; fi
+}
 
 # A valid PDF 1.4 with three 200 x 300 pt pages, a byte-exact xref table. Page 1 has a black
 # rectangle at x 50..150, y 50..200 (PDF units, y up); page 3 one at x 120..180, y 20..60.
@@ -111,6 +117,7 @@ out=$(pack --pdf doc.pdf --display 800x600 --out pdfbook --gray 2>pack.err); rc=
 echo "$out" | tail -n 1
 check "pdf: exit $rc" "$rc == 0"
 check "pdf: progress reported" "$(echo "$out" | grep -c 'folio-pack: wrote page') >= 1"
+check "pdf: the pack time on the last line" "$(echo "$out" | tail -n 1 | grep -Ec 'packed in [0-9.]+ s \([0-9.]+ s a page, [0-9]+ jobs?\)$') == 1"
 check "pdf: leaves = $(ini pdfbook/book.ini leaves)" "$(ini pdfbook/book.ini leaves) == 2"
 check "pdf: count = 3 with fill = blank" "$(ini pdfbook/book.ini count) == 3 && \"$(ini pdfbook/book.ini fill)\" == \"blank\""
 check "pdf: width_mm $(ini pdfbook/book.ini width_mm) = 200 pt" "$(ini pdfbook/book.ini width_mm) > 70.4 && $(ini pdfbook/book.ini width_mm) < 70.8"
@@ -138,11 +145,37 @@ same() { diff -r "$1" "$2" >/dev/null && echo 1 || echo 0; }
 check "jobs: the same page images" "$(same long1/pages long2/pages) == 1"
 echo "$out1" | sed '$d' > progress1; echo "$out2" | sed '$d' > progress2
 check "jobs: the same progress lines" "$(same progress1 progress2) == 1"
-check "jobs: every tenth rendered and written" "$(grep -c 'rendered page' progress2) == 12 && $(grep -c 'wrote page' progress2) == 12"
+check "jobs: every tenth page written, in order" "$(grep -c 'rendered page' progress2) == 0 && $(grep -c 'wrote page' progress2) == 12 && \"$(tail -n 1 progress2)\" == \"folio-pack: wrote page 24/24\""
 check "jobs: only the book left" "$(ls long2 | wc -l) == 2 && $(ls -a | grep -c partial) == 0"
 else
   echo "note: --jobs 2 against --jobs 1 runs on the host only (qemu-user, see pack())"
 fi
+
+# --- bounded work in flight: a pdftoppm that logs each run (its pages, and the rendered pages
+# already waiting in its folder) and fails on purpose from page $FAIL_FROM on.
+bin logbin
+cat > logbin/pdftoppm <<EOF
+#!/bin/bash
+real=$(command -v pdftoppm)
+EOF
+cat >> logbin/pdftoppm <<'EOF'
+f=0 l=0 prev= root=
+for a in "$@"; do [ "$prev" = -f ] && f=$a; [ "$prev" = -l ] && l=$a; prev=$a root=$a; done
+shopt -s nullglob; waiting=("${root%/*}"/*)
+echo "$((l - f + 1)) ${#waiting[@]}" >> "$RUNLOG"
+if [ -n "${FAIL_FROM:-}" ] && [ "$l" -ge "$FAIL_FROM" ]; then echo "Syntax Error: fake failure at page $l" >&2; exit 1; fi
+exec "$real" "$@"
+EOF
+chmod +x logbin/pdftoppm
+[ -f long.pdf ] || pdfunite doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf long.pdf
+export RUNLOG=$PWD/runs.log
+rm -f runs.log
+PACK_PATH=$PWD/logbin pack --pdf long.pdf --display 800x600 --out logged >/dev/null 2>pack.err; rc=$?
+check "in flight: exit $rc ($(cat pack.err))" "$rc == 0"
+check "in flight: 24 pages written" "$(ls logged/pages 2>/dev/null | wc -l) == 24"
+check "in flight: the runs cover 24 pages" "$(awk '{ n += $1 } END { print n + 0 }' runs.log) == 24"
+check "in flight: runs of 1..4 pages" "$(awk '$1 < 1 || $1 > 4' runs.log | wc -l) == 0 && $(wc -l < runs.log) >= 6"
+check "in flight: no rendered page waiting when a run starts" "$(awk '$2 != 0' runs.log | wc -l) == 0"
 
 # --- a folder of images, in natural order (page2 before page10), PNG and JPEG mixed, for a
 # display whose half is wider than the pages: they fit its height.
@@ -191,4 +224,11 @@ expect_fail "existing output" "pdfbook: already exists" pdfbook --pdf doc.pdf --
 expect_fail "bad --display" "--display needs WxH" x6 --pdf doc.pdf --display 800
 expect_fail "both sources" "one of --pdf or --images" x7 --pdf doc.pdf --images imgs --display 800x600
 expect_fail "bad --jobs" "--jobs needs 1..64" x8 --pdf doc.pdf --display 800x600 --jobs 0
+# pdftoppm failing mid-book (page 10 of 24, while other runs are in flight), and not installed.
+export FAIL_FROM=10
+PACK_PATH=$PWD/logbin expect_fail "pdftoppm fails at page 10" \
+  "long.pdf: poppler cannot read this PDF \(pdftoppm exit 1: Syntax Error: fake failure at page" x9 --pdf long.pdf --display 800x600
+unset FAIL_FROM
+bin nobin
+PACK_PATH=$PWD/nobin expect_fail "no pdftoppm" "pdftoppm: cannot run it; install poppler-utils" x10 --pdf doc.pdf --display 800x600
 finish

@@ -45,7 +45,10 @@ ChildResult runChild(const std::vector<std::string>& argv, const std::string& sc
   if (rc != 0) return r;  // e.g. ENOENT: not installed
   r.started = true;
   int status = 0;
-  int sleep_ms = 5;  // short waits first: most runs of pdfinfo end within milliseconds
+  // Short waits first (most runs of pdfinfo end within milliseconds), then at most 20 ms: a
+  // pdftoppm run of a few pages takes a fraction of a second, and every ms its end goes unseen
+  // is a ms its worker's core sits idle.
+  int sleep_ms = 2;
   for (;;) {
     const pid_t w = waitpid(pid, &status, WNOHANG);
     if (w == pid) break;
@@ -55,7 +58,7 @@ ChildResult runChild(const std::vector<std::string>& argv, const std::string& sc
       r.stopped = true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms));
-    sleep_ms = std::min(200, sleep_ms * 2);
+    sleep_ms = std::min(20, sleep_ms * 2);
   }
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   // posix_spawnp reports a missing program through the child on some C libraries: exit 127.

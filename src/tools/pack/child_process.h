@@ -15,7 +15,7 @@ struct ChildResult {
   std::string err;       // what it wrote to stderr
 };
 
-// argv[0] is looked up in PATH. on_wait runs about every 200 ms while the child runs; when it
+// argv[0] is looked up in PATH. on_wait runs about every 20 ms while the child runs; when it
 // returns false the child is terminated (SIGTERM) and reaped.
 ChildResult runChild(const std::vector<std::string>& argv, const std::string& scratch_dir,
                      const std::function<bool()>& on_wait = {});
