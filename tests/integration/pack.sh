@@ -167,14 +167,15 @@ if [ -n "${FAIL_FROM:-}" ] && [ "$l" -ge "$FAIL_FROM" ]; then echo "Syntax Error
 exec "$real" "$@"
 EOF
 chmod +x logbin/pdftoppm
-[ -f long.pdf ] || pdfunite doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf doc.pdf long.pdf
+# 12 small pages (a low --dpi keeps it quick under qemu-user): runs of 3 with one worker, 2 with two.
+pdfunite doc.pdf doc.pdf doc.pdf doc.pdf mid.pdf
 export RUNLOG=$PWD/runs.log
 rm -f runs.log
-PACK_PATH=$PWD/logbin pack --pdf long.pdf --display 800x600 --out logged >/dev/null 2>pack.err; rc=$?
+PACK_PATH=$PWD/logbin pack --pdf mid.pdf --display 200x150 --dpi 30 --out logged >/dev/null 2>pack.err; rc=$?
 check "in flight: exit $rc ($(cat pack.err))" "$rc == 0"
-check "in flight: 24 pages written" "$(ls logged/pages 2>/dev/null | wc -l) == 24"
-check "in flight: the runs cover 24 pages" "$(awk '{ n += $1 } END { print n + 0 }' runs.log) == 24"
-check "in flight: runs of 1..4 pages" "$(awk '$1 < 1 || $1 > 4' runs.log | wc -l) == 0 && $(wc -l < runs.log) >= 6"
+check "in flight: 12 pages written" "$(ls logged/pages 2>/dev/null | wc -l) == 12"
+check "in flight: the runs cover 12 pages" "$(awk '{ n += $1 } END { print n + 0 }' runs.log) == 12"
+check "in flight: runs of 1..4 pages" "$(awk '$1 < 1 || $1 > 4' runs.log | wc -l) == 0 && $(wc -l < runs.log) >= 4"
 check "in flight: no rendered page waiting when a run starts" "$(awk '$2 != 0' runs.log | wc -l) == 0"
 
 # --- a folder of images, in natural order (page2 before page10), PNG and JPEG mixed, for a
@@ -224,11 +225,11 @@ expect_fail "existing output" "pdfbook: already exists" pdfbook --pdf doc.pdf --
 expect_fail "bad --display" "--display needs WxH" x6 --pdf doc.pdf --display 800
 expect_fail "both sources" "one of --pdf or --images" x7 --pdf doc.pdf --images imgs --display 800x600
 expect_fail "bad --jobs" "--jobs needs 1..64" x8 --pdf doc.pdf --display 800x600 --jobs 0
-# pdftoppm failing mid-book (page 10 of 24, while other runs are in flight), and not installed.
-export FAIL_FROM=10
-PACK_PATH=$PWD/logbin expect_fail "pdftoppm fails at page 10" \
-  "long.pdf: poppler cannot read this PDF \(pdftoppm exit 1: Syntax Error: fake failure at page" x9 --pdf long.pdf --display 800x600
+# pdftoppm failing mid-book (page 7 of 12, while other runs are in flight), and not installed.
+export FAIL_FROM=7
+PACK_PATH=$PWD/logbin expect_fail "pdftoppm fails at page 7" \
+  "mid.pdf: poppler cannot read this PDF \(pdftoppm exit 1: Syntax Error: fake failure at page" x9 --pdf mid.pdf --display 200x150 --dpi 30
 unset FAIL_FROM
 bin nobin
-PACK_PATH=$PWD/nobin expect_fail "no pdftoppm" "pdftoppm: cannot run it; install poppler-utils" x10 --pdf doc.pdf --display 800x600
+PACK_PATH=$PWD/nobin expect_fail "no pdftoppm" "pdftoppm: cannot run it; install poppler-utils" x10 --pdf doc.pdf --display 200x150 --dpi 30
 finish
