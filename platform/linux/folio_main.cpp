@@ -188,6 +188,10 @@ int run(const Options& o) {
   folio::book::BookFolder folder = folio::book::loadBookFolder(o.book);
   for (const std::string& w : folder.warnings) warn(w);
   auto& book = *folder.scene.book;
+  // The key is read, but the mirrored book (binding on the right) is not built yet: say so
+  // rather than show it left to right without a word.
+  if (book.direction == folio::book::Direction::Rtl)
+    warn(o.book + ": direction = rtl is not supported yet; the book is shown left to right");
 
   // The input first: a bad script or recording fails before any work.
   std::unique_ptr<folio::input::ReplayTouchSource> replay;

@@ -24,6 +24,7 @@ constexpr std::string_view kCoverTypes[] = {"none", "soft", "hard"};
 constexpr std::string_view kPrecisions[] = {"float", "double"};
 constexpr std::string_view kClamps[] = {"none", "x0"};
 constexpr std::string_view kFills[] = {"error", "blank"};
+constexpr std::string_view kDirections[] = {"ltr", "rtl"};
 
 // Allowed ranges, inclusive (documented in book_file.h).
 struct Range {
@@ -236,7 +237,8 @@ class SceneReader {
                     {"width_mm", number(b.width_mm, kPageMm)},
                     {"height_mm", number(b.height_mm, kPageMm)},
                     {"open_at_leaf", skip},  // 0..leaves, see finishBook
-                    {"paper", skip}}});
+                    {"paper", skip},
+                    {"direction", choice(b.direction, kDirections)}}});
     } else {
       SheetPart& s = *spec_.sheet;
       t.push_back({"sheet",

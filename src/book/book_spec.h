@@ -7,6 +7,9 @@
 namespace folio::book {
 
 enum class CoverType { None, Soft, Hard };
+// Reading direction: Rtl books (manga, Arabic, Hebrew) bind on the right and turn toward it.
+// Parsed and kept; the reader does not mirror the book yet (issue 11 part 6) and says so.
+enum class Direction { Ltr, Rtl };
 enum class Precision { Float, Double };
 enum class Clamp { None, X0 };
 
@@ -57,6 +60,7 @@ struct BookPart {
   double width_mm = 148.0;     // along X, binding to fore-edge
   double height_mm = 210.0;    // along Z, along the binding
   int open_at_leaf = 100;      // leaves in the left block
+  Direction direction = Direction::Ltr;
 };
 
 struct SheetPart {

@@ -3,13 +3,14 @@
 //
 //   folio-pack (--pdf FILE | --images DIR) --display WxH --out DIR
 //              [--dpi N] [--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard]
-//              [--gray] [--jobs N] [--quiet]
+//              [--gray] [--rtl] [--jobs N] [--quiet]
 //
 // An open book shows two pages side by side, so each page is scaled to fit (W/2) x H, keeping
 // the first page's aspect; pages of another shape are fitted inside it on white. The page size
 // in millimetres is the PDF's own, or for images --height-mm (default 210) at the first image's
 // aspect. Images are taken in natural name order (page2 before page10). An odd page count
-// leaves the last verso blank ([pages] fill = blank).
+// leaves the last verso blank ([pages] fill = blank). --rtl marks a right-to-left book ([book]
+// direction = rtl); the pages stay in the source's order, page 1 the first recto.
 //
 // Everything is written to DIR.partial-PID next to DIR and renamed to DIR at the end, after
 // the finished folder has been loaded back with loadBookFolder; on any error the partial
@@ -67,13 +68,13 @@ struct Options {
   int dpi = 0;             // 0: chosen from the PDF's page size and the display
   double height_mm = 0;    // 0: the PDF's own size, or 210 mm for images
   std::string paper = "book", cover = "soft";
-  bool gray = false, quiet = false;
+  bool gray = false, quiet = false, rtl = false;
   int jobs = 0;            // 0: one per core
 };
 
 constexpr const char* kUsage =
     "usage: folio-pack (--pdf FILE | --images DIR) --display WxH --out DIR [--dpi N] "
-    "[--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard] [--gray] [--jobs N] [--quiet]";
+    "[--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard] [--gray] [--rtl] [--jobs N] [--quiet]";
 
 [[noreturn]] void usage(const std::string& why) {
   throw InputError("folio-pack", 0, why + "; " + kUsage);
@@ -85,6 +86,7 @@ Options parseArgs(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--gray") { o.gray = true; continue; }
     if (a == "--quiet") { o.quiet = true; continue; }
+    if (a == "--rtl") { o.rtl = true; continue; }
     if (a == "--help" || a == "-h") { std::cout << kUsage << "\n"; std::exit(0); }
     if (i + 1 >= argc) usage("missing value after " + a);
     const std::string v = argv[++i];
@@ -433,7 +435,7 @@ int run(int argc, char** argv) {
   ini << "# Made by folio-pack from " << (o.pdf.empty() ? o.images : o.pdf) << " for a " << o.display_w
       << "x" << o.display_h << " display. Format: src/book/book_file.h.\n\n"
       << "[book]\nleaves = " << leaves << "\nwidth_mm = " << fixed(width_mm) << "\nheight_mm = " << fixed(height_mm)
-      << "\npaper = " << o.paper << "\n\n[cover]\ntype = " << o.cover << "\n\n[pages]\npattern = " << pattern
+      << "\npaper = " << o.paper << (o.rtl ? "\ndirection = rtl" : "") << "\n\n[cover]\ntype = " << o.cover << "\n\n[pages]\npattern = " << pattern
       << "  # " << page_w << "x" << page_h << " px\ncount = " << n << "\n";
   if (n % 2) ini << "fill = blank          # an odd page count: the last verso is blank\n";
   {

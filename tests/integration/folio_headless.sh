@@ -74,11 +74,14 @@ if [ ! -d /dev/dri ]; then
   expect_error "no DRM card" "DRM|KMS" --book "$src/assets/sample"
 fi
 
-# A page image gone: one warning naming it, the run goes on.
+# A page image gone: one warning naming it, the run goes on. The same run has the book marked
+# right to left, which the reader reads but does not mirror yet: one warning saying so.
 rm -rf "$w/book" && cp -r "$src/assets/sample" "$w/book" && rm "$w/book/pages/025.png"
+sed -i 's/^\[book\]$/[book]\ndirection = rtl/' "$w/book/book.ini"
 printf '0 down 0 0.85 0.5\n300 up 0 0.85 0.5\n' > "$w/press.gesture"
 run --book "$w/book" --headless --gesture "$w/press.gesture" --frames-out "$w/frames2" --size 160x120 \
   >/dev/null 2>"$w/err2"; rc=$?
 check "missing page: runs on" "$rc == 0"
 check "missing page: one warning naming 025.png" "$(grep -c '025.png' "$w/err2") == 1"
+check "rtl: one warning that it is not mirrored yet" "$(grep -c 'direction = rtl is not supported yet' "$w/err2") == 1"
 finish

@@ -132,6 +132,12 @@ light "pdf page 1 below it" pdfbook/pages/001.png 200 540
 light "pdf page 2 is blank" pdfbook/pages/002.png 200 350
 dark "pdf page 3 its own rectangle" pdfbook/pages/003.png 300 520
 loads pdfbook
+# --rtl: the same book marked right to left ([book] direction = rtl), pages in the PDF's order.
+out=$(pack --pdf doc.pdf --display 200x150 --dpi 30 --rtl --out rtlbook 2>pack.err); rc=$?
+check "rtl: exit $rc ($(cat pack.err))" "$rc == 0"
+check "rtl: direction = rtl in [book]" "\"$(ini rtlbook/book.ini direction)\" == \"rtl\" && \"$(ini pdfbook/book.ini direction)\" == \"\""
+dark "rtl: page 1 first" rtlbook/pages/001.png 50 88
+loads rtlbook
 
 # --- pages in parallel: --jobs 2 writes what --jobs 1 writes, with the same progress lines (a
 # 24-page PDF: every tenth is reported, in order), and leaves no scratch behind. Natively only

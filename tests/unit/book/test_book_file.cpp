@@ -65,6 +65,7 @@ TEST(BookFile, EmptyBookSectionTakesTheDefaults) {
   ASSERT_TRUE(s.book.has_value());
   EXPECT_EQ(s.book->leaves, 200);
   EXPECT_EQ(s.book->open_at_leaf, 100);
+  EXPECT_EQ(s.book->direction, Direction::Ltr);
   EXPECT_DOUBLE_EQ(s.book->width_mm, 148.0);
   EXPECT_DOUBLE_EQ(s.book->height_mm, 210.0);
   EXPECT_EQ(s.paper.preset, "copy");
@@ -92,6 +93,7 @@ TEST(BookFile, OpenAtLeafDefaultsToTheMiddle) {
 TEST(BookFile, EveryKeyIsRead) {
   const SceneSpec s = parseSceneText(
       "[book]\nleaves = 120\nwidth_mm = 170\nheight_mm = 240\nopen_at_leaf = 7\npaper = art\n"
+      "direction = rtl\n"
       "[paper]\ngrammage_gsm = 115\nbending_stiffness_mNm = 0.6\nthickness_um = 105\n"
       "[cover]\ntype = hard\nthickness_mm = 2.5\ngrammage_gsm = 1300\nbending_stiffness_mNm = "
       "2500\n"
@@ -104,6 +106,8 @@ TEST(BookFile, EveryKeyIsRead) {
   EXPECT_DOUBLE_EQ(s.book->width_mm, 170.0);
   EXPECT_DOUBLE_EQ(s.book->height_mm, 240.0);
   EXPECT_EQ(s.book->open_at_leaf, 7);
+  EXPECT_EQ(s.book->direction, Direction::Rtl);
+  EXPECT_EQ(parse("[book]\ndirection = ltr\n").book->direction, Direction::Ltr);
   EXPECT_EQ(s.paper.preset, "art");
   EXPECT_DOUBLE_EQ(s.paper.grammage_gsm, 115.0);
   EXPECT_DOUBLE_EQ(s.paper.bending_stiffness_mNm, 0.6);
@@ -283,7 +287,11 @@ TEST(BookFile, MalformedScenesNameTheLine) {
       {"[sheet]\n[pages]\n", 2, "[pages] does not apply to a [sheet] scene"},
       {"[book]\nfoo = 1\n", 2,
        "unknown key 'foo' in [book]; expected one of leaves, width_mm, height_mm, open_at_leaf, "
-       "paper"},
+       "paper, direction"},
+      {"[book]\nleaves = 4\ndirection = RTL\n", 3,
+       "'direction' in [book]: expected one of ltr, rtl, got 'RTL'"},
+      {"[book]\ndirection = right-to-left\n", 2, "expected one of ltr, rtl, got 'right-to-left'"},
+      {"[sheet]\ndirection = rtl\n", 2, "unknown key 'direction' in [sheet]"},
       {"[sheet]\nleaves = 1\n", 2,
        "unknown key 'leaves' in [sheet]; expected one of width_mm, height_mm, clamp, "
        "clamp_angle_deg, paper"},
