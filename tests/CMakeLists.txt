@@ -5,9 +5,16 @@ include(GoogleTest)
 # toolchain file). Mesa's llvmpipe spins forever under qemu-user unless both variables below are set,
 # so the test binaries get them through their emulator command (gtest discovery included).
 set(FOLIO_TEST_EMULATOR "")
+set(FOLIO_UNIT_TEST_EMULATOR "")
 if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
   set(FOLIO_TEST_EMULATOR env LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true
       ${CMAKE_CROSSCOMPILING_EMULATOR})
+  # The unit tests' frames are small, so under emulation most of a GL test's time is LLVM
+  # (emulated too) compiling llvmpipe's shader variants. GALLIVM_PERF=nopt skips LLVM's
+  # optimisation passes: the same shaders, the same IEEE arithmetic, compiled without them.
+  # The optimised ARM code generation stays tested: by gles_probe, the integration scripts
+  # (folio_headless's tour) and the ARM-guest system test, which all run without it.
+  set(FOLIO_UNIT_TEST_EMULATOR env GALLIVM_PERF=nopt ${FOLIO_TEST_EMULATOR})
 endif()
 
 set(FOLIO_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -73,8 +80,8 @@ function(folio_unit_tests folder)
   target_include_directories(${exe} PRIVATE ${FOLIO_TESTS_DIR})
   target_link_libraries(${exe} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main folio_warnings)
   target_compile_definitions(${exe} PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(FOLIO_TEST_EMULATOR)
-    set_target_properties(${exe} PROPERTIES CROSSCOMPILING_EMULATOR "${FOLIO_TEST_EMULATOR}")
+  if(FOLIO_UNIT_TEST_EMULATOR)
+    set_target_properties(${exe} PROPERTIES CROSSCOMPILING_EMULATOR "${FOLIO_UNIT_TEST_EMULATOR}")
   endif()
   # Discovery runs the binary (under qemu for cross builds) right after it is linked; a hang there
   # is cut off by DISCOVERY_TIMEOUT, a hang in a test by TIMEOUT (CTest kills the process).
