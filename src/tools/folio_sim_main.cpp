@@ -142,13 +142,28 @@ int run(const Options& o) {
     corrections += info.inertia_corrections;
     cres_max = std::max(cres_max, info.constraint_residual);
     const folio::sim::FrameMetrics m = sim->metrics();
-    if (o.trace)
+    if (o.trace) {
+      // The turn as the lifecycle sees it: leaves on the left, the page held or falling, where
+      // its fore-edge is (mean X and Y over the edge, mm) and whether it lies.
+      double fx = 0, fy = 0;
+      if (sim->hasActivePage()) {
+        for (int j = 0; j <= sim->gridY(); ++j) {
+          fx += sim->pageNode(sim->gridX(), j).x();
+          fy += sim->pageNode(sim->gridX(), j).y();
+        }
+        fx *= 1e3 / (sim->gridY() + 1);
+        fy *= 1e3 / (sim->gridY() + 1);
+      }
       std::fprintf(stderr,
                    "frame %ld t %.3f solved %d rest %d newton %d halvings %d corrections %d "
-                   "kkt_res %.2e c_res %.2e stretch %.4f pen %.3f mm speed %.4f m/s %.3f ms\n",
+                   "kkt_res %.2e c_res %.2e stretch %.4f pen %.3f mm speed %.4f m/s %.3f ms "
+                   "left %d page %d held %d lying %d merged %d fore %.1f %.1f mm\n",
                    f, t_ms * 1e-3, info.solved, info.at_rest, info.newton_iterations,
                    info.line_search_halvings, info.inertia_corrections, info.kkt_residual,
-                   info.constraint_residual, m.stretch_max, m.penetration * 1e3, info.max_speed, ms);
+                   info.constraint_residual, m.stretch_max, m.penetration * 1e3, info.max_speed, ms,
+                   sim->leftLeaves(), sim->hasActivePage(), sim->grabbed(), info.fore_edge_lying,
+                   info.merged, fx, fy);
+    }
     if (m.has_page) {
       ++page_frames;
       stretch_max = std::max(stretch_max, m.stretch_max);
