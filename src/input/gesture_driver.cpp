@@ -56,7 +56,7 @@ int GestureDriver::freeGrabSlot() const {
 }
 
 std::optional<sim::Side> GestureDriver::blockAt(float sx, float sy) const {
-  switch (pickBlock(camera_.rayThrough(sx, sy), footprint())) {
+  switch (pickBlock(camera_.rayThrough(sx, sy), footprint(), kFingerReach)) {
     case BlockSide::Left: return sim::Side::Left;
     case BlockSide::Right: return sim::Side::Right;
     case BlockSide::None: break;

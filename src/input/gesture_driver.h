@@ -36,7 +36,7 @@ class GestureDriver {
   void drag(int slot, float sx, float sy);
   void lift(int slot);    // lets go: the page keeps the hand's velocity
   void cancel(int slot);  // lets go without the velocity (sim::Simulation::cancelGrab)
-  // The block under a screen point (its top face), if any.
+  // The block under a screen point (its top face, or within kFingerReach of its outer edges).
   std::optional<sim::Side> blockAt(float sx, float sy) const;
 
  private:

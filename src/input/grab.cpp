@@ -17,26 +17,27 @@ bool finiteBook(const BookFootprint& b) {
 
 bool finiteRay(const view::Ray& r) { return r.origin.allFinite() && r.dir.allFinite(); }
 
-// Ray parameter of the hit with the plane Y = y over x in [x0, x1], z in [0, H]; +inf if none.
-double hitTop(const Vec3d& o, const Vec3d& d, double y, double x0, double x1, double H) {
+// Ray parameter of the hit with the plane Y = y over x in [x0, x1], z in [-r, H + r]; +inf if
+// none.
+double hitTop(const Vec3d& o, const Vec3d& d, double y, double x0, double x1, double H, double r) {
   const double inf = std::numeric_limits<double>::infinity();
   if (d.y() == 0.0) return inf;
   const double t = (y - o.y()) / d.y();
   if (!(t > 0.0) || !std::isfinite(t)) return inf;
   const Vec3d p = o + t * d;
-  if (p.x() < x0 || p.x() > x1 || p.z() < 0.0 || p.z() > H) return inf;
+  if (p.x() < x0 || p.x() > x1 || p.z() < -r || p.z() > H + r) return inf;
   return t;
 }
 
 }  // namespace
 
-BlockSide pickBlock(const view::Ray& ray, const BookFootprint& book) {
-  if (!finiteRay(ray) || !finiteBook(book)) return BlockSide::None;
+BlockSide pickBlock(const view::Ray& ray, const BookFootprint& book, float reach) {
+  if (!finiteRay(ray) || !finiteBook(book) || !std::isfinite(reach)) return BlockSide::None;
   const Vec3d o = ray.origin.cast<double>();
   const Vec3d d = ray.dir.cast<double>();
-  const double W = book.page_width, H = book.page_height;
-  const double tl = hitTop(o, d, book.left_top_y, -W, 0.0, H);
-  const double tr = hitTop(o, d, book.right_top_y, 0.0, W, H);
+  const double W = book.page_width, H = book.page_height, r = std::max(0.0, double(reach));
+  const double tl = hitTop(o, d, book.left_top_y, -W - r, 0.0, H, r);
+  const double tr = hitTop(o, d, book.right_top_y, 0.0, W + r, H, r);
   if (std::isinf(tl) && std::isinf(tr)) return BlockSide::None;
   return tl <= tr ? BlockSide::Left : BlockSide::Right;
 }

@@ -21,12 +21,18 @@ struct BookFootprint {
 
 enum class BlockSide { None, Left, Right };
 
-// Intersects the ray with the plane Y = left_top_y over X in [-W, 0], Z in [0, H] and with the
-// plane Y = right_top_y over X in [0, W], Z in [0, H] (footprint edges inclusive); only hits in
-// front of the ray origin count. If both are hit (possible near the binding when the heights
-// differ), the nearer one along the ray wins. None if the ray misses both or any input is
+// How far past a block's outer edges (fore-edge, head, tail) a touch still lands on it: a
+// fingertip is 15-20 mm wide and the panel reports the centre of its contact, so a finger centred
+// this far outside the paper still covers the edge a reader takes a page by (a corner grab).
+constexpr float kFingerReach = 0.010f;  // m
+
+// Intersects the ray with the plane Y = left_top_y over X in [-W - reach, 0], Z in
+// [-reach, H + reach] and with the plane Y = right_top_y over X in [0, W + reach], Z in
+// [-reach, H + reach] (edges inclusive; the binding edge gets no reach, the blocks meet there);
+// only hits in front of the ray origin count. If both are hit (possible near the binding when the
+// heights differ), the nearer one along the ray wins. None if the ray misses both or any input is
 // non-finite. The side faces of the blocks are not considered.
-BlockSide pickBlock(const view::Ray& ray, const BookFootprint& book);
+BlockSide pickBlock(const view::Ray& ray, const BookFootprint& book, float reach = 0.0f);
 
 // Nodes of the active page, index i * (ny + 1) + j with i = 0..nx across from the binding and
 // j = 0..ny along it. Finds the node closest to the ray (perpendicular distance to the half-line

@@ -1,6 +1,7 @@
-// No heap allocation in the frame loop: touch events through the gesture driver into the
-// simulation, 1,000 frames after start-up, counted by the replaced operator new
-// (tests/support/alloc_counter).
+// The frame loop of touch events through the gesture driver into the simulation: no heap
+// allocation in 1,000 frames after start-up, counted by the replaced operator new
+// (tests/support/alloc_counter); and the gestures of the benchmark sequence a reader makes turn
+// one leaf each.
 #include <gtest/gtest.h>
 
 #include "book/book_file.h"
@@ -47,6 +48,43 @@ TEST(FrameLoop, ThousandFramesAllocateNothing) {
   EXPECT_GT(with_page, 150);
   EXPECT_GT(solved, 200);
   EXPECT_EQ(sim->leftLeaves(), left_before);  // +1 forward, -1 reverse, 0 peek
+}
+
+// One gesture of tests/data/bench.gesture (the events from t0_ms to t1_ms, moved to start at 0)
+// on the benchmark's book; runs until the page has merged or 5 s after the last event. Returns
+// how many leaves the left block gained (a back-turn: -1).
+int leavesTurnedBy(double t0_ms, double t1_ms) {
+  const std::string dir = std::string(FOLIO_SOURCE_DIR);
+  auto sim = sim::createSimulationProbe(book::loadSceneFile(dir + "/tests/data/bench_book.ini"));
+  const view::Camera camera = input::GestureDriver::defaultCamera(*sim, 1872.0f / 1404.0f);
+  input::GestureDriver driver(*sim, camera);
+  std::vector<input::TouchEvent> events;
+  for (auto e : input::loadGestureFile(dir + "/tests/data/bench.gesture"))
+    if (e.t_ms >= t0_ms && e.t_ms <= t1_ms) {
+      e.t_ms -= t0_ms;
+      events.push_back(e);
+    }
+  EXPECT_GT(events.size(), 5u);
+  const double dt_ms = sim->params().dt * 1e3;
+  const int left_before = sim->leftLeaves();
+  reader::TurnLifecycle turns;
+  std::size_t next = 0;
+  bool pressed = false;
+  for (int f = 0; f * dt_ms < t1_ms - t0_ms + 5000; ++f) {
+    while (next < events.size() && events[next].t_ms <= f * dt_ms) {
+      driver.apply(events[next++]);
+      pressed |= sim->grabbed();
+    }
+    if (turns.step(*sim).merged) break;
+  }
+  EXPECT_TRUE(pressed) << "the finger took no page";
+  EXPECT_FALSE(sim->hasActivePage()) << "the page never came to rest";
+  return sim->leftLeaves() - left_before;
+}
+
+TEST(BenchGestures, FarCornerBackTurnTurnsOneLeaf) {
+  // Taken at the far corner of the left block, dragged back across the book to the right.
+  EXPECT_EQ(leavesTurnedBy(2200, 3000), -1);
 }
 
 }  // namespace

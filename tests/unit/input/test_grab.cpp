@@ -69,6 +69,31 @@ TEST(PickBlock, LeftRightNone) {
   }
 }
 
+TEST(PickBlock, AFingerJustOffTheCornerTakesThatBlock) {
+  // The benchmark's back-turn lands 6 mm (of paper) outside the far left corner: a fingertip
+  // there covers the corner. Within the reach the block is taken, beyond it (and without a
+  // reach) nothing is.
+  const BookFootprint b = book();
+  const Camera c = cam();
+  const float out = 0.6f * kFingerReach;
+  EXPECT_EQ(pickBlock(rayTo(c, Eigen::Vector3f(-kW - out, b.left_top_y, 0.0f)), b, kFingerReach),
+            BlockSide::Left);
+  EXPECT_EQ(pickBlock(rayTo(c, Eigen::Vector3f(kW + out, b.right_top_y, kH + out)), b,
+                      kFingerReach),
+            BlockSide::Right);
+  EXPECT_EQ(pickBlock(rayTo(c, Eigen::Vector3f(-0.5f * kW, b.left_top_y, -out)), b, kFingerReach),
+            BlockSide::Left);
+  EXPECT_EQ(pickBlock(rayTo(c, Eigen::Vector3f(-kW - out, b.left_top_y, 0.0f)), b),
+            BlockSide::None);
+  const float far = 1.5f * kFingerReach;
+  EXPECT_EQ(pickBlock(rayTo(c, Eigen::Vector3f(-kW - far, b.left_top_y, 0.5f * kH)), b,
+                      kFingerReach),
+            BlockSide::None);
+  EXPECT_EQ(pickBlock(rayTo(c, Eigen::Vector3f(0.5f * kW, b.right_top_y, kH + far)), b,
+                      kFingerReach),
+            BlockSide::None);
+}
+
 TEST(PickBlock, RayAwayOrDegenerate) {
   const BookFootprint b = book();
   Ray up;
