@@ -22,6 +22,12 @@ constexpr int kMaxHalvings = 10;
 // 0.29 off).
 constexpr double kCorrectDog = 0.05;
 constexpr int kMaxCorrections = 3;
+// A released page whose fore-edge lies on a block is also iterated on (the same corrections)
+// until no node moves more than this in an iteration: one Newton step does not converge on a
+// page resting on a block, and each step starting where the last one stopped makes it jitter in
+// place (0.5-1 mm a frame, nodes in a bulge near the binding, period two frames); two steps bring
+// it to rest.
+constexpr double kSettleStep = 1e-5;  // m
 
 }  // namespace detail
 
@@ -44,6 +50,8 @@ StepInfo BookSim<S, QX, QY>::step() {
   }
   xtrial_ = x_;  // fixed nodes (a clamp) take part in the trial energies as they are
   keepGrabTargetsOutOfBlocks();
+  const bool settling = page_active_ && !p_.sheet && !grabbed() && foreEdgeLying();
+  S step_max = 0;  // largest node move of the last iteration
   for (int it = 0; it < p_.newton_iterations + detail::kMaxCorrections; ++it) {
     if (it >= p_.newton_iterations) {  // a correction: only while the DOG rows are far off
       // after the collisions (their projection moves single nodes: the rows it breaks are the
@@ -53,7 +61,8 @@ StepInfo BookSim<S, QX, QY>::step() {
       S dres = 0;
       for (int r = 0; r < nr; ++r)
         if (sys.rows[r].kind == RowKind::Dog) dres = std::max(dres, std::abs(scratch_[r]));
-      if (!(dres > S(detail::kCorrectDog))) break;
+      if (!(dres > S(detail::kCorrectDog)) && !(settling && step_max > S(detail::kSettleStep)))
+        break;
       ++info.corrections;
     }
     const auto t0 = clock::now();
@@ -94,7 +103,7 @@ StepInfo BookSim<S, QX, QY>::step() {
     dphi -= pen0;
     const S phi0 = e0 + pen0;
     S alpha = 1;
-    S step_max = 0;
+    step_max = 0;
     for (int ls = 0; ls <= detail::kMaxHalvings; ++ls) {
       for (std::int16_t n : sys.free_nodes)
         for (int c = 0; c < 3; ++c) {

@@ -87,5 +87,45 @@ TEST(BenchGestures, FarCornerBackTurnTurnsOneLeaf) {
   EXPECT_EQ(leavesTurnedBy(2200, 3000), -1);
 }
 
+TEST(BenchGestures, PageDroppedOnItsBlockRestsWithoutJitter) {
+  // The benchmark's peek: lifted off the right block, let go, it falls back onto it. Once its
+  // fore-edge has lain there a few frames (the landing), no page node may move more than
+  // 0.05 mm a frame until it merges (one Newton step a frame left it jittering 0.5-1 mm).
+  const std::string dir = std::string(FOLIO_SOURCE_DIR);
+  auto sim = sim::createSimulationProbe(book::loadSceneFile(dir + "/tests/data/bench_book.ini"));
+  const view::Camera camera = input::GestureDriver::defaultCamera(*sim, 1872.0f / 1404.0f);
+  input::GestureDriver driver(*sim, camera);
+  std::vector<input::TouchEvent> events;
+  for (auto e : input::loadGestureFile(dir + "/tests/data/bench.gesture"))
+    if (e.t_ms >= 4300 && e.t_ms <= 5700) {
+      e.t_ms -= 4300;
+      events.push_back(e);
+    }
+  const double dt_ms = sim->params().dt * 1e3;
+  const int nx = sim->gridX(), ny = sim->gridY();
+  std::vector<Eigen::Vector3d> before((nx + 1) * (ny + 1));
+  reader::TurnLifecycle turns;
+  std::size_t next = 0;
+  int lying = 0, checked = 0;
+  double worst = 0;
+  for (int f = 0; f * dt_ms < 6000; ++f) {
+    while (next < events.size() && events[next].t_ms <= f * dt_ms) driver.apply(events[next++]);
+    if (!sim->hasActivePage()) continue;
+    for (int i = 0; i <= nx; ++i)
+      for (int j = 0; j <= ny; ++j) before[i * (ny + 1) + j] = sim->pageNode(i, j);
+    const sim::StepInfo info = turns.step(*sim);
+    if (info.merged) break;
+    lying = info.fore_edge_lying ? lying + 1 : 0;
+    if (lying <= 5) continue;  // landing
+    ++checked;
+    for (int i = 0; i <= nx; ++i)
+      for (int j = 0; j <= ny; ++j)
+        worst = std::max(worst, (sim->pageNode(i, j) - before[i * (ny + 1) + j]).norm());
+  }
+  EXPECT_FALSE(sim->hasActivePage()) << "the page never merged";
+  EXPECT_GE(checked, 5);
+  EXPECT_LT(worst * 1e3, 0.05) << "mm a frame";
+}
+
 }  // namespace
 }  // namespace folio
