@@ -49,9 +49,10 @@
 #                               qemu-arm here (machine loaded; folio_headless, the 363-frame tour through llvmpipe;
 #                               bench_smoke, the bench's output format; idle, the rest loop's
 #                               poll), which the 45-minute budget cannot hold twice. They run on the
-#                               host and under qemu-aarch64 (bench_smoke on the host only: neither cross
-#                               preset builds folio-bench, whose output format is the same everywhere;
-#                               the device figures come from folio-sim, scripts/device-cost.sh); what differs on armhf (the FPU, the
+#                               host and under qemu-aarch64 (bench_smoke on the host only: neither
+#                               cross preset builds folio-bench, whose output format is the same
+#                               everywhere; the device figures come from folio-sim,
+#                               scripts/device-cost.sh); what differs on armhf (the FPU, the
 #                               32-bit ABI: time_t in input_event, size_t in book files, llvmpipe's
 #                               ARM32 JIT) is covered there by the unit tests, which all run, and
 #                               the other integration scripts. ARMHF_EXCLUDE='^$' adds nothing.

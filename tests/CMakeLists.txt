@@ -19,11 +19,15 @@ endif()
 
 set(FOLIO_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
-# A test binary's files compile as a few combined translation units: gtest and Eigen cost about
-# 2.5 s of every file's compile before its first test, and that is paid once per combination
-# instead of once per file. CMake's own UNITY_BUILD would write absolute paths into the combined
-# files, which makes ccache miss in every other clone; these name the files relative to tests/
-# (an include directory of every test binary), so the compiles are the same in any checkout.
+# A test binary's files compile as a few combined translation units: gtest alone costs about 3 s
+# of every file's compile before its first test (a file with one empty test: 2.9 CPU-s with the
+# aarch64 cross GCC 12 at -O3; with Eigen 3.7 s), and that is paid once per combination instead
+# of once per file. (Precompiled headers were measured too and do not pay here: a 100-200 MB .gch
+# per binary costs 6-11 s to build, more than most binaries' files save.) CMake's own UNITY_BUILD
+# writes absolute paths into the combined files, which makes ccache miss in every other clone;
+# these name the files relative to tests/ (an include directory of every test binary), so the
+# compiles are the same in any checkout. A file's local helpers share one translation unit with
+# its neighbours': where a name collides, the file puts them in a namespace of its own.
 option(FOLIO_TEST_UNITY "Compile each test binary's files as a few combined translation units" ON)
 set(FOLIO_TEST_UNITY_BATCH 5 CACHE STRING "test files per combined translation unit")
 function(folio_unity_sources exe srcs out)
