@@ -50,36 +50,45 @@ TEST(FrameLoop, ThousandFramesAllocateNothing) {
   EXPECT_EQ(sim->leftLeaves(), left_before);  // +1 forward, -1 reverse, 0 peek
 }
 
-// One gesture of tests/data/bench.gesture (the events from t0_ms to t1_ms, moved to start at 0)
-// on the benchmark's book; runs until the page has merged or 5 s after the last event. Returns
-// how many leaves the left block gained (a back-turn: -1).
-int leavesTurnedBy(double t0_ms, double t1_ms) {
-  const std::string dir = std::string(FOLIO_SOURCE_DIR);
-  auto sim = sim::createSimulationProbe(book::loadSceneFile(dir + "/tests/data/bench_book.ini"));
-  const view::Camera camera = input::GestureDriver::defaultCamera(*sim, 1872.0f / 1404.0f);
-  input::GestureDriver driver(*sim, camera);
+// The benchmark's book with a finger driving it, and the events of tests/data/bench.gesture from
+// t0_ms to t1_ms, moved to start at 0.
+struct BenchGesture {
+  std::unique_ptr<sim::SimulationProbe> sim;
+  input::GestureDriver driver;
   std::vector<input::TouchEvent> events;
-  for (auto e : input::loadGestureFile(dir + "/tests/data/bench.gesture"))
-    if (e.t_ms >= t0_ms && e.t_ms <= t1_ms) {
-      e.t_ms -= t0_ms;
-      events.push_back(e);
-    }
-  EXPECT_GT(events.size(), 5u);
-  const double dt_ms = sim->params().dt * 1e3;
-  const int left_before = sim->leftLeaves();
+
+  BenchGesture(double t0_ms, double t1_ms)
+      : sim(sim::createSimulationProbe(
+            book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini"))),
+        driver(*sim, input::GestureDriver::defaultCamera(*sim, 1872.0f / 1404.0f)) {
+    for (auto e : input::loadGestureFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench.gesture"))
+      if (e.t_ms >= t0_ms && e.t_ms <= t1_ms) {
+        e.t_ms -= t0_ms;
+        events.push_back(e);
+      }
+  }
+};
+
+// One gesture of the benchmark (BenchGesture); runs until the page has merged or 5 s after the
+// last event. Returns how many leaves the left block gained (a back-turn: -1).
+int leavesTurnedBy(double t0_ms, double t1_ms) {
+  BenchGesture g(t0_ms, t1_ms);
+  EXPECT_GT(g.events.size(), 5u);
+  const double dt_ms = g.sim->params().dt * 1e3;
+  const int left_before = g.sim->leftLeaves();
   reader::TurnLifecycle turns;
   std::size_t next = 0;
   bool pressed = false;
   for (int f = 0; f * dt_ms < t1_ms - t0_ms + 5000; ++f) {
-    while (next < events.size() && events[next].t_ms <= f * dt_ms) {
-      driver.apply(events[next++]);
-      pressed |= sim->grabbed();
+    while (next < g.events.size() && g.events[next].t_ms <= f * dt_ms) {
+      g.driver.apply(g.events[next++]);
+      pressed |= g.sim->grabbed();
     }
-    if (turns.step(*sim).merged) break;
+    if (turns.step(*g.sim).merged) break;
   }
   EXPECT_TRUE(pressed) << "the finger took no page";
-  EXPECT_FALSE(sim->hasActivePage()) << "the page never came to rest";
-  return sim->leftLeaves() - left_before;
+  EXPECT_FALSE(g.sim->hasActivePage()) << "the page never came to rest";
+  return g.sim->leftLeaves() - left_before;
 }
 
 TEST(BenchGestures, FarCornerBackTurnTurnsOneLeaf) {
@@ -91,16 +100,9 @@ TEST(BenchGestures, PageDroppedOnItsBlockRestsWithoutJitter) {
   // The benchmark's peek: lifted off the right block, let go, it falls back onto it. Once its
   // fore-edge has lain there a few frames (the landing), no page node may move more than
   // 0.05 mm a frame until it merges (one Newton step a frame left it jittering 0.5-1 mm).
-  const std::string dir = std::string(FOLIO_SOURCE_DIR);
-  auto sim = sim::createSimulationProbe(book::loadSceneFile(dir + "/tests/data/bench_book.ini"));
-  const view::Camera camera = input::GestureDriver::defaultCamera(*sim, 1872.0f / 1404.0f);
-  input::GestureDriver driver(*sim, camera);
-  std::vector<input::TouchEvent> events;
-  for (auto e : input::loadGestureFile(dir + "/tests/data/bench.gesture"))
-    if (e.t_ms >= 4300 && e.t_ms <= 5700) {
-      e.t_ms -= 4300;
-      events.push_back(e);
-    }
+  BenchGesture g(4300, 5700);
+  auto& sim = g.sim;
+  const std::vector<input::TouchEvent>& events = g.events;
   const double dt_ms = sim->params().dt * 1e3;
   const int nx = sim->gridX(), ny = sim->gridY();
   std::vector<Eigen::Vector3d> before((nx + 1) * (ny + 1));
@@ -109,7 +111,7 @@ TEST(BenchGestures, PageDroppedOnItsBlockRestsWithoutJitter) {
   int lying = 0, checked = 0;
   double worst = 0;
   for (int f = 0; f * dt_ms < 6000; ++f) {
-    while (next < events.size() && events[next].t_ms <= f * dt_ms) driver.apply(events[next++]);
+    while (next < events.size() && events[next].t_ms <= f * dt_ms) g.driver.apply(events[next++]);
     if (!sim->hasActivePage()) continue;
     for (int i = 0; i <= nx; ++i)
       for (int j = 0; j <= ny; ++j) before[i * (ny + 1) + j] = sim->pageNode(i, j);
