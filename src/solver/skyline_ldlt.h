@@ -36,6 +36,8 @@ struct FactorStats {
 template <class Scalar>
 class SkylineLdlt {
  public:
+  using scalar_type = Scalar;
+
   // Start-up: computes the ordering (or takes `perm`, perm[old] = new), the envelope and all
   // storage. Allocates; call once per scene. Throws std::invalid_argument on a bad pattern/perm.
   void analyze(const KktPattern& pattern);

@@ -12,6 +12,7 @@
 
 #include "solver/kkt_pattern.h"
 #include "solver/skyline_ldlt.h"
+#include "solver/supernodal_ldlt.h"
 
 namespace folio::solver::test {
 
@@ -40,8 +41,9 @@ struct KktSystem {
     return a;
   }
 
-  template <class Scalar>
-  void load(SkylineLdlt<Scalar>& solver) const {
+  template <class Solver>  // SkylineLdlt or SupernodalLdlt
+  void load(Solver& solver) const {
+    using Scalar = typename Solver::scalar_type;
     solver.setZero();
     for (const Entry& e : entries) solver.add(e.i, e.j, static_cast<Scalar>(e.v));
   }
@@ -277,6 +279,12 @@ inline GridKkt gridKkt(int nx = 12, int ny = 9, int line_nodes = 15, double bend
     for (const auto& [p, v] : rows[c].terms) s.add(num_primal + c, p, v);
   return g;
 }
+
+// SupernodalLdlt with the unconstrained AMD ordering (for double; see SupernodalLdlt::Ordering).
+template <class Scalar>
+struct SupernodalAmd : SupernodalLdlt<Scalar> {
+  SupernodalAmd() { this->ordering = SupernodalLdlt<Scalar>::Ordering::Amd; }
+};
 
 // Identity permutation (the natural ordering).
 inline std::vector<int> identity(int n) {

@@ -4,18 +4,20 @@
 #include <vector>
 
 #include "solver/skyline_ldlt.h"
+#include "solver/supernodal_ldlt.h"
 #include "support/alloc_counter.h"
 #include "unit/solver/kkt_systems.h"
 
 namespace folio::solver {
 namespace {
 
-template <class Scalar>
+template <class Solver>
 void expectNoAllocation() {
+  using Scalar = typename Solver::scalar_type;
   const test::GridKkt g = test::gridKkt();
   const test::KktSystem& s = g.system;
   const int n = s.pattern.n;
-  SkylineLdlt<Scalar> solver;
+  Solver solver;
   solver.analyze(s.pattern);
   std::vector<Scalar> b(n), x(n);
   std::vector<double> y(n);
@@ -44,8 +46,11 @@ void expectNoAllocation() {
   EXPECT_EQ(corrected, 50);
 }
 
-TEST(NoAllocation, Float) { expectNoAllocation<float>(); }
-TEST(NoAllocation, Double) { expectNoAllocation<double>(); }
+TEST(NoAllocation, Float) { expectNoAllocation<SkylineLdlt<float>>(); }
+TEST(NoAllocation, Double) { expectNoAllocation<SkylineLdlt<double>>(); }
+TEST(NoAllocation, SupernodalFloat) { expectNoAllocation<SupernodalLdlt<float>>(); }
+TEST(NoAllocation, SupernodalDouble) { expectNoAllocation<SupernodalLdlt<double>>(); }
+TEST(NoAllocation, SupernodalAmdDouble) { expectNoAllocation<test::SupernodalAmd<double>>(); }
 
 }  // namespace
 }  // namespace folio::solver

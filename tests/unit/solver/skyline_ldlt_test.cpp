@@ -1,5 +1,7 @@
-// SkylineLdlt against dense double-precision references.
+// SkylineLdlt and SupernodalLdlt (float and double) against dense double-precision references:
+// the typed tests run on every factorization; the untyped ones are the skyline's own.
 #include "solver/skyline_ldlt.h"
+#include "solver/supernodal_ldlt.h"
 
 #include <gtest/gtest.h>
 
@@ -30,8 +32,8 @@ struct Solved {
 };
 
 // Factors `s` and solves A x = b; b given in double, rounded to Scalar.
-template <class Scalar>
-Solved<Scalar> factorAndSolve(SkylineLdlt<Scalar>& solver, const KktSystem& s,
+template <class Solver, class Scalar = typename Solver::scalar_type>
+Solved<Scalar> factorAndSolve(Solver& solver, const KktSystem& s,
                               const Eigen::VectorXd& b, double target = 1e-12, int steps = 4) {
   s.load(solver);
   Solved<Scalar> out;
@@ -56,10 +58,11 @@ Eigen::VectorXd consistentRhs(const Eigen::MatrixXd& a, unsigned seed) {
 
 bool allFinite(const Eigen::VectorXd& x) { return x.allFinite(); }
 
-template <class Scalar>
-class SkylineTyped : public ::testing::Test {};
-using Scalars = ::testing::Types<float, double>;
-TYPED_TEST_SUITE(SkylineTyped, Scalars);
+template <class Solver>
+class LdltTyped : public ::testing::Test {};
+using Solvers = ::testing::Types<SkylineLdlt<float>, SkylineLdlt<double>, SupernodalLdlt<float>,
+                                 SupernodalLdlt<double>, test::SupernodalAmd<double>>;
+TYPED_TEST_SUITE(LdltTyped, Solvers);
 
 template <class Scalar>
 constexpr double residualBound() {
@@ -67,8 +70,9 @@ constexpr double residualBound() {
 }
 
 // Full-rank random KKT systems: residual and the solution itself against FullPivLU (double).
-TYPED_TEST(SkylineTyped, FullRankMatchesDenseSolve) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, FullRankMatchesDenseSolve) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   for (unsigned seed = 1; seed <= 12; ++seed) {
     const int np = 20 + 7 * static_cast<int>(seed), m = np / 3;
     const KktSystem s = test::randomKkt(np, m, seed, 5);
@@ -77,7 +81,7 @@ TYPED_TEST(SkylineTyped, FullRankMatchesDenseSolve) {
     ASSERT_EQ(lu.rank(), a.rows()) << "seed " << seed;
     const Eigen::VectorXd b = consistentRhs(a, seed + 100);
     const Eigen::VectorXd x_ref = lu.solve(b);
-    SkylineLdlt<Scalar> solver;
+    Solver solver;
     solver.analyze(s.pattern);
     const auto r = factorAndSolve(solver, s, b);
     ASSERT_TRUE(r.factored) << "seed " << seed;
@@ -93,15 +97,16 @@ TYPED_TEST(SkylineTyped, FullRankMatchesDenseSolve) {
 
 // Rank-deficient J: zero rows and exact duplicate rows. The regularized factor must not break
 // down, and refinement against the unregularized (singular, consistent) system must converge.
-TYPED_TEST(SkylineTyped, RankDeficientConstraints) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, RankDeficientConstraints) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   for (unsigned seed = 1; seed <= 12; ++seed) {
     const int np = 30 + 5 * static_cast<int>(seed), m = np / 2;
     const KktSystem s = test::randomKkt(np, m, seed, 4, /*zero_rows=*/3, /*duplicate_rows=*/4);
     const Eigen::MatrixXd a = s.dense();
     ASSERT_LT(Eigen::FullPivLU<Eigen::MatrixXd>(a).rank(), a.rows() - 6) << "not rank-deficient";
     const Eigen::VectorXd b = consistentRhs(a, seed + 7);
-    SkylineLdlt<Scalar> solver;
+    Solver solver;
     solver.analyze(s.pattern);
     const auto r = factorAndSolve(solver, s, b);
     ASSERT_TRUE(r.factored) << "seed " << seed;
@@ -117,8 +122,9 @@ TYPED_TEST(SkylineTyped, RankDeficientConstraints) {
 }
 
 // The DOG-page stand-in, flat (rank-deficient J) and rolled (generic), in both orderings.
-TYPED_TEST(SkylineTyped, GridKkt) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, GridKkt) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   for (double bend : {0.0, 3.0}) {
     const test::GridKkt g = test::gridKkt(12, 9, 15, bend);
     const KktSystem& s = g.system;
@@ -126,7 +132,7 @@ TYPED_TEST(SkylineTyped, GridKkt) {
     const Eigen::MatrixXd a = s.dense();
     const Eigen::VectorXd b = consistentRhs(a, 5);
     for (bool natural : {false, true}) {
-      SkylineLdlt<Scalar> solver;
+      Solver solver;
       if (natural)
         solver.analyze(s.pattern, test::identity(s.pattern.n));
       else
@@ -139,7 +145,8 @@ TYPED_TEST(SkylineTyped, GridKkt) {
       EXPECT_LE(relativeResidual(a, r.x, b), residualBound<Scalar>())
           << "bend " << bend << " natural " << natural;
       // The default call (target 1e-6, 2 steps) as the simulation uses it; the reported residual
-      // is the one of the returned x (for the rounded b and the matrix as stored in Scalar).
+      // is the one of the returned x (for the rounded b and the matrix as stored in Scalar: in
+      // float the stored matrix differs from `a` by its rounding, ~1e-8 of the residual).
       std::vector<Scalar> rhs(b.size());
       Eigen::VectorXd b_rounded(b.size()), x(b.size());
       for (int i = 0; i < b.size(); ++i) b_rounded[i] = rhs[i] = static_cast<Scalar>(b[i]);
@@ -148,7 +155,7 @@ TYPED_TEST(SkylineTyped, GridKkt) {
       const double reported = solver.stats().relative_residual;
       EXPECT_LE(reported, 1e-6);
       EXPECT_NEAR(reported, relativeResidual(a, x, b_rounded),
-                  (sizeof(Scalar) == 4 ? 1e-2 : 1e-6) * reported + 1e-16);
+                  (sizeof(Scalar) == 4 ? 1e-2 : 1e-6) * reported + (sizeof(Scalar) == 4 ? 2e-8 : 1e-16));
       EXPECT_LE(relativeResidual(a, x, b), std::max(1e-6, residualBound<Scalar>()));
       std::printf("[ info     ] grid %s bend %.0f %s: residual %.2e after %d steps, clamped %d\n",
                   sizeof(Scalar) == 4 ? "float" : "double", bend, natural ? "natural" : "orderKkt",
@@ -159,12 +166,13 @@ TYPED_TEST(SkylineTyped, GridKkt) {
 }
 
 // Refactoring with new values on the same pattern; add() accumulates duplicates; multiply().
-TYPED_TEST(SkylineTyped, RefactorAccumulateMultiply) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, RefactorAccumulateMultiply) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   const KktSystem s1 = test::randomKkt(40, 15, 3, 4);
   KktSystem s2 = s1;
   for (auto& e : s2.entries) e.v *= (e.i == e.j ? 2.0 : 0.5);
-  SkylineLdlt<Scalar> solver;
+  Solver solver;
   solver.analyze(s1.pattern);
   EXPECT_EQ(solver.size(), 55);
   EXPECT_EQ(solver.numPrimal(), 40);
@@ -199,11 +207,12 @@ TYPED_TEST(SkylineTyped, RefactorAccumulateMultiply) {
 
 // addAt(slot(i, j), v) is add(i, j, v): the same values bit for bit, in either triangle, on the
 // grid-shaped KKT system; and slot() refuses what add() may not be given.
-TYPED_TEST(SkylineTyped, SlotsAddLikeLookups) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, SlotsAddLikeLookups) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   const test::GridKkt g = test::gridKkt();
   const KktSystem& s = g.system;
-  SkylineLdlt<Scalar> by_add, by_slot;
+  Solver by_add, by_slot;
   by_add.analyze(s.pattern);
   by_slot.analyze(s.pattern);
   std::vector<std::int32_t> slots;
@@ -247,8 +256,9 @@ TEST(SkylineLdlt, SlotOutsideThePatternThrows) {
 }
 
 // A badly scaled system (rows differing by 1e6): equilibration keeps the float solve accurate.
-TYPED_TEST(SkylineTyped, BadlyScaled) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, BadlyScaled) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   KktSystem s = test::randomKkt(60, 20, 11, 4);
   std::vector<double> d(80);
   std::mt19937 rng(2);
@@ -257,7 +267,7 @@ TYPED_TEST(SkylineTyped, BadlyScaled) {
   for (auto& en : s.entries) en.v *= d[en.i] * d[en.j];
   const Eigen::MatrixXd a = s.dense();
   const Eigen::VectorXd b = consistentRhs(a, 3);
-  SkylineLdlt<Scalar> solver;
+  Solver solver;
   solver.analyze(s.pattern);
   const auto r = factorAndSolve(solver, s, b);
   ASSERT_TRUE(r.factored);
@@ -266,8 +276,9 @@ TYPED_TEST(SkylineTyped, BadlyScaled) {
 }
 
 // Inertia correction: H with negative eigenvalues that the constraints do not cure.
-TYPED_TEST(SkylineTyped, InertiaCorrection) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, InertiaCorrection) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   KktSystem s = test::randomKkt(50, 6, 21, 4);
   const int np = 50, m = 6;
   for (auto& e : s.entries)
@@ -283,7 +294,7 @@ TYPED_TEST(SkylineTyped, InertiaCorrection) {
   Eigen::VectorXd g(np), b = Eigen::VectorXd::Zero(np + m);
   for (int i = 0; i < np; ++i) b[i] = -(g[i] = gauss(rng));
 
-  SkylineLdlt<Scalar> solver;
+  Solver solver;
   solver.analyze(s.pattern);
   const auto r = factorAndSolve(solver, s, b, 1e-10, 3);
   ASSERT_TRUE(r.factored);
@@ -309,15 +320,16 @@ TYPED_TEST(SkylineTyped, InertiaCorrection) {
 
 // An indefinite H whose KKT inertia is right (the reduced Hessian is positive definite): the
 // count of negative pivots is what matters, so no shift is applied.
-TYPED_TEST(SkylineTyped, IndefiniteHessianWithCorrectInertia) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, IndefiniteHessianWithCorrectInertia) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   KktSystem s;
   s.pattern.n = 3;
   s.pattern.num_primal = 2;
   s.add(0, 0, -1.0);
   s.add(1, 1, 1.0);
   s.add(2, 0, 1.0);
-  SkylineLdlt<Scalar> solver;
+  Solver solver;
   solver.analyze(s.pattern);
   const Eigen::VectorXd b = Eigen::Vector3d(1.0, 2.0, 3.0);
   const auto r = factorAndSolve(solver, s, b);
@@ -328,8 +340,8 @@ TYPED_TEST(SkylineTyped, IndefiniteHessianWithCorrectInertia) {
 }
 
 // A singular Hessian block (massless unknowns with no other term) gets a shift, never a NaN.
-TYPED_TEST(SkylineTyped, SingularHessianShifted) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, SingularHessianShifted) {
+  using Solver = TypeParam;
   KktSystem s = test::randomKkt(20, 4, 8, 3);
   s.pattern.num_primal = 22;  // two more primal unknowns that nothing touches...
   s.pattern.n = 26;
@@ -339,7 +351,7 @@ TYPED_TEST(SkylineTyped, SingularHessianShifted) {
   }
   s.pattern.entries.clear();
   for (const auto& e : s.entries) s.pattern.entries.emplace_back(e.i, e.j);
-  SkylineLdlt<Scalar> solver;
+  Solver solver;
   solver.analyze(s.pattern);
   Eigen::VectorXd b = Eigen::VectorXd::Ones(26);
   b[20] = b[21] = 0.0;
@@ -350,10 +362,11 @@ TYPED_TEST(SkylineTyped, SingularHessianShifted) {
 }
 
 // Non-finite input: factor() fails and solve() returns zeros, not NaN.
-TYPED_TEST(SkylineTyped, NonFiniteInputFails) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, NonFiniteInputFails) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
   const KktSystem s = test::randomKkt(20, 5, 4, 3);
-  SkylineLdlt<Scalar> solver;
+  Solver solver;
   solver.analyze(s.pattern);
   s.load(solver);
   solver.add(3, 3, std::numeric_limits<Scalar>::quiet_NaN());
@@ -369,12 +382,12 @@ TYPED_TEST(SkylineTyped, NonFiniteInputFails) {
 }
 
 // An indefinite system whose inertia no shift up to max_shift can fix is reported as a failure.
-TYPED_TEST(SkylineTyped, HopelessShiftFails) {
-  using Scalar = TypeParam;
+TYPED_TEST(LdltTyped, HopelessShiftFails) {
+  using Solver = TypeParam;
   KktSystem s = test::randomKkt(10, 2, 4, 3);
   for (auto& e : s.entries)
     if (e.i == e.j && e.i < 10) e.v = -1e3;
-  SkylineLdlt<Scalar> solver;
+  Solver solver;
   solver.max_shift = 1e-2;
   solver.analyze(s.pattern);
   s.load(solver);
