@@ -7,8 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <type_traits>
 
 #include "solver/skyline_ldlt.h"
+#include "solver/supernodal_ldlt.h"
 
 namespace folio::bench {
 
@@ -123,13 +125,19 @@ struct DenseRunner final : Runner {
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
 };
 
-template <class Scalar>
-struct SkylineRunner final : Runner {
+// The project's factorizations (SkylineLdlt, SupernodalLdlt): analyze once per size, then
+// assembly through add(), factor, solve with the default refinement.
+template <class Solver>
+struct LdltRunner final : Runner {
+  using Scalar = typename Solver::scalar_type;
+  explicit LdltRunner(bool amd = false) : amd_(amd) {}
   bool run(int n, int num_primal, const std::vector<solver::KktEntry>& lower, std::vector<double>& rhs,
            double& t_factor, double& t_solve) override {
     auto& slot = solvers_[n];
     if (!slot) {
-      slot = std::make_unique<solver::SkylineLdlt<Scalar>>();
+      slot = std::make_unique<Solver>();
+      if constexpr (std::is_same_v<Solver, solver::SupernodalLdlt<Scalar>>)
+        if (amd_) slot->ordering = Solver::Ordering::Amd;
       solver::KktPattern pattern;
       pattern.n = n;
       pattern.num_primal = num_primal;
@@ -154,7 +162,8 @@ struct SkylineRunner final : Runner {
     const auto it = solvers_.find(n);
     return it == solvers_.end() ? 0.0 : it->second->factorFlops();
   }
-  std::map<int, std::unique_ptr<solver::SkylineLdlt<Scalar>>> solvers_;
+  bool amd_;
+  std::map<int, std::unique_ptr<Solver>> solvers_;
   std::vector<Scalar> b_;
 };
 
@@ -162,8 +171,14 @@ std::unique_ptr<Runner> makeRunner(SolverKind kind, bool skyline_double) {
   const double eps = outsideRegularization(kind);
   switch (kind) {
     case SolverKind::Skyline:
-      if (skyline_double) return std::make_unique<SkylineRunner<double>>();
-      return std::make_unique<SkylineRunner<float>>();
+      if (skyline_double) return std::make_unique<LdltRunner<solver::SkylineLdlt<double>>>();
+      return std::make_unique<LdltRunner<solver::SkylineLdlt<float>>>();
+    case SolverKind::SupernodalFloat:
+      return std::make_unique<LdltRunner<solver::SupernodalLdlt<float>>>();
+    case SolverKind::SupernodalAmdDouble:
+      return std::make_unique<LdltRunner<solver::SupernodalLdlt<double>>>(true);
+    case SolverKind::SupernodalAmdFloat:
+      return std::make_unique<LdltRunner<solver::SupernodalLdlt<float>>>(true);
     case SolverKind::SparseLu:
       return std::make_unique<SparseRunner<Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>,
                                            double, true>>(eps);
@@ -204,6 +219,9 @@ const char* solverName(SolverKind kind) {
     case SolverKind::SimplicialLdltFloat: return "simplicial-ldlt-float";
     case SolverKind::SimplicialLdltDouble: return "simplicial-ldlt-double";
     case SolverKind::DenseLdlt: return "dense-ldlt";
+    case SolverKind::SupernodalFloat: return "supernodal-float";
+    case SolverKind::SupernodalAmdDouble: return "supernodal-amd-double";
+    case SolverKind::SupernodalAmdFloat: return "supernodal-amd-float";
   }
   return "?";
 }

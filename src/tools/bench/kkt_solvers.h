@@ -12,7 +12,19 @@
 
 namespace folio::bench {
 
-enum class SolverKind { Skyline, SparseLu, SimplicialLdltFloat, SimplicialLdltDouble, DenseLdlt };
+// Supernodal*: the project's SupernodalLdlt, float with constraint rows ordered late (its default),
+// and with the unconstrained AMD ordering in double (SimplicialLDLT's fill) and in float (to show
+// what that ordering costs in float: shifts and residuals).
+enum class SolverKind {
+  Skyline,
+  SparseLu,
+  SimplicialLdltFloat,
+  SimplicialLdltDouble,
+  DenseLdlt,
+  SupernodalFloat,
+  SupernodalAmdDouble,
+  SupernodalAmdFloat
+};
 const char* solverName(SolverKind kind);
 
 // One KKT system as the simulation assembled it, with its right-hand side.

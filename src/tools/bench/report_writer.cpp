@@ -64,6 +64,14 @@ void solverRatiosMd(std::ostream& md, const SolverReport& s) {
   const double peak_gflops = peakGflops(s);
   if (sky && lu) md << "| SparseLU<double> (symbolic reuse) / skyline float, factor + solve | " << num(lu->total_ms / sky->total_ms, 3) << "x | goal >= 10x |\n";
   if (sky && sl) md << "| SimplicialLDLT<float> / skyline float, factor + solve | " << num(sl->total_ms / sky->total_ms, 3) << "x | goal >= 2x |\n";
+  for (const char* name : {"supernodal-float", "supernodal-amd-double"}) {
+    const SolverRow* sn = solverRow(s, name);
+    if (!sn) continue;
+    if (sl && sl->mflop > 0) md << "| " << name << " factor MFLOP / SimplicialLDLT<float> fill | " << num(sn->mflop / sl->mflop, 3) << "x | goal <= 1.5x |\n";
+    if (sl) md << "| SimplicialLDLT<float> / " << name << ", factor + solve | " << num(sl->total_ms / sn->total_ms, 3) << "x | goal >= 3x |\n";
+    if (lu) md << "| SparseLU<double> (symbolic reuse) / " << name << ", factor + solve | " << num(lu->total_ms / sn->total_ms, 3) << "x | goal >= 20x |\n";
+    if (sky) md << "| skyline float / " << name << ", factor + solve | " << num(sky->total_ms / sn->total_ms, 3) << "x | |\n";
+  }
   if (sky && peak_gflops > 0) md << "| skyline float factorization rate / FMA peak | " << num(100.0 * sky->gflops / peak_gflops, 3) << " % | goal >= 25 % |\n";
 }
 

@@ -68,6 +68,9 @@ std::vector<SolverRow> timeSolvers(const std::vector<KktSystem>& systems, int re
   add(SolverKind::SimplicialLdltFloat);
   add(SolverKind::SimplicialLdltDouble);
   add(SolverKind::DenseLdlt);
+  add(SolverKind::SupernodalFloat);
+  add(SolverKind::SupernodalAmdDouble);
+  add(SolverKind::SupernodalAmdFloat);
   double tf, ts, res;
   for (auto& x : e)  // analysis (first call per pattern) is not timed
     for (const auto& sys : systems)
