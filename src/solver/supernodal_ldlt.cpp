@@ -20,23 +20,23 @@ constexpr double kFlipMax = 1.0 / 16;
 constexpr double kMinRegularization = 32.0;
 constexpr int kRuizSweeps = 6;
 
-// dst[i] -= sum_l w[l * m + i] lj[l * ld] for i in [from, m): one column of a descendant update,
+// dst[i] -= sum_l w[l * ld + i] lj[l * ld] for i in [from, m): one column of a descendant update,
 // four columns of the source at a time (plain a * b + c: contracted to fma where there is one).
 template <class T>
-inline void updateColumn(const T* __restrict w, int m, int ws, const T* __restrict lj, int ld,
+inline void updateColumn(const T* __restrict w, int ld, int m, int ws, const T* __restrict lj,
                          int from, T* __restrict dst) {
   int l = 0;
   for (; l + 4 <= ws; l += 4) {
     const T a0 = lj[l * ld], a1 = lj[(l + 1) * ld], a2 = lj[(l + 2) * ld], a3 = lj[(l + 3) * ld];
-    const T* w0 = w + l * m;
-    const T* w1 = w0 + m;
-    const T* w2 = w1 + m;
-    const T* w3 = w2 + m;
+    const T* w0 = w + l * ld;
+    const T* w1 = w0 + ld;
+    const T* w2 = w1 + ld;
+    const T* w3 = w2 + ld;
     for (int i = from; i < m; ++i) dst[i] -= w0[i] * a0 + w1[i] * a1 + w2[i] * a2 + w3[i] * a3;
   }
   for (; l < ws; ++l) {
     const T a = lj[l * ld];
-    const T* wl = w + l * m;
+    const T* wl = w + l * ld;
     for (int i = from; i < m; ++i) dst[i] -= wl[i] * a;
   }
 }
@@ -111,9 +111,7 @@ bool SupernodalLdlt<Scalar>::factorAttempt(double delta) {
   for (int t = 0; t < num_super_; ++t) {
     const int c0 = super_first_[t], w = super_first_[t + 1] - c0;
     const int nr = row_start_[t + 1] - row_start_[t];
-    const int* rows_t = rows_.data() + row_start_[t];
     Scalar* Ft = F + panel_start_[t];
-    for (int p = 0; p < nr; ++p) map_[rows_t[p]] = p;
 
     // Descendant updates: target -= (L_s D_s)(rows from row_begin) L_s(rows in t)^T.
     for (int u = update_start_[t]; u < update_start_[t + 1]; ++u) {
@@ -121,29 +119,23 @@ bool SupernodalLdlt<Scalar>::factorAttempt(double delta) {
       const int s = up.source, ws = super_first_[s + 1] - super_first_[s];
       const int nrs = row_start_[s + 1] - row_start_[s], rb = up.row_begin, m = nrs - rb;
       const int* rows_s = rows_.data() + row_start_[s] + rb;
-      const Scalar* Ls = F + panel_start_[s];
-      Scalar* W = w_.data();
-      for (int l = 0; l < ws; ++l) {
-        const Scalar d = Ls[l * nrs + l];
-        const Scalar* src = Ls + l * nrs + rb;
-        Scalar* dst = W + l * m;
-        for (int i = 0; i < m; ++i) dst[i] = src[i] * d;
-      }
-      const bool contiguous = map_[rows_s[m - 1]] - map_[rows_s[0]] == m - 1;
+      const Scalar* Ls = F + panel_start_[s] + rb;       // L_s(row rb + i, l) at [l * nrs + i]
+      const Scalar* W = w_.data() + panel_start_[s] + rb;  // (L_s D_s), same layout
+      const int* rel = rel_.data() + up.rel_begin;
       for (int j = 0; j < up.row_count; ++j) {
         const int cj = rows_s[j] - c0;
         Scalar* col = Ft + cj * nr;
-        const Scalar* lj = Ls + rb + j;  // L_s(row j, l) at lj[l * nrs]
+        const Scalar* lj = Ls + j;  // L_s(row j, l) at lj[l * nrs]
         Scalar term = 0;
-        for (int l = 0; l < ws; ++l) term += std::abs(W[l * m + j] * lj[l * nrs]);
+        for (int l = 0; l < ws; ++l) term += std::abs(W[l * nrs + j] * lj[l * nrs]);
         size_[c0 + cj] += term;
-        if (contiguous) {
-          updateColumn(W, m, ws, lj, nrs, j, col + map_[rows_s[0]]);
+        if (up.contiguous) {
+          updateColumn(W, nrs, m, ws, lj, j, col + rel[0]);
         } else {
           Scalar* acc = tmp_.data();
           for (int i = j; i < m; ++i) acc[i] = 0;
-          updateColumn(W, m, ws, lj, nrs, j, acc);
-          for (int i = j; i < m; ++i) col[map_[rows_s[i]]] += acc[i];
+          updateColumn(W, nrs, m, ws, lj, j, acc);
+          for (int i = j; i < m; ++i) col[rel[i]] += acc[i];
         }
       }
     }
@@ -191,6 +183,12 @@ bool SupernodalLdlt<Scalar>::factorAttempt(double delta) {
         size_[c0 + c] += std::abs(wv * l);
       }
       for (int r = q + 1; r < nr; ++r) cq[r] *= inv;
+    }
+    // W = L D on the rows below the panel's columns, read by every update this panel makes.
+    Scalar* Wt = w_.data() + panel_start_[t];
+    for (int q = 0; q < w; ++q) {
+      const Scalar d = Ft[q * nr + q];
+      for (int r = w; r < nr; ++r) Wt[q * nr + r] = Ft[q * nr + r] * d;
     }
   }
   stats_.negative_pivots = negatives;

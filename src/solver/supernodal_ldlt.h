@@ -117,18 +117,21 @@ class SupernodalLdlt {
   std::vector<std::int64_t> panel_start_;
   // Updates of target t: update_[update_start_[t] .. update_start_[t + 1]), each the source
   // supernode and the first of its rows that falls in t (its rows up to t's last column follow).
+  // rel_[rel_begin + i]: the position in t's rows of the source's row row_begin + i (all its
+  // rows from there on); contiguous: those positions are consecutive (no scatter needed).
   struct Update {
-    int source, row_begin, row_count;
+    int source, row_begin, row_count, rel_begin;
+    bool contiguous;
   };
   std::vector<int> update_start_;
   std::vector<Update> update_;
+  std::vector<int> rel_;
 
   std::vector<unsigned char> is_constraint_;  // per permuted row
   std::vector<Scalar> factor_;                // L (unit lower) and D on the panels' diagonals
   std::vector<Scalar> inv_pivot_, scale_, size_;  // 1 / D; equilibration; pivot term sizes
   std::vector<Scalar> norm_;                      // equilibration row norms
-  std::vector<Scalar> w_, tmp_;                   // L_s D_s of an update; one product column
-  std::vector<int> map_;                          // row -> position in the target's rows
+  std::vector<Scalar> w_, tmp_;  // L D below each panel's columns (factor_'s layout); a column
   std::vector<Scalar> work_, x_, x_prev_;
   std::vector<double> rhs_, residual_;
 };

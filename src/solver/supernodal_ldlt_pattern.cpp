@@ -16,6 +16,8 @@ namespace {
 
 // Relaxed amalgamation (as CHOLMOD's nrelax / zrelax, tighter): a merged supernode of at most
 // kRelaxWidth[k] columns is accepted while its share of explicit zeros stays below kRelaxZeros[k].
+// On the AMD-ordered 12x9 grid the setting changes little: 0.79 MFLOP without amalgamation,
+// 0.92 with these, 0.97 with (8, 0.8), (16, 0.3), (48, 0.1), for about the same time.
 constexpr int kRelaxWidth[3] = {4, 16, 48};
 constexpr double kRelaxZeros[3] = {0.5, 0.1, 0.03};
 
@@ -296,22 +298,33 @@ void SupernodalLdlt<Scalar>::build(const KktPattern& pattern, const std::vector<
   // The update schedule: each source's rows below its columns, grouped by target supernode.
   update_start_.assign(static_cast<std::size_t>(num_super_) + 1, 0);
   std::vector<std::vector<Update>> by_target(static_cast<std::size_t>(num_super_));
-  std::size_t max_w = 0;
   for (int s = 0; s < num_super_; ++s) {
     const int ws = super_first_[s + 1] - super_first_[s];
     const int begin = row_start_[s] + ws, end = row_start_[s + 1];
-    max_w = std::max(max_w, static_cast<std::size_t>(end - begin) * ws);
     for (int p = begin; p < end;) {
       const int t = col_super_[rows_[p]];
       int q = p;
       while (q < end && rows_[q] < super_first_[t + 1]) ++q;
-      by_target[t].push_back({s, p - row_start_[s], q - p});
+      by_target[t].push_back({s, p - row_start_[s], q - p, 0, false});
       p = q;
     }
   }
   update_.clear();
+  rel_.clear();
+  std::vector<int> map(static_cast<std::size_t>(n), -1);  // row -> position in the target's rows
   for (int t = 0; t < num_super_; ++t) {
-    update_.insert(update_.end(), by_target[t].begin(), by_target[t].end());
+    for (int p = row_start_[t]; p < row_start_[t + 1]; ++p) map[rows_[p]] = p - row_start_[t];
+    for (Update up : by_target[t]) {
+      const int s = up.source;
+      up.rel_begin = static_cast<int>(rel_.size());
+      for (int p = row_start_[s] + up.row_begin; p < row_start_[s + 1]; ++p) {
+        assert(map[rows_[p]] >= 0);
+        rel_.push_back(map[rows_[p]]);
+      }
+      up.contiguous = rel_.back() - rel_[up.rel_begin] == static_cast<int>(rel_.size()) - 1 - up.rel_begin;
+      update_.push_back(up);
+    }
+    for (int p = row_start_[t]; p < row_start_[t + 1]; ++p) map[rows_[p]] = -1;
     update_start_[t + 1] = static_cast<int>(update_.size());
   }
   factor_flops_ = flopsOfSchedule();
@@ -336,19 +349,18 @@ void SupernodalLdlt<Scalar>::build(const KktPattern& pattern, const std::vector<
       a_col_start_[c + 1] = static_cast<int>(a_row_.size());
     }
   }
-  map_.assign(static_cast<std::size_t>(n), -1);
   a_pos_.assign(a_row_.size(), 0);
   for (int s = 0; s < num_super_; ++s) {
     const int nr = row_start_[s + 1] - row_start_[s];
-    for (int p = 0; p < nr; ++p) map_[rows_[row_start_[s] + p]] = p;
+    for (int p = 0; p < nr; ++p) map[rows_[row_start_[s] + p]] = p;
     for (int c = super_first_[s]; c < super_first_[s + 1]; ++c)
       for (int k = a_col_start_[c]; k < a_col_start_[c + 1]; ++k) {
-        assert(map_[a_row_[k]] >= 0);
+        assert(map[a_row_[k]] >= 0);
         a_pos_[k] = static_cast<std::int32_t>(panel_start_[s] +
                                               std::int64_t(c - super_first_[s]) * nr +
-                                              map_[a_row_[k]]);
+                                              map[a_row_[k]]);
       }
-    for (int p = 0; p < nr; ++p) map_[rows_[row_start_[s] + p]] = -1;
+    for (int p = 0; p < nr; ++p) map[rows_[row_start_[s] + p]] = -1;
   }
 
   is_constraint_.assign(static_cast<std::size_t>(n), 0);
@@ -359,7 +371,7 @@ void SupernodalLdlt<Scalar>::build(const KktPattern& pattern, const std::vector<
   scale_.assign(static_cast<std::size_t>(n), Scalar(1));
   size_.assign(static_cast<std::size_t>(n), Scalar(0));
   norm_.assign(static_cast<std::size_t>(n), Scalar(0));
-  w_.assign(std::max<std::size_t>(max_w, 1), Scalar(0));
+  w_.assign(factor_.size(), Scalar(0));
   tmp_.assign(std::max<std::size_t>(max_rows, 1), Scalar(0));
   work_.assign(static_cast<std::size_t>(n), Scalar(0));
   x_.assign(static_cast<std::size_t>(n), Scalar(0));
@@ -378,11 +390,11 @@ double SupernodalLdlt<Scalar>::flopsOfSchedule() const {
       const Update& up = update_[u];
       const int s = up.source, ws = super_first_[s + 1] - super_first_[s];
       const double m = row_start_[s + 1] - row_start_[s] - up.row_begin, k = up.row_count;
-      f += m * ws;                                       // W = L_s D_s
       f += 2.0 * ws * (k * m - k * (k - 1) / 2);         // lower trapezoid of W L^T
       f += 3.0 * ws * k;                                 // pivot term sizes
     }
     const int w = super_first_[t + 1] - super_first_[t], nr = row_start_[t + 1] - row_start_[t];
+    f += double(w) * (nr - w);  // W = L D below the columns
     for (int q = 0; q < w; ++q) {
       f += 1.0 + (nr - q - 1);  // 1 / d, scaling of the column
       for (int c = q + 1; c < w; ++c) f += 4.0 + 2.0 * (nr - c);  // l, size, column update
