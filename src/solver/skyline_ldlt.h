@@ -31,6 +31,9 @@ struct FactorStats {
   // Constraint pivots whose sign was rounding (tiny, or positive while the Hessian block was
   // positive definite so far): set to -max(|d|, tol, eps). Nonzero on flat pages in float.
   int clamped_pivots = 0;
+  // SupernodalLdlt only: how many times this call raised the regularization of the constraint rows
+  // ordered before their primal unknowns (tenfold each) after a tiny primal pivot, before any shift.
+  int regularization_raises = 0;
 };
 
 template <class Scalar>

@@ -89,6 +89,8 @@ template <class Scalar>
 bool SupernodalLdlt<Scalar>::factorAttempt(double delta) {
   const Scalar eps = static_cast<Scalar>(effectiveRegularization());
   const Scalar shift = static_cast<Scalar>(delta);
+  const Scalar eps_early = static_cast<Scalar>(std::max(early_, effectiveRegularization()));
+  tiny_primal_ = false;
   const Scalar unit = std::numeric_limits<Scalar>::epsilon() * static_cast<Scalar>(kTinyPivot);
   const Scalar flip_max = static_cast<Scalar>(kFlipMax);
   const int num_negative_max = n_ - num_primal_;
@@ -102,7 +104,7 @@ bool SupernodalLdlt<Scalar>::factorAttempt(double delta) {
     F[a_pos_[k]] = values_[k] * scale_[a_row_[k]] * scale_[a_col_[k]];
   for (int c = 0; c < n_; ++c) {
     Scalar& d = F[a_pos_[a_col_start_[c]]];  // the diagonal is each column's first entry
-    d += is_constraint_[c] ? -eps : shift;
+    d += is_constraint_[c] == 0 ? shift : is_constraint_[c] == 1 ? -eps : -eps_early;
     diag_k[c] = std::abs(d);
   }
   std::fill(size_.begin(), size_.end(), Scalar(0));
@@ -159,6 +161,7 @@ bool SupernodalLdlt<Scalar>::factorAttempt(double delta) {
           }
         } else if (std::abs(d) <= tol) {
           ok = false;
+          tiny_primal_ = true;
         } else if (d < 0) {
           ++negative_primal;
         }
@@ -201,11 +204,18 @@ bool SupernodalLdlt<Scalar>::factor() {
   stats_.inertia_corrections = 0;
   stats_.hessian_shift = 0.0;
   stats_.factored = false;
+  stats_.regularization_raises = 0;
   shift_ = 0.0;
+  early_ = early_regularization;
   if (!equilibrate()) return false;
-  if (factorAttempt(0.0)) {
-    stats_.factored = true;
-    return true;
+  for (;;) {
+    if (factorAttempt(0.0)) {
+      stats_.factored = true;
+      return true;
+    }
+    if (!tiny_primal_ || !has_early_ || early_ * 10.0 > max_early_regularization) break;
+    early_ *= 10.0;
+    ++stats_.regularization_raises;
   }
   double delta = initial_shift;
   if (last_shift_ / shift_growth > delta) delta = last_shift_ / shift_growth;

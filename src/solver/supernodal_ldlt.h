@@ -76,12 +76,22 @@ class SupernodalLdlt {
   //   Amd: AMD on the whole KKT graph, constraint rows wherever AMD puts them (SimplicialLDLT's
   //     ordering; 6-7x less fill on the page grids). A constraint row eliminated before its primal
   //     unknowns has the pivot -eps, and its update puts J^T J / eps into the primal block; the
-  //     primal pivots after it are then differences of O(1/eps) terms. In double (eps 1e-7,
-  //     rounding 1e-16) that is harmless; in float (eps 3.8e-6, rounding 6e-8) those pivots are
-  //     below the tiny-pivot tolerance and factor() shifts the Hessian block, or the solution is
-  //     inaccurate: use Amd with double only.
+  //     primal pivots after it are then differences of O(1/eps) terms. Such rows get the larger
+  //     early_regularization (below), which refinement takes out again.
   enum class Ordering { ConstraintsLate, Amd };
   Ordering ordering = Ordering::ConstraintsLate;
+
+  // The regularization of a constraint row the ordering puts before one of its primal unknowns
+  // (Ordering::Amd), relative as `regularization`; refinement removes it as it removes eps.
+  // In float 1e-4: the primal pivots after such a row are differences of O(1 / eps) terms, and
+  // with eps = 3.8e-6 they fall under the tiny-pivot tolerance (shifts, residuals of 0.6-6 on
+  // the grid KKT after refinement); with 1e-4 none does and two refinement steps reach 1e-7 -
+  // 1e-6 on the flat and rolled 12x9 grids (1e-3: 5e-7 - 7e-6; 1e-2: 1e-5 - 8e-5). When a
+  // primal pivot is still tiny, factor() raises it tenfold up to max_early_regularization before
+  // it shifts the Hessian block (FactorStats::regularization_raises; a badly scaled random KKT
+  // needs 1e-3).
+  double early_regularization = sizeof(Scalar) == 4 ? 1e-4 : 1e-7;
+  double max_early_regularization = 1e-2;
 
   // Tunables, as SkylineLdlt.
   double regularization = 1e-7;
@@ -102,6 +112,9 @@ class SupernodalLdlt {
   double factor_flops_ = 0.0, fill_flops_ = 0.0;
   FactorStats stats_;
   double shift_ = 0.0, last_shift_ = 0.0;
+  double early_ = 0.0;        // the regularization of early constraint rows in this attempt
+  bool has_early_ = false;    // the ordering has such rows
+  bool tiny_primal_ = false;  // the last attempt failed on a tiny primal pivot
   std::vector<int> perm_, iperm_;  // perm_[old] = new, iperm_[new] = old
 
   // The assembled A: lower triangle in permuted indices, one value per pattern position (the
@@ -127,7 +140,7 @@ class SupernodalLdlt {
   std::vector<Update> update_;
   std::vector<int> rel_;
 
-  std::vector<unsigned char> is_constraint_;  // per permuted row
+  std::vector<unsigned char> is_constraint_;  // per permuted row: 0 primal, 1 constraint, 2 early
   std::vector<Scalar> factor_;                // L (unit lower) and D on the panels' diagonals
   std::vector<Scalar> inv_pivot_, scale_, size_;  // 1 / D; equilibration; pivot term sizes
   std::vector<Scalar> norm_;                      // equilibration row norms

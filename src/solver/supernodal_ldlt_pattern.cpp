@@ -365,6 +365,10 @@ void SupernodalLdlt<Scalar>::build(const KktPattern& pattern, const std::vector<
 
   is_constraint_.assign(static_cast<std::size_t>(n), 0);
   for (int r = 0; r < n; ++r) is_constraint_[r] = iperm_[r] >= num_primal_ ? 1 : 0;
+  for (int c = num_primal_; c < n; ++c)
+    for (int v : adj[c])
+      if (v < num_primal_ && perm_[v] > perm_[c]) is_constraint_[perm_[c]] = 2;
+  has_early_ = std::find(is_constraint_.begin(), is_constraint_.end(), 2) != is_constraint_.end();
   values_.assign(a_row_.size(), Scalar(0));
   factor_.assign(static_cast<std::size_t>(panel_start_[num_super_]), Scalar(0));
   inv_pivot_.assign(static_cast<std::size_t>(n), Scalar(0));

@@ -280,7 +280,7 @@ inline GridKkt gridKkt(int nx = 12, int ny = 9, int line_nodes = 15, double bend
   return g;
 }
 
-// SupernodalLdlt with the unconstrained AMD ordering (for double; see SupernodalLdlt::Ordering).
+// SupernodalLdlt with the unconstrained AMD ordering (see SupernodalLdlt::Ordering).
 template <class Scalar>
 struct SupernodalAmd : SupernodalLdlt<Scalar> {
   SupernodalAmd() { this->ordering = SupernodalLdlt<Scalar>::Ordering::Amd; }

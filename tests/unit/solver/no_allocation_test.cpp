@@ -50,6 +50,7 @@ TEST(NoAllocation, Float) { expectNoAllocation<SkylineLdlt<float>>(); }
 TEST(NoAllocation, Double) { expectNoAllocation<SkylineLdlt<double>>(); }
 TEST(NoAllocation, SupernodalFloat) { expectNoAllocation<SupernodalLdlt<float>>(); }
 TEST(NoAllocation, SupernodalDouble) { expectNoAllocation<SupernodalLdlt<double>>(); }
+TEST(NoAllocation, SupernodalAmdFloat) { expectNoAllocation<test::SupernodalAmd<float>>(); }
 TEST(NoAllocation, SupernodalAmdDouble) { expectNoAllocation<test::SupernodalAmd<double>>(); }
 
 }  // namespace

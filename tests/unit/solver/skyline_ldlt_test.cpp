@@ -61,7 +61,8 @@ bool allFinite(const Eigen::VectorXd& x) { return x.allFinite(); }
 template <class Solver>
 class LdltTyped : public ::testing::Test {};
 using Solvers = ::testing::Types<SkylineLdlt<float>, SkylineLdlt<double>, SupernodalLdlt<float>,
-                                 SupernodalLdlt<double>, test::SupernodalAmd<double>>;
+                                 SupernodalLdlt<double>, test::SupernodalAmd<float>,
+                                 test::SupernodalAmd<double>>;
 TYPED_TEST_SUITE(LdltTyped, Solvers);
 
 template <class Scalar>
