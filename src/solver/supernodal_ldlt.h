@@ -72,12 +72,18 @@ class SupernodalLdlt {
 
   // The ordering analyze(pattern) computes.
   //   ConstraintsLate (default): every constraint row after all the primal unknowns it touches
-  //     (the fewest fill flops of the three candidates above). Safe in float.
+  //     (the fewest fill flops of the three candidates above). Safe in float, but on the page
+  //     KKT the constraint rows waiting for their unknowns widen every front: 4.85 MFLOP a
+  //     factorization on folio-bench's captured systems (n = 620), 7.4x SimplicialLDLT's fill,
+  //     barely below the skyline's 5.43 (RCM is nearly always the candidate kept).
   //   Amd: AMD on the whole KKT graph, constraint rows wherever AMD puts them (SimplicialLDLT's
   //     ordering; 6-7x less fill on the page grids). A constraint row eliminated before its primal
   //     unknowns has the pivot -eps, and its update puts J^T J / eps into the primal block; the
   //     primal pivots after it are then differences of O(1/eps) terms. Such rows get the larger
-  //     early_regularization (below), which refinement takes out again.
+  //     early_regularization (below), which refinement takes out again. 0.826 MFLOP on the
+  //     captured systems (1.26x SimplicialLDLT's fill). In double accurate (residual 6.8e-7, as
+  //     the skyline in double); in float the captured systems need 1-2 raises and the default two
+  //     refinement steps leave residuals up to 6.4e-3: not for the simulation in float.
   enum class Ordering { ConstraintsLate, Amd };
   Ordering ordering = Ordering::ConstraintsLate;
 
