@@ -41,6 +41,36 @@ inline void updateColumn(const T* __restrict w, int ld, int m, int ws, const T* 
   }
 }
 
+// dst[rel[i]] -= sum_l w[l * ld + i] lj[l * ld] for i in [from, m), ws <= 4: the update of one
+// column whose target rows are not consecutive, in one pass (no buffer), the narrow sources of
+// an AMD ordering.
+template <class T>
+inline void scatterUpdateColumn(const T* __restrict w, int ld, int m, int ws,
+                                const T* __restrict lj, int from, const int* __restrict rel,
+                                T* __restrict dst) {
+  const T a0 = lj[0], a1 = ws > 1 ? lj[ld] : T(0), a2 = ws > 2 ? lj[2 * ld] : T(0),
+          a3 = ws > 3 ? lj[3 * ld] : T(0);
+  const T* w0 = w;
+  const T* w1 = w + ld;
+  const T* w2 = w + 2 * ld;
+  const T* w3 = w + 3 * ld;
+  switch (ws) {
+    case 1:
+      for (int i = from; i < m; ++i) dst[rel[i]] -= w0[i] * a0;
+      break;
+    case 2:
+      for (int i = from; i < m; ++i) dst[rel[i]] -= w0[i] * a0 + w1[i] * a1;
+      break;
+    case 3:
+      for (int i = from; i < m; ++i) dst[rel[i]] -= w0[i] * a0 + w1[i] * a1 + w2[i] * a2;
+      break;
+    default:
+      for (int i = from; i < m; ++i)
+        dst[rel[i]] -= w0[i] * a0 + w1[i] * a1 + w2[i] * a2 + w3[i] * a3;
+      break;
+  }
+}
+
 }  // namespace
 
 template <class Scalar>
@@ -133,6 +163,8 @@ bool SupernodalLdlt<Scalar>::factorAttempt(double delta) {
         size_[c0 + cj] += term;
         if (up.contiguous) {
           updateColumn(W, nrs, m, ws, lj, j, col + rel[0]);
+        } else if (ws <= 4) {
+          scatterUpdateColumn(W, nrs, m, ws, lj, j, rel, col);
         } else {
           Scalar* acc = tmp_.data();
           for (int i = j; i < m; ++i) acc[i] = 0;
