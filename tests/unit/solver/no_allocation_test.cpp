@@ -29,8 +29,11 @@ void expectNoAllocation() {
 
   ASSERT_GT(folio::test::allocationCount(), 0) << "the counting operator new is not linked in";
   const long before = folio::test::allocationCount();
+  // Ten calls reach every path (an allocation would show on the first); 100 cost 26 s under
+  // qemu-aarch64 for the double skyline alone.
+  constexpr int kCalls = 10;
   int failures = 0, corrected = 0;
-  for (int it = 0; it < 100; ++it) {
+  for (int it = 0; it < kCalls; ++it) {
     solver.setZero();
     for (const auto& e : (it % 2 ? negated : s.entries))
       solver.add(e.i, e.j, static_cast<Scalar>(e.v));
@@ -43,7 +46,7 @@ void expectNoAllocation() {
   const long after = folio::test::allocationCount();
   EXPECT_EQ(after - before, 0) << "allocations in setZero/add/factor/solve/multiply";
   EXPECT_EQ(failures, 0);
-  EXPECT_EQ(corrected, 50);
+  EXPECT_EQ(corrected, kCalls / 2);
 }
 
 TEST(NoAllocation, Float) { expectNoAllocation<SkylineLdlt<float>>(); }
