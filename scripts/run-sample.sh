@@ -2,7 +2,8 @@
 # The main job: build folio on the host and render the bundled page-turn tour of the sample book
 # (assets/sample, gesture assets/sample/tour.gesture: a turn forward, a peek, a turn back) headless
 # through the reader -> sim -> mesh -> render -> display, to PNG frames and a contact sheet under
-# build/host/sample-frames/. Extra arguments go to folio (e.g. --size 1404x1872 --eink gray16).
+# build/host/sample-frames/, plus small portrait and landscape contact sheets (page and spread
+# cameras). Extra arguments go to the main run's folio (e.g. --size 1404x1872 --eink gray16).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -26,7 +27,17 @@ if [ ! -x "$folio" ]; then
 fi
 out=build/host/sample-frames
 rm -rf "$out"
+mkdir -p "$out"
 # The tour starts where the book opens (a state file of its own, new each run), not where an
 # earlier run left the reading position.
+# Contact sheets of the two screen shapes at a quarter of 1404x1872 (small, so they are quick):
+# portrait (the default camera there is the page view; its own tour turns back with a tap) and
+# landscape (the spread). Only the sheets, no frames; the main run below keeps its output.
+"$folio" --book "$book" --headless --gesture "$book/tour-portrait.gesture" --size 351x468 \
+  --contact-sheet "$out/contact-sheet-portrait.png" --state "$out/portrait.pos" --quiet </dev/null
+"$folio" --book "$book" --headless --gesture "$gesture" --size 468x351 \
+  --contact-sheet "$out/contact-sheet-landscape.png" --state "$out/landscape.pos" --quiet </dev/null
+echo "run-sample: contact sheets $out/contact-sheet-portrait.png (351x468, page camera)," \
+  "$out/contact-sheet-landscape.png (468x351, spread camera)"
 exec "$folio" --book "$book" --headless --gesture "$gesture" --frames-out "$out" --size 936x702 \
   --contact-sheet "$out/contact-sheet.png" --state "$out/tour.pos" "$@" </dev/null
