@@ -476,6 +476,24 @@ void expectOnScreen(const Screen& sc, const Reach& r, const std::string& what) {
   EXPECT_LE(r.max_y, 1.0f) << r;
 }
 
+// The camera on screen is the view asked for, at rest: on the page view the binding lies on the
+// screen's left edge, the left block off it, the recto over most of the width.
+void expectView(const Screen& sc, const Session& s) {
+  SCOPED_TRACE(sc.name);
+  const float w = float(s.sim->params().width), h = float(s.sim->params().height);
+  const Eigen::Vector2f binding = s.camera.project({0.0f, 0.0f, 0.5f * h});
+  const Eigen::Vector2f fore = s.camera.project({w, 0.0f, 0.5f * h});
+  const Eigen::Vector2f left = s.camera.project({-0.02f * w, 0.0f, 0.5f * h});
+  if (sc.view == view::CameraView::Page) {
+    EXPECT_NEAR(binding.x(), 0.0f, 0.01f);
+    EXPECT_LT(left.x(), 0.0f);
+    EXPECT_GT(fore.x(), 0.75f);
+  } else {
+    EXPECT_NEAR(binding.x(), 0.5f, 0.01f);
+    EXPECT_GT(left.x(), 0.0f);
+  }
+}
+
 Script fromFile(const std::string& name) {
   Script g;
   g.ev = input::loadGestureFile(std::string(FOLIO_SOURCE_DIR) + "/assets/sample/" + name);
@@ -494,8 +512,13 @@ class PageOnScreen : public ::testing::TestWithParam<Screen> {};
 TEST_P(PageOnScreen, GestureFilesStayOnScreen) {
   for (const char* file : {"turn.gesture", "tour.gesture", "tour-portrait.gesture"}) {
     Session s(GetParam().view, GetParam().w, GetParam().h);
+    expectView(GetParam(), s);
     const Reach r = replay(s, fromFile(file));
     expectOnScreen(GetParam(), r, file);
+    // On the page view the turn carries the page out over the binding's edge.
+    if (GetParam().view == view::CameraView::Page) {
+      EXPECT_LT(r.min_x, 0.0f) << file;
+    }
     EXPECT_GE(s.reader->stats().turns_forward, 1) << file;  // the page did cross the binding
     if (std::string(file) == "tour-portrait.gesture") {
       EXPECT_EQ(s.reader->stats().turns_back, 1);  // its tap on the left third
@@ -509,6 +532,7 @@ TEST_P(PageOnScreen, TapTurnsStayOnScreen) {
   g.tap(0, 0.9, kMidY);     // the right part of the screen: forward
   g.tap(3000, 0.1, kMidY);  // the left part: back
   g.tap(6000, 0.1, kMidY);
+  expectView(GetParam(), s);
   const Reach r = replay(s, g);
   expectOnScreen(GetParam(), r, "taps");
   EXPECT_EQ(s.reader->stats().turns_forward, 1);
@@ -561,6 +585,7 @@ TEST_P(PageOnScreen, ExtremeDragsStayOnScreen) {
   };
   for (const Case& c : cases) {
     Session s(GetParam().view, GetParam().w, GetParam().h);
+    expectView(GetParam(), s);
     Script g;
     c.make(s, g);
     expectOnScreen(GetParam(), replay(s, g), c.name);
