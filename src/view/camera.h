@@ -86,18 +86,19 @@ class Camera {
                         float screen_aspect);
 
   // The open book from above and in front (elevation kSpreadElevationDeg, from the +Z side, fov
-  // kDefaultFovYDeg), placed (not only distanced) so that everything a page can sweep in a turn
-  // projects into [m, 1 - m]^2 (m = kSpreadMargin), centred: the flat book X in [-hw, hw],
-  // Y in [0, 0.1 hw], Z in [0, H], and the half cylinder of radius kSweepReach * hw about the
-  // binding (a page standing up reaches a page width above the table).
+  // kDefaultFovYDeg), placed (not only distanced) and centred so that everything a page can
+  // sweep in a turn projects into [0, 1]^2 and the flat book into [m, 1 - m]^2
+  // (m = kSpreadMargin): the flat book X in [-hw, hw], Y in [0, 0.1 hw], Z in [0, H]; the sweep,
+  // the half cylinder of radius kSweepReach * hw about the binding, kSweepAlongBinding * H past
+  // head and tail (a page standing up reaches a page width above the table).
   static Camera spreadForBook(float book_half_width, float page_height, float screen_aspect);
 
   // Straight down on the right page X in [0, hw] (fov kPageFovYDeg): the binding line (X = 0 on
   // the table) on the screen's left edge, the left block off-screen; as large as it can be with
-  // the page, and every point of the sweep (as in spreadForBook) on the visible side of the
-  // binding's edge, inside the right, top and bottom margins (kPageMargin). The page fills the
-  // width when its proportions allow (a page narrower than the screen fills the height instead,
-  // leaving room on the right).
+  // the flat page inside the right, top and bottom margins (kPageMargin) and every point of the
+  // sweep (as in spreadForBook) on the visible side of the binding's edge inside the screen. The
+  // page fills what the sweep leaves: the width when its proportions allow, else the height
+  // (an A5 page on 3:4 leaves room on the right).
   static Camera pageForBook(float book_half_width, float page_height, float screen_aspect);
 
   // Straight from above (forward = -Y, screen-up = -Z, screen-right = +X), looking at
