@@ -13,9 +13,15 @@
 // The book (200 leaves of synthetic text pages, 990x1404 gray PNG, the sample book's size) is made
 // once in --dir. Not a test: it prints figures.
 //   cmake --build build/host --target folio-frame-bench && build/host/folio-frame-bench
+//
+// --cost: the render cost of the tour instead (renderer's counting pass, FrameStats::cost) at
+// 1404x1872 and 1872x1404 (or --size), single-threaded llvmpipe (LP_NUM_THREADS=1), with the
+// fragment rate of llvmpipe on this machine and an estimate for a Cortex-A53 from it (--json: one
+// JSON object a size on stdout as well).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -31,6 +37,7 @@
 #include "platform/headless/headless_display.h"
 #include "reader/frame_loop.h"
 #include "reader/reader.h"
+#include "render/gl.h"
 #include "render/renderer.h"
 #include "sim/simulation.h"
 #include "support/alloc_counter.h"
@@ -128,24 +135,227 @@ void print(const char* mode, const char* run, const Run& r) {
               r.upload_frame_max, r.allocations);
 }
 
+// --- --cost ---------------------------------------------------------------------------------
+
+// This machine's llvmpipe -> a Cortex-A53 at 1.2 GHz, per core: an estimate, not a measurement.
+// 19x is what report/report.md gives for the same instructions of the simulation step (A53:
+// 4.46 M aarch64 instructions x CPI 2.05 (llvm-mca) / 1.2 GHz = 7.6 ms; this machine measured
+// 0.398 ms); llvmpipe's shaders run 8 floats wide here (AVX2) and 4 on NEON: x2.
+constexpr double kA53Factor = 19.1 * 2.0;
+
+struct Series {
+  const char* name;
+  std::vector<double> v;
+};
+
+double median(const std::vector<double>& v) { return percentile(v, 0.5); }
+
+// Fragments per second of a full-screen triangle: flat colour (fill) and one bilinear texture
+// fetch (the copy pass), each drawn `reps` times and waited for with glFinish.
+struct FillRate {
+  double flat = 0.0, textured = 0.0;  // fragments / s
+};
+
+FillRate measureFill(int w, int h) {
+  static const char* const kAttr[] = {"a_pos", nullptr};
+  const char* vs = "attribute vec2 a_pos; varying vec2 v_uv;\n"
+                   "void main() { v_uv = a_pos * 0.5 + 0.5; gl_Position = vec4(a_pos, 0.0, 1.0); }\n";
+  const char* fs_flat = "precision mediump float; varying vec2 v_uv;\n"
+                        "void main() { gl_FragColor = vec4(v_uv, 0.5, 1.0); }\n";
+  const char* fs_tex = "precision mediump float; varying vec2 v_uv; uniform sampler2D u_t;\n"
+                       "void main() { gl_FragColor = texture2D(u_t, v_uv * 3.0); }\n";
+  const GLuint flat = folio::render::buildProgram("fill-flat", vs, fs_flat, kAttr);
+  const GLuint tex = folio::render::buildProgram("fill-tex", vs, fs_tex, kAttr);
+  std::vector<std::uint8_t> texels(256 * 256 * 4);
+  for (std::size_t i = 0; i < texels.size(); ++i) texels[i] = std::uint8_t(i * 2654435761u >> 24);
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 256, 256, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  const float tri[] = {-1.0f, -1.0f, 3.0f, -1.0f, -1.0f, 3.0f};
+  GLuint vbo = 0;
+  glGenBuffers(1, &vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(tri), tri, GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glDisableVertexAttribArray(1);
+  glDisableVertexAttribArray(2);
+  glViewport(0, 0, w, h);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_BLEND);
+  auto rate = [&](GLuint prog) {
+    glUseProgram(prog);
+    if (prog == tex) glUniform1i(glGetUniformLocation(prog, "u_t"), 0);
+    glDrawArrays(GL_TRIANGLES, 0, 3);  // builds the shader variant
+    glFinish();
+    // The fastest of 5 rounds of 4 draws: the machine is shared, a slower round is someone else's.
+    double best = 0.0;
+    for (int round = 0; round < 5; ++round) {
+      const auto t0 = Clock::now();
+      for (int i = 0; i < 4; ++i) glDrawArrays(GL_TRIANGLES, 0, 3);
+      glFinish();
+      best = std::max(best, 4.0 * w * h / std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    return best;
+  };
+  FillRate r;
+  r.flat = rate(flat);
+  r.textured = rate(tex);
+  glDeleteBuffers(1, &vbo);
+  glDeleteTextures(1, &t);
+  glDeleteProgram(flat);
+  glDeleteProgram(tex);
+  return r;
+}
+
+int runCost(const folio::book::BookFolder& folder, const std::vector<folio::input::TouchEvent>& script,
+            const std::vector<std::pair<int, int>>& sizes, bool json) {
+  std::printf("folio-frame-bench --cost: the tour on a %zu-page book, LP_NUM_THREADS=%s; per drawn frame\n"
+              "(fragments: projected area of every triangle drawn, the renderer's count_fragments)\n\n",
+              folder.pages.size(), std::getenv("LP_NUM_THREADS"));
+  for (const auto& [w, h] : sizes) {
+    auto display = folio::platform::HeadlessDisplay::open(w, h);
+    auto sim = folio::sim::createSimulation(folder.scene);
+    const auto& book = *folder.scene.book;
+    const auto camera = folio::input::GestureDriver::defaultCamera(*sim, float(w) / float(h));
+    folio::mesh::BookMesh mesh(*sim);
+    folio::render::RendererOptions ro;
+    ro.width = w;
+    ro.height = h;
+    ro.page_width = float(book.width_mm * 1e-3);
+    ro.page_height = float(book.height_mm * 1e-3);
+    ro.opacity = folder.scene.paper.opacity;
+    for (const auto& p : folder.pages) ro.pages.push_back({p.path, false, p.width, p.height, p.channels});
+    ro.shadow_size = 0;
+    ro.soft_cover = true;
+    ro.count_fragments = true;
+    display->beginFrame();
+    folio::render::Renderer renderer(ro, mesh);
+    folio::reader::ReaderOptions rdo;
+    rdo.gestures.screen_width_px = w;
+    rdo.gestures.screen_height_px = h;
+    rdo.gestures.dpi = 300.0f * float(std::max(w, h)) / 1872.0f;
+    folio::reader::Reader reader(*sim, camera, rdo);
+    folio::reader::FrameLoopOptions fo;
+    fo.step_ms = folder.scene.sim.dt * 1e3;
+    folio::reader::FrameLoop loop(reader, *sim, mesh, renderer, *display, camera, fo);
+    folio::input::ReplayTouchSource source(script);
+    const double last = source.lastEventMs();
+    Series calls{"draw calls", {}}, verts{"vertices", {}}, tris{"triangles", {}},
+        tex{"texture bytes uploaded", {}}, vbytes{"vertex bytes uploaded", {}},
+        shadow{"fragments, shadow pass", {}}, scene{"fragments, book pass", {}},
+        post{"fragments, full-screen pass", {}}, total{"fragments, all passes", {}},
+        over{"overdraw (book + full-screen / screen px)", {}}, region{"region redrawn, px", {}};
+    long frames = 0;
+    for (long f = 0; f < 4000; ++f, ++frames) {
+      const double now = double(f) * fo.step_ms;
+      const folio::reader::FrameResult r = loop.frame(now, source);
+      if (r.drawn) {
+        const folio::render::FrameCost& c = r.cost;
+        auto sum = [](const folio::render::FrameCost& k, auto field) {
+          return double(k.shadow.*field + k.scene.*field + k.post.*field);
+        };
+        calls.v.push_back(double(r.draw_calls));
+        verts.v.push_back(sum(c, &folio::render::PassCost::vertices));
+        tris.v.push_back(sum(c, &folio::render::PassCost::triangles));
+        tex.v.push_back(double(c.texture_bytes_uploaded));
+        vbytes.v.push_back(double(c.vertex_bytes_uploaded));
+        shadow.v.push_back(c.shadow.fragments);
+        scene.v.push_back(c.scene.fragments);
+        post.v.push_back(c.post.fragments);
+        total.v.push_back(c.fragments());
+        over.v.push_back(c.overdraw());
+        region.v.push_back(double(c.scene.pixels));
+      }
+      if (source.finished() && now >= last && !loop.busy()) break;
+    }
+    // A whole view redrawn (the book at rest after the tour): llvmpipe's time for the scene's own
+    // shaders, glFinish'd, against its counted fragments.
+    display->beginFrame();
+    folio::render::FrameStats full = renderer.draw(mesh, camera, nullptr);
+    glFinish();
+    double full_ms = 1e30;  // the fastest of 5 (as measureFill)
+    for (int i = 0; i < 5; ++i) {
+      const auto t0 = Clock::now();
+      full = renderer.draw(mesh, camera, nullptr);
+      glFinish();
+      full_ms = std::min(full_ms, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    const double full_frags = full.cost.scene.fragments;
+    const double scene_rate = full_frags / (full_ms * 1e-3);
+    const FillRate fill = measureFill(w, h);
+
+    std::printf("## %dx%d (%s): %ld frames, %zu drawn\n\n| per drawn frame | median | p99 | max |\n|---|---|---|---|\n",
+                w, h, display->rendererName().c_str(), frames, calls.v.size());
+    for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over})
+      std::printf("| %s | %.6g | %.6g | %.6g |\n", s->name, median(s->v), percentile(s->v, 0.99),
+                  *std::max_element(s->v.begin(), s->v.end()));
+    // Each pass at the rate of the workload closest to its shader: the shadow pass writes depth
+    // only (the flat fill), the book pass its own measured rate, the full-screen pass one fetch.
+    std::vector<double> a53_ms;
+    for (std::size_t i = 0; i < total.v.size(); ++i)
+      a53_ms.push_back(kA53Factor * 1e3 *
+                       (shadow.v[i] / fill.flat + scene.v[i] / scene_rate + post.v[i] / fill.textured));
+    const double a53_max = *std::max_element(a53_ms.begin(), a53_ms.end());
+    std::printf("\npage uploads during the tour: %lld (the renderer's texture cache, all frames)\n"
+                "llvmpipe here, 1 thread: full-screen triangle %.1f Mfragments/s flat, %.1f textured; the book's\n"
+                "whole view (no shadow pass) %.2f ms for %.3g fragments: %.1f Mfragments/s with its shaders.\n"
+                "Cortex-A53 @ 1.2 GHz, llvmpipe, estimate (these rates / %.1f, see kA53Factor; shadow pass at the\n"
+                "flat rate, book pass at its own, full-screen pass at the textured): a drawn tour frame's\n"
+                "fragments median %.1f ms, p99 %.1f ms, max %.1f ms on one core (at best /4 on four).\n\n",
+                renderer.cache().uploads(), fill.flat * 1e-6, fill.textured * 1e-6, full_ms, full_frags,
+                scene_rate * 1e-6, kA53Factor, median(a53_ms), percentile(a53_ms, 0.99), a53_max);
+    if (json) {
+      std::printf("{\"size\": \"%dx%d\", \"frames\": %ld, \"drawn\": %zu", w, h, frames, calls.v.size());
+      for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over})
+        std::printf(", \"%s\": [%.6g, %.6g, %.6g]", s->name, median(s->v), percentile(s->v, 0.99),
+                    *std::max_element(s->v.begin(), s->v.end()));
+      std::printf(", \"fill_flat_per_s\": %.4g, \"fill_textured_per_s\": %.4g, \"scene_fragments_per_s\": %.4g, "
+                  "\"a53_factor\": %.3g, \"a53_frame_ms\": [%.4g, %.4g, %.4g]}\n\n",
+                  fill.flat, fill.textured, scene_rate, kA53Factor, median(a53_ms), percentile(a53_ms, 0.99),
+                  a53_max);
+    }
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int run(int argc, char** argv) {
   std::string dir = "/tmp/folio-frame-bench-book", gesture = std::string(FOLIO_SOURCE_DIR) + "/assets/sample/tour.gesture";
   int w = 936, h = 702;
   std::string only;  // "frame" or "worker": one mode (each in a fresh process is the fair cold)
+  bool cost = false, json = false, sized = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--dir" && i + 1 < argc) dir = argv[++i];
+    else if (a == "--cost") cost = true;
+    else if (a == "--json") json = true;
     else if (a == "--gesture" && i + 1 < argc) gesture = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--size" && i + 1 < argc && std::sscanf(argv[++i], "%dx%d", &w, &h) == 2) {
+      sized = true;
     } else {
-      std::fprintf(stderr, "usage: folio-frame-bench [--dir DIR] [--gesture FILE] [--size WxH] [--only frame|worker]\n");
+      std::fprintf(stderr, "usage: folio-frame-bench [--dir DIR] [--gesture FILE] [--size WxH] "
+                           "[--only frame|worker | --cost [--json]]\n");
       return 2;
     }
   }
   ensureBook(dir);
   const folio::book::BookFolder folder = folio::book::loadBookFolder(dir);
   const auto script = folio::input::loadGestureFile(gesture);
+  if (cost) {
+    // One llvmpipe thread: the rate per core that the A53 estimate scales (set before EGL starts).
+    setenv("LP_NUM_THREADS", "1", 0);
+    const std::vector<std::pair<int, int>> sizes =
+        sized ? std::vector<std::pair<int, int>>{{w, h}} : std::vector<std::pair<int, int>>{{1404, 1872}, {1872, 1404}};
+    return runCost(folder, script, sizes, json);
+  }
   auto display = folio::platform::HeadlessDisplay::open(w, h);
   std::printf("folio-frame-bench: the tour (%s) on a %zu-page book (%dx%d px pages), %dx%d, %s\n\n",
               fs::path(gesture).filename().c_str(), folder.pages.size(), folder.page_width_px,

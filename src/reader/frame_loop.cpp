@@ -76,7 +76,9 @@ FrameResult FrameLoop::frame(double now_ms, input::TouchSource& input, bool refr
   if (r.drawn) {
     const auto t1 = Clock::now();
     display_.beginFrame();
-    r.draw_calls = renderer_.draw(mesh_, camera_, &r.region, output).draw_calls;
+    const render::FrameStats stats = renderer_.draw(mesh_, camera_, &r.region, output);
+    r.draw_calls = stats.draw_calls;
+    r.cost = stats.cost;
     r.present_failed = !display_.present(&r.region);
     r.render_ms = msSince(t1);
   } else {

@@ -41,6 +41,7 @@ struct FrameResult {
   double step_ms = 0.0;    // reader + simulation + mesh
   double render_ms = 0.0;  // draw + present (when drawn)
   int draw_calls = 0;
+  render::FrameCost cost;  // the draw's (when drawn)
 };
 
 class FrameLoop {

@@ -87,6 +87,51 @@ int pageTextureSize(int width, int height, double page_width, double page_height
   return std::clamp(nearestPowerOfTwo(px), 256, 2048);
 }
 
+double trianglePixels(const Eigen::Vector4f corners[3], int vw, int vh, const Rect& clip) {
+  // Near plane in clip space (behind the eye the projection folds over), then the clip rectangle
+  // in pixels, edge by edge (Sutherland-Hodgman): a triangle becomes at most 3 + 1 + 4 corners.
+  constexpr int kMax = 12;
+  Eigen::Vector4f poly[kMax];
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector4f& a = corners[i];
+    const Eigen::Vector4f& b = corners[(i + 1) % 3];
+    const float da = a.z() + a.w(), db = b.z() + b.w();
+    if (da >= 0.0f) poly[n++] = a;
+    if ((da >= 0.0f) != (db >= 0.0f)) poly[n++] = a + (b - a) * (da / (da - db));
+  }
+  if (n < 3) return 0.0;
+  Eigen::Vector2f p[kMax], q[kMax];
+  for (int i = 0; i < n; ++i) {
+    const float w = std::max(poly[i].w(), 1e-20f);
+    p[i] = {(poly[i].x() / w * 0.5f + 0.5f) * float(vw), (0.5f - poly[i].y() / w * 0.5f) * float(vh)};
+  }
+  const float lo[2] = {float(clip.x), float(clip.y)}, hi[2] = {float(clip.right()), float(clip.bottom())};
+  for (int edge = 0; edge < 4; ++edge) {
+    const int axis = edge & 1;
+    const bool upper = edge >= 2;
+    const float bound = upper ? hi[axis] : lo[axis];
+    auto inside = [&](const Eigen::Vector2f& v) { return upper ? v[axis] <= bound : v[axis] >= bound; };
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2f& a = p[i];
+      const Eigen::Vector2f& b = p[(i + 1) % n];
+      if (inside(a)) q[m++] = a;
+      if (inside(a) != inside(b) && m < kMax) q[m++] = a + (b - a) * ((bound - a[axis]) / (b[axis] - a[axis]));
+    }
+    n = std::min(m, kMax);
+    if (n < 3) return 0.0;
+    std::copy(q, q + n, p);
+  }
+  double area = 0.0;  // shoelace; either winding (culling is off: both sides are drawn)
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2f& a = p[i];
+    const Eigen::Vector2f& b = p[(i + 1) % n];
+    area += double(a.x()) * b.y() - double(b.x()) * a.y();
+  }
+  return 0.5 * std::abs(area);
+}
+
 int shadowMapSize(int width, int height) {
   int s = 256;
   while (s < std::max(width, height) && s < 1024) s *= 2;
@@ -225,6 +270,7 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
     if (cache_->finishDecodes(visible, ahead) + cache_->prepare(visible, ahead, 4) == 0 &&
         !cache_->decoding())
       break;
+  uploads_seen_ = cache_->uploads();  // start-up's, not a frame's
   if (glGetError() != GL_NO_ERROR) throw RenderError("renderer: GL error during set-up");
 }
 
@@ -344,9 +390,11 @@ long long Renderer::textureBytes() const {
 void Renderer::upload(const mesh::BookMesh& mesh) {
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
   for (const mesh::VertexSpan& s : mesh.changedSpans())
-    if (s.count > 0)
+    if (s.count > 0) {
       glBufferSubData(GL_ARRAY_BUFFER, GLintptr(s.first * sizeof(mesh::Vertex)),
                       GLsizeiptr(s.count * sizeof(mesh::Vertex)), mesh.vertices() + s.first);
+      vertex_bytes_pending_ += (long long)s.count * (long long)sizeof(mesh::Vertex);
+    }
   // A part that only vanished (a travelling leaf that arrived) changes no vertex but its shadow.
   if (!mesh.changedSpans().empty() || !mesh.changedBox().isEmpty()) shadow_stale_ = true;
   // The mesh's changed box holds the triangles that moved; a triangle whose normals turned
@@ -427,8 +475,31 @@ void Renderer::pagesInView(const mesh::BookMesh& mesh, int visible[kVisiblePages
   for (int k = 0; k < 4; ++k) ahead[k] = mesh.images().ahead[std::size_t(k)];
 }
 
-void Renderer::drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls) {
+void Renderer::count(const mesh::BookMesh& mesh, int first, int n, const Eigen::Matrix4f& vp, int vw,
+                     int vh, const Rect& clip, PassCost& cost) const {
+  ++cost.draw_calls;
+  cost.vertices += n;
+  cost.triangles += n / 3;
+  if (!options_.count_fragments) return;
+  // The same vertices and matrix the vertex shader gets, corner by corner (no buffer to keep).
+  const mesh::Vertex* v = mesh.vertices();
+  const std::uint16_t* idx = mesh.indices();
+  double px = 0.0;
+  for (int t = first; t + 2 < first + n; t += 3) {
+    Eigen::Vector4f c[3];
+    for (int k = 0; k < 3; ++k) {
+      const float* p = v[idx[t + k]].pos;
+      c[k] = vp * Eigen::Vector4f(p[0], p[1], p[2], 1.0f);
+    }
+    px += trianglePixels(c, vw, vh, clip);
+  }
+  cost.fragments += px;
+}
+
+void Renderer::drawShadowPass(const mesh::BookMesh& mesh, PassCost& cost) {
   const int s = std::max(64, options_.shadow_size);
+  const Rect target{0, 0, s, s};
+  cost.pixels = target.area();
   glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo_);
   glViewport(0, 0, s, s);
   glDisable(GL_SCISSOR_TEST);
@@ -455,14 +526,14 @@ void Renderer::drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls) {
     }
     if (first >= 0) {
       glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_SHORT, indexOffset(first));
-      ++draw_calls;
+      this->count(mesh, first, count, light_view_proj_, s, s, target, cost);
     }
     first = r.first_index;
     count = r.index_count;
   }
   if (first >= 0) {
     glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_SHORT, indexOffset(first));
-    ++draw_calls;
+    this->count(mesh, first, count, light_view_proj_, s, s, target, cost);
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -495,7 +566,9 @@ void Renderer::setFrameUniforms(int m, const view::Camera& camera) {
   glUniform2f(u.block_top, block_top_.x(), block_top_.y());
 }
 
-void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls) {
+void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect& region,
+                         PassCost& cost) {
+  cost.pixels = region.area();
   glActiveTexture(GL_TEXTURE2);
   glBindTexture(GL_TEXTURE_2D, shadow_tex_);
   glActiveTexture(GL_TEXTURE3);
@@ -554,7 +627,8 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
     }
     glDrawElements(GL_TRIANGLES, r.index_count, GL_UNSIGNED_SHORT, indexOffset(r.first_index));
     if (in_hand) glDisable(GL_POLYGON_OFFSET_FILL);
-    ++draw_calls;
+    count(mesh, r.first_index, r.index_count, camera.viewProjection(), options_.width,
+          options_.height, region, cost);
   }
 }
 
@@ -585,6 +659,12 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &target);
   const Rect screen{0, 0, options_.width, options_.height};
   stats.region = region ? region->intersected(screen) : screen;
+  FrameCost& cost = stats.cost;
+  cost.screen_pixels = screen.area();
+  // Uploads between draws (prefetch at rest, upload()) count in the next drawn frame.
+  const long long page_bytes = (long long)page_tex_w_ * page_tex_h_ * 3;
+  cost.texture_bytes_uploaded = (cache_->uploads() - uploads_seen_) * page_bytes;
+  cost.vertex_bytes_uploaded = vertex_bytes_pending_;
   if (stats.region.empty()) {
     stats.texture_bytes = textureBytes();
     return stats;
@@ -606,7 +686,8 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   leaf_ = options_.translucency ? block_ : opaque;
 
   if (options_.shadows && shadow_stale_) {
-    drawShadowPass(mesh, stats.draw_calls);
+    drawShadowPass(mesh, cost.shadow);
+    cost.cleared_pixels += cost.shadow.pixels;
     stats.shadow_pass = true;
   }
 
@@ -628,7 +709,8 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   const Eigen::Vector3f& bg = options_.clear_color;
   glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  drawScene(mesh, camera, stats.draw_calls);
+  cost.cleared_pixels += r.area();
+  drawScene(mesh, camera, r, cost.scene);
 
   if (post) {
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
@@ -654,9 +736,18 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
     glDisableVertexAttribArray(1);
     glDisableVertexAttribArray(2);
     glDrawArrays(GL_TRIANGLES, 0, 3);
-    ++stats.draw_calls;
+    // The full-screen triangle of post_vbo_ (z = 0, w = 1), under the scene's scissor.
+    cost.post = {1, 3, 1, 0.0, r.area()};
+    if (options_.count_fragments) {
+      const Eigen::Vector4f tri[3] = {{-1.0f, -1.0f, 0.0f, 1.0f}, {3.0f, -1.0f, 0.0f, 1.0f},
+                                      {-1.0f, 3.0f, 0.0f, 1.0f}};
+      cost.post.fragments = trianglePixels(tri, options_.width, options_.height, r);
+    }
   }
   glDisable(GL_SCISSOR_TEST);
+  uploads_seen_ = cache_->uploads();
+  vertex_bytes_pending_ = 0;
+  stats.draw_calls = cost.shadow.draw_calls + cost.scene.draw_calls + cost.post.draw_calls;
   stats.texture_bytes = textureBytes();
   return stats;
 }

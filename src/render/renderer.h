@@ -56,6 +56,8 @@ struct RendererOptions {
   bool eink = false;                    // draw() will be asked for Gray16 / Mono
   bool soft_cover = false;              // the Boards part is a soft cover's card, not cloth boards
   bool force_packed_depth = false;      // use the RGBA-packed shadow map even with depth textures
+  bool count_fragments = false;         // FrameStats::cost's fragment estimate (CPU: costs ~a
+                                        // vertex transform per triangle corner per pass)
   std::optional<Eigen::Vector3f> light_position;  // world m; default above the left shoulder
   float light_irradiance = 2.0f;        // of the point light at the book's centre
   float exposure = 0.75f;               // white paper at rest reflects all its albedo
@@ -65,7 +67,40 @@ struct RendererOptions {
   WarningSink warn;                     // one line per broken page image; default: stderr
 };
 
+// What one pass of a frame asks of the GPU. Draw calls, vertices and triangles are always
+// counted (a few integer adds per draw call); fragments only with
+// RendererOptions::count_fragments.
+struct PassCost {
+  int draw_calls = 0;
+  long long vertices = 0;    // indices submitted: vertex shader runs without a post-transform cache
+  long long triangles = 0;
+  double fragments = 0.0;    // pixels the pass's triangles cover (trianglePixels), depth-test
+                             // rejects included: an upper bound on fragments shaded
+  long long pixels = 0;      // of the pass's target inside its viewport and scissor
+};
+
+struct FrameCost {
+  PassCost shadow, scene, post;         // shadow map, the book, the e-ink / copy pass
+  long long cleared_pixels = 0;         // glClear (shadow map + the scene's region)
+  long long texture_bytes_uploaded = 0; // page images sent since the last draw (level 0; the
+                                        // mip levels are made on the GPU: +1/3 of that written)
+  long long vertex_bytes_uploaded = 0;  // glBufferSubData since the last draw
+  long long screen_pixels = 0;
+  double fragments() const { return shadow.fragments + scene.fragments + post.fragments; }
+  // Fragments in screen-sized passes per screen pixel (the shadow pass has its own target).
+  double overdraw() const {
+    return screen_pixels > 0 ? (scene.fragments + post.fragments) / double(screen_pixels) : 0.0;
+  }
+};
+
+// Pixels a triangle covers, from its clip-space corners (after the view-projection): clipped to
+// the near plane (z >= -w), projected into a vw x vh viewport and clipped to `clip` (pixels,
+// top-left origin). The area, not a count of pixel centres: within a pixel per edge of the
+// rasterised count, so exact enough for large triangles and unbiased for small ones.
+double trianglePixels(const Eigen::Vector4f corners[3], int vw, int vh, const Rect& clip);
+
 struct FrameStats {
+  FrameCost cost;
   int draw_calls = 0;            // glDrawElements/glDrawArrays this frame (all passes)
   int uploads = 0;               // page textures uploaded this frame
   bool shadow_pass = false;      // the shadow map was redrawn
@@ -140,8 +175,12 @@ class Renderer {
   float pageOffset(const view::Camera& camera) const;  // the page in hand's depth offset
   void warmUpShaders(const view::Camera& camera, float page_offset, const Rect& region);
   void warmUpShaders(const mesh::BookMesh& mesh);
-  void drawShadowPass(const mesh::BookMesh& mesh, int& draw_calls);
-  void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, int& draw_calls);
+  void drawShadowPass(const mesh::BookMesh& mesh, PassCost& cost);
+  void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect& region,
+                 PassCost& cost);
+  // One glDrawElements' share of the pass's cost (fragments through vp into the pass's target).
+  void count(const mesh::BookMesh& mesh, int first, int count, const Eigen::Matrix4f& vp, int vw,
+             int vh, const Rect& clip, PassCost& cost) const;
   void setFrameUniforms(int material, const view::Camera& camera);
   // Images shown this frame: the page's two sides, the blocks' tops, the travelling leaf's two,
   // then the blocks' top leaves' other sides (seen through them, show_through.h).
@@ -172,6 +211,8 @@ class Renderer {
   int warm_count_ = 3;  // the page offset the shader variants were built for
   GLint depth_bits_ = 24;
   int off_depth_bytes_ = 2;
+  long long uploads_seen_ = 0;          // cache uploads counted by the last draw
+  long long vertex_bytes_pending_ = 0;  // uploaded since the last draw
   Eigen::AlignedBox3f book_box_, changed_reach_;
   std::vector<mesh::Vertex> shown_;   // the vertex buffer as on the GPU (damage of re-shading)
   std::vector<char> touched_;

@@ -411,5 +411,108 @@ TEST(Shadows, PackedDepthMatchesDepthTexture) {
   EXPECT_LT(differ_packed, differ_none / 10);
 }
 
+// The counting pass (FrameStats::cost) against what the mesh hands the renderer, and its
+// fragment estimate against an independent count of pixel centres per triangle.
+TEST(RenderCost, TrianglePixelsOfAFullScreenQuadAndClipping) {
+  const int w = 640, h = 480;
+  const Rect screen{0, 0, w, h};
+  const Eigen::Vector4f a{-1, -1, 0, 1}, b{1, -1, 0, 1}, c{1, 1, 0, 1}, e{-1, 1, 0, 1};
+  const Eigen::Vector4f t0[3] = {a, b, c}, t1[3] = {a, c, e};
+  EXPECT_NEAR(render::trianglePixels(t0, w, h, screen) + render::trianglePixels(t1, w, h, screen),
+              double(w) * h, 0.01 * w * h);
+  // Clipped to a scissor: the left half's share only.
+  const Rect left{0, 0, w / 2, h};
+  EXPECT_NEAR(render::trianglePixels(t0, w, h, left) + render::trianglePixels(t1, w, h, left),
+              0.5 * w * h, 0.005 * w * h);
+  // The same quad at w = 2 (the perspective divide), and wholly behind the near plane.
+  const Eigen::Vector4f t2[3] = {2 * a, 2 * b, 2 * c};
+  EXPECT_NEAR(render::trianglePixels(t2, w, h, screen), 0.5 * w * h, 0.005 * w * h);
+  const Eigen::Vector4f behind[3] = {{0, 0, -2, 1}, {1, 0, -2, 1}, {0, 1, -2, 1}};
+  EXPECT_EQ(render::trianglePixels(behind, w, h, screen), 0.0);
+}
+
+TEST(RenderCost, CountsWhatTheMeshHandsTheRenderer) {
+  const int w = 480, h = 360;
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, w, h);
+  render::RendererOptions o;
+  o.count_fragments = true;
+  o.eink = true;  // the last full-screen pass too
+  BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), test::makePages("cost", kImages), false, o);
+  b.turn(0.4, 30);  // a page in the hand: every part present
+  const render::FrameStats st = b.draw(render::Output::Gray16);
+  const render::FrameCost& c = st.cost;
+
+  int ranges = 0, runs = 0, next = -1;
+  long long indices = 0;
+  for (const mesh::DrawRange& r : b.mesh->ranges()) {
+    if (r.index_count <= 0) continue;
+    ++ranges;
+    runs += r.first_index != next;  // the shadow pass joins adjacent index runs
+    next = r.first_index + r.index_count;
+    indices += r.index_count;
+  }
+  EXPECT_EQ(c.scene.draw_calls, ranges);
+  EXPECT_EQ(c.scene.vertices, indices);
+  EXPECT_EQ(c.scene.triangles, indices / 3);
+  ASSERT_TRUE(st.shadow_pass);
+  EXPECT_EQ(c.shadow.draw_calls, runs);
+  EXPECT_EQ(c.shadow.vertices, indices);
+  EXPECT_EQ(c.post.draw_calls, 1);
+  EXPECT_EQ(st.draw_calls, ranges + runs + 1);
+  EXPECT_EQ(c.screen_pixels, (long long)w * h);
+  // The full-screen pass shades every pixel once.
+  EXPECT_NEAR(c.post.fragments, double(w) * h, 0.01 * w * h);
+
+  // Pixel centres inside each triangle, summed (overdraw counted), through the camera's own
+  // projection: the estimate is the covered area, so within ~1 % on triangles this size.
+  double centres = 0.0;
+  const std::uint16_t* idx = b.mesh->indices();
+  for (const mesh::DrawRange& r : b.mesh->ranges())
+    for (int t = r.first_index; t + 2 < r.first_index + r.index_count; t += 3) {
+      Eigen::Vector2f s[3];
+      for (int k = 0; k < 3; ++k) {
+        const mesh::Vertex& v = b.mesh->vertices()[idx[t + k]];
+        const Eigen::Vector2f p = b.camera.project({v.pos[0], v.pos[1], v.pos[2]});
+        s[k] = {p.x() * w, p.y() * h};
+      }
+      auto edge = [](const Eigen::Vector2f& p, const Eigen::Vector2f& q, const Eigen::Vector2f& x) {
+        return (q - p).x() * (x - p).y() - (q - p).y() * (x - p).x();
+      };
+      const int x0 = std::max(0, int(std::floor(std::min({s[0].x(), s[1].x(), s[2].x()}))));
+      const int x1 = std::min(w - 1, int(std::ceil(std::max({s[0].x(), s[1].x(), s[2].x()}))));
+      const int y0 = std::max(0, int(std::floor(std::min({s[0].y(), s[1].y(), s[2].y()}))));
+      const int y1 = std::min(h - 1, int(std::ceil(std::max({s[0].y(), s[1].y(), s[2].y()}))));
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          const Eigen::Vector2f p(x + 0.5f, y + 0.5f);
+          const float e0 = edge(s[0], s[1], p), e1 = edge(s[1], s[2], p), e2 = edge(s[2], s[0], p);
+          centres += (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
+        }
+    }
+  ASSERT_GT(centres, 0.05 * w * h);
+  EXPECT_NEAR(c.scene.fragments, centres, 0.02 * centres);
+  EXPECT_NEAR(c.overdraw(), (c.scene.fragments + c.post.fragments) / (double(w) * h), 1e-9);
+  EXPECT_GT(c.shadow.fragments, 0.0);
+  EXPECT_LE(c.shadow.fragments, 4.0 * double(c.shadow.pixels));
+
+  // Nothing changed since: no shadow pass, nothing uploaded.
+  const render::FrameStats again = b.draw(render::Output::Gray16);
+  EXPECT_FALSE(again.shadow_pass);
+  EXPECT_EQ(again.cost.shadow.draw_calls, 0);
+  EXPECT_EQ(again.cost.vertex_bytes_uploaded, 0);
+  EXPECT_EQ(again.cost.texture_bytes_uploaded, 0);
+  EXPECT_NEAR(again.cost.scene.fragments, c.scene.fragments, 1e-6 * c.scene.fragments);
+  // A step that moves the page uploads its vertices.
+  b.hold(0.5);
+  b.step();
+  EXPECT_GT(b.draw(render::Output::Gray16).cost.vertex_bytes_uploaded, 0);
+
+  // Off by default: the same counts but no fragment estimate.
+  BookOnScreen plain(*d, test::bookScene(kLeaves, kOpen), test::makePages("cost", kImages));
+  const render::FrameStats p = plain.draw();
+  EXPECT_GT(p.cost.scene.vertices, 0);
+  EXPECT_EQ(p.cost.scene.fragments, 0.0);
+}
+
 }  // namespace
 }  // namespace folio
