@@ -41,6 +41,7 @@
 #include "render/renderer.h"
 #include "sim/simulation.h"
 #include "support/alloc_counter.h"
+#include "support/gl_fragment_count.h"
 #include "tools/tool_main.h"
 
 namespace {
@@ -289,6 +290,10 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
     }
     const double full_frags = full.cost.scene.fragments;
     const double scene_rate = full_frags / (full_ms * 1e-3);
+    // The GL's own counts of that view (read back): the estimate's check, and the share that
+    // passes the depth test in draw order (what early depth testing would shade).
+    const double gl_raster = folio::test::glFragments(*display, mesh, camera.viewProjection(), false);
+    const double gl_passed = folio::test::glFragments(*display, mesh, camera.viewProjection(), true);
     const FillRate fill = measureFill(w, h);
 
     std::printf("## %dx%d (%s): %ld frames, %zu drawn\n\n| per drawn frame | median | p99 | max |\n|---|---|---|---|\n",
@@ -303,7 +308,10 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
       a53_ms.push_back(kA53Factor * 1e3 *
                        (shadow.v[i] / fill.flat + scene.v[i] / scene_rate + post.v[i] / fill.textured));
     const double a53_max = *std::max_element(a53_ms.begin(), a53_ms.end());
-    std::printf("\npage uploads during the tour: %lld (the renderer's texture cache, all frames)\n"
+    std::printf("\nthe whole view at rest, book pass: estimate %.4g fragments, GL rasterized %.4g (read back), %.4g\n"
+                "(%.0f %%) of them pass the depth test in draw order.\n",
+                full_frags, gl_raster, gl_passed, 100.0 * gl_passed / gl_raster);
+    std::printf("page uploads during the tour: %lld (the renderer's texture cache, all frames)\n"
                 "llvmpipe here, 1 thread: full-screen triangle %.1f Mfragments/s flat, %.1f textured; the book's\n"
                 "whole view (no shadow pass) %.2f ms for %.3g fragments: %.1f Mfragments/s with its shaders.\n"
                 "Cortex-A53 @ 1.2 GHz, llvmpipe, estimate (these rates / %.1f, see kA53Factor; shadow pass at the\n"
@@ -316,6 +324,7 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
       for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over})
         std::printf(", \"%s\": [%.6g, %.6g, %.6g]", s->name, median(s->v), percentile(s->v, 0.99),
                     *std::max_element(s->v.begin(), s->v.end()));
+      std::printf(", \"rest_view_fragments\": [%.6g, %.6g, %.6g]", full_frags, gl_raster, gl_passed);
       std::printf(", \"fill_flat_per_s\": %.4g, \"fill_textured_per_s\": %.4g, \"scene_fragments_per_s\": %.4g, "
                   "\"a53_factor\": %.3g, \"a53_frame_ms\": [%.4g, %.4g, %.4g]}\n\n",
                   fill.flat, fill.textured, scene_rate, kA53Factor, median(a53_ms), percentile(a53_ms, 0.99),

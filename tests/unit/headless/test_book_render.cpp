@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "eink/eink.h"
+#include "support/gl_fragment_count.h"
 #include "unit/headless/book_scene.h"
 
 namespace folio {
@@ -491,6 +492,13 @@ TEST(RenderCost, CountsWhatTheMeshHandsTheRenderer) {
     }
   ASSERT_GT(centres, 0.05 * w * h);
   EXPECT_NEAR(c.scene.fragments, centres, 0.02 * centres);
+  // And against the GL's own rasterization of the same triangles (read back, test build only).
+  const double rasterized = test::glFragments(*d, *b.mesh, b.camera.viewProjection(), false);
+  EXPECT_NEAR(c.scene.fragments, rasterized, 0.02 * rasterized);
+  const double passed = test::glFragments(*d, *b.mesh, b.camera.viewProjection(), true);
+  EXPECT_LT(passed, rasterized);
+  std::printf("book pass at %dx%d: estimate %.0f, GL rasterized %.0f, passing the depth test in draw order %.0f\n",
+              w, h, c.scene.fragments, rasterized, passed);
   EXPECT_NEAR(c.overdraw(), (c.scene.fragments + c.post.fragments) / (double(w) * h), 1e-9);
   EXPECT_GT(c.shadow.fragments, 0.0);
   EXPECT_LE(c.shadow.fragments, 4.0 * double(c.shadow.pixels));
