@@ -515,6 +515,26 @@ TEST(RenderCost, CountsWhatTheMeshHandsTheRenderer) {
   b.step();
   EXPECT_GT(b.draw(render::Output::Gray16).cost.vertex_bytes_uploaded, 0);
 
+  // After a turn, the pages of the next one are uploaded (in draws and in idle prefetches
+  // between them): each counted in the next draw at a page texture's size.
+  BookOnScreen turned(*d, test::bookScene(kLeaves, kOpen), test::makePages("cost", kImages));
+  turned.draw();
+  turned.turn(1.0, 45);
+  turned.release();
+  turned.settle();
+  ASSERT_EQ(turned.sim->leftLeaves(), kOpen + 1);
+  const long long before = turned.renderer->cache().uploads();
+  d->beginFrame();
+  for (int k = 0; k < 4; ++k) turned.renderer->prefetch(*turned.mesh, 1);
+  const render::FrameStats up = turned.draw();
+  const long long uploaded = turned.renderer->cache().uploads() - before;
+  ASSERT_GT(uploaded, 0);
+  const long long side = render::pageTextureSize(w, h, 0.148, 0.210);
+  EXPECT_EQ(up.cost.texture_bytes_uploaded % uploaded, 0);
+  EXPECT_GE(up.cost.texture_bytes_uploaded, uploaded * (side / 2) * side * 3);  // at least half as wide
+  EXPECT_LE(up.cost.texture_bytes_uploaded, uploaded * side * side * 3);
+  EXPECT_EQ(turned.draw().cost.texture_bytes_uploaded, 0);
+
   // Off by default: the same counts but no fragment estimate.
   BookOnScreen plain(*d, test::bookScene(kLeaves, kOpen), test::makePages("cost", kImages));
   const render::FrameStats p = plain.draw();
