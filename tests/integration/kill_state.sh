@@ -178,6 +178,25 @@ t_span=$(( t_base < t_ref ? t_base : t_ref ))
 lo=$(( ${t_first:-0} / 2 )) hi=$(( t_span * 11 / 10 ))
 [ "$hi" -gt "$lo" ] || hi=$(( lo + 100 ))
 alive_kills=0 mid_kills=0
+# judge I AT_MS ALIVE STATE ERR: what a killed run left (after its process is gone).
+judge() {
+  local i=$1 at_ms=$2 alive=$3 state=$4 err=$5 seen k leaf file warn ok j
+  seen=($(saves_in "$err"))
+  k=${#seen[@]}
+  read -r leaf file warn <<<"$(restored "$state")"
+  printf '%-4s %8s %-6s %-12s %s\n' "$i" "$at_ms" "$alive" "${seen[*]:-none}" "${leaf:-?}"
+  [ "$alive" = yes ] && [ "$k" -gt 0 ] && [ "$k" -lt "${#ref_saves[@]}" ] && mid_kills=$((mid_kills + 1))
+  # The saves seen are the reference's first k (replays run in virtual time: deterministic).
+  check "kill $i: saves seen (${seen[*]:-none}) are the reference's first $k" \
+    "$([ "${seen[*]}" = "${ref_saves[*]:0:$k}" ] && echo 1 || echo 0) == 1"
+  # Restored: one of the session's positions at or after the last one seen saved.
+  ok=0
+  for j in $(seq "$k" $((${#positions[@]} - 1))); do
+    [ "${leaf:-x}" = "${positions[$j]}" ] && ok=1
+  done
+  check "kill $i: restored ${leaf:-nothing} is a position at or after ${positions[$k]}" "$ok == 1"
+  check "kill $i: the state file reads without a warning" "${warn:-1} == 0"
+}
 printf '%-4s %8s %-6s %-12s %s\n' kill at_ms alive saves_seen restored
 for i in $(seq 1 "$kills"); do
   at_ms=$(( lo + (hi - lo) * (i - 1) / kills + (hi - lo) * (RANDOM % 1000) / (1000 * kills) ))
@@ -198,22 +217,22 @@ for i in $(seq 1 "$kills"); do
     [ $((ended * 11 / 10)) -lt "$hi" ] && [ $((ended * 11 / 10)) -gt "$lo" ] && hi=$((ended * 11 / 10))
   fi
   wait "$pid" 2>/dev/null
-  seen=($(saves_in "$err"))
-  k=${#seen[@]}
-  read -r leaf file warn <<<"$(restored "$state")"
-  printf '%-4s %8s %-6s %-12s %s\n' "$i" "$at_ms" "$alive" "${seen[*]:-none}" "${leaf:-?}"
-  [ "$alive" = yes ] && [ "$k" -gt 0 ] && [ "$k" -lt "${#ref_saves[@]}" ] && mid_kills=$((mid_kills + 1))
-  # The saves seen are the reference's first k (replays run in virtual time: deterministic).
-  check "kill $i: saves seen (${seen[*]:-none}) are the reference's first $k" \
-    "$([ "${seen[*]}" = "${ref_saves[*]:0:$k}" ] && echo 1 || echo 0) == 1"
-  # Restored: one of the session's positions at or after the last one seen saved.
-  ok=0
-  for j in $(seq "$k" $((${#positions[@]} - 1))); do
-    [ "${leaf:-x}" = "${positions[$j]}" ] && ok=1
-  done
-  check "kill $i: restored ${leaf:-nothing} is a position at or after ${positions[$k]}" "$ok == 1"
-  check "kill $i: the state file reads without a warning" "${warn:-1} == 0"
+  judge "$i" "$at_ms" "$alive" "$state" "$err"
 done
+# One more kill, aimed between two saves: the moment the run reports its first save. On a
+# loaded machine every timed kill can miss that window (the killed runs are slower or quicker
+# than the timed ones: CI's host stage once saw 20 kills and none between two saves).
+i=$((kills + 1)) state=$w/kill_$((kills + 1)).pos err=$w/kill_$((kills + 1)).err
+cp "$w/base.pos" "$state"
+run --book "$book" --headless "$input_opt" "$session" --state "$state" --size "$size" --dpi "$dpi" \
+  --json >/dev/null 2>"$err" &
+pid=$!
+t_start=$(now_ms)
+while kill -0 "$pid" 2>/dev/null && ! grep -q '^folio: position saved' "$err"; do sleep 0.005; done
+at_ms=$(($(now_ms) - t_start)) alive=no
+kill -KILL "$pid" 2>/dev/null && alive=yes
+wait "$pid" 2>/dev/null
+judge "$i" "$at_ms" "$alive" "$state" "$err"
 echo "kills while running: $alive_kills, between two saves: $mid_kills"
 check "at least half the kills hit a running folio ($alive_kills)" "$alive_kills * 2 >= $kills"
 if [ "$kills" -ge 10 ]; then
