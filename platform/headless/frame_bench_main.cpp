@@ -376,7 +376,7 @@ int run(int argc, char** argv) {
     auto sim = folio::sim::createSimulation(folder.scene);
     const auto& book = *folder.scene.book;
     const float page_w = float(book.width_mm * 1e-3), page_h = float(book.height_mm * 1e-3);
-    const auto camera = folio::input::GestureDriver::defaultCamera(*sim, float(w) / float(h));
+    const auto camera = folio::input::GestureDriver::flatSpreadCamera(*sim, float(w) / float(h));
     folio::mesh::BookMesh mesh(*sim);
     folio::render::RendererOptions ro;
     ro.width = w;

@@ -72,7 +72,9 @@ const char* kUsage =
     "    --frames-out DIR      headless: write every frame as DIR/frame_NNNN.png\n"
     "    --contact-sheet FILE  headless: 16 frames of the run in one PNG\n"
     "    --card PATH --connector NAME --mode WxH[@R]   on a device (KMS)\n"
-    "    --camera default|reading  --eink off|gray16|mono  --refresh-every N  --no-animation\n"
+    "    --camera default|spread|page|reading   what the screen shows (default: page on a\n"
+    "                          portrait screen, spread on a landscape one)\n"
+    "    --eink off|gray16|mono  --refresh-every N  --no-animation\n"
     "  state and output:\n"
     "    --state FILE          the reading position (default: $STATE_DIRECTORY, $XDG_STATE_HOME/folio,\n"
     "                          ~/.local/state/folio; one file per book)\n"
@@ -118,8 +120,9 @@ Options parseArgs(int argc, char** argv) {
       o.height = integer(a, v.substr(x + 1), 16, 8192);
     } else if (a == "--camera") {
       o.camera = value();
-      if (o.camera != "default" && o.camera != "reading")
-        usageError("--camera: expected default or reading, got '" + o.camera + "'");
+      folio::view::CameraView v;
+      if (!folio::view::parseView(o.camera, 1.0f, v))
+        usageError("--camera: expected default, spread, page or reading, got '" + o.camera + "'");
     } else if (a == "--eink") {
       o.eink = value();
       if (o.eink != "off" && o.eink != "gray16" && o.eink != "mono")
@@ -244,10 +247,10 @@ int run(const Options& o) {
   auto sim = folio::sim::createSimulation(folder.scene);
   const int left_before = sim->leftLeaves();
   const float page_w = float(book.width_mm * 1e-3), page_h = float(book.height_mm * 1e-3);
-  // Gestures and picking go through the camera on screen.
-  const folio::view::Camera camera = o.camera == "reading"
-                                         ? folio::view::Camera::readingForBook(page_w, page_h, aspect)
-                                         : folio::input::GestureDriver::defaultCamera(*sim, aspect);
+  // Gestures and picking go through the camera on screen ("default" picks it by the aspect).
+  folio::view::CameraView view = folio::view::CameraView::Spread;
+  folio::view::parseView(o.camera, aspect, view);
+  const folio::view::Camera camera = folio::input::GestureDriver::camera(*sim, view, aspect);
 
   folio::mesh::BookMesh mesh(*sim);
   folio::render::RendererOptions ro;
@@ -327,12 +330,16 @@ int run(const Options& o) {
       ++drawn;
       eink_area += double(r.region.area());
     }
-    if (headless && !o.frames_out.empty()) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%04ld.png", frames);
+    if (headless && (!o.frames_out.empty() || !o.contact_sheet.empty())) {
       folio::Image img = rgbFrame(*headless);
-      folio::writePng(o.frames_out + "/" + name, img);
-      if (!o.contact_sheet.empty()) thumbs.push_back(folio::resized(img, 480, std::max(1, 480 * h / w)));
+      if (!o.frames_out.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04ld.png", frames);
+        folio::writePng(o.frames_out + "/" + name, img);
+      }
+      // A contact sheet alone needs no frame files; thumbnails are never enlarged.
+      const int tw = std::min(480, w);
+      if (!o.contact_sheet.empty()) thumbs.push_back(folio::resized(img, tw, std::max(1, tw * h / w)));
     }
     ++frames;
     settled = !loop.busy();
@@ -355,12 +362,12 @@ int run(const Options& o) {
   if (headless && !o.contact_sheet.empty() && !thumbs.empty()) {
     std::vector<folio::Image> picked;
     for (int i : folio::platform::contactSheetPicks(int(thumbs.size()), 16)) picked.push_back(thumbs[std::size_t(i)]);
-    folio::writePng(o.contact_sheet, folio::platform::contactSheet(picked, 4, 480));
+    folio::writePng(o.contact_sheet, folio::platform::contactSheet(picked, 4, std::min(480, w)));
   }
   const folio::reader::ReaderStats& st = reader.stats();
   if (!o.quiet && keep_stats) {
     std::printf("folio: %ld frames (%ld drawn) at %dx%d, camera %s, eink %s, settled %s\n", frames, drawn, w, h,
-                o.camera.c_str(), o.eink.c_str(), settled ? "yes" : "no");
+                folio::view::viewName(view), o.eink.c_str(), settled ? "yes" : "no");
     std::printf("folio: render median %.2f ms, sim+mesh median %.3f ms, draw calls median %d, "
                 "texture memory %.1f MiB, page uploads %lld, shadow map %s\n",
                 median(render_ms), median(step_ms), int(median(draw_calls)),

@@ -1,5 +1,6 @@
 #include "input/gesture_driver.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace folio::input {
@@ -8,9 +9,20 @@ GestureDriver::GestureDriver(sim::Simulation& sim, const view::Camera& camera)
     : sim_(sim), camera_(camera) {}
 
 view::Camera GestureDriver::defaultCamera(const sim::Simulation& sim, float screen_aspect) {
+  return camera(sim, view::defaultView(screen_aspect), screen_aspect);
+}
+
+view::Camera GestureDriver::flatSpreadCamera(const sim::Simulation& sim, float screen_aspect) {
   const auto& p = sim.params();
   const float spine = float(p.leaves * p.leaf_thickness);
-  return view::Camera::defaultForBook(float(p.width) + 0.5f * spine, float(p.height), screen_aspect);
+  return view::Camera::fitBook(float(p.width) + 0.5f * spine, float(p.height), screen_aspect,
+                               view::Camera::kDefaultElevationDeg);
+}
+
+view::Camera GestureDriver::camera(const sim::Simulation& sim, view::CameraView view, float screen_aspect) {
+  const auto& p = sim.params();
+  const float spine = float(p.leaves * p.leaf_thickness);
+  return view::Camera::forBook(view, float(p.width) + 0.5f * spine, float(p.height), screen_aspect);
 }
 
 BookFootprint GestureDriver::footprint() const {
@@ -84,6 +96,7 @@ bool GestureDriver::press(int slot, float sx, float sy) {
   f.grab = grab;
   f.node = node;
   f.origin = nodes_[node];
+  f.reach = (f.origin - nodes_[node % (ny + 1)]).norm();  // node (0, j): its row's binding node
   sim_.setGrab(grab, node, f.origin.cast<double>());
   return true;
 }
@@ -93,8 +106,16 @@ void GestureDriver::drag(int slot, float sx, float sy) {
   Finger& f = fingers_[slot];
   if (!f.down || f.grab < 0 || !sim_.hasActivePage()) return;
   const BookFootprint book = footprint();
-  const Eigen::Vector3f target =
-      dragTarget(camera_.rayThrough(sx, sy), f.origin, camera_.forward(), book, defaultTent(book));
+  // The page view shows one page: a swipe across it carries the page across both.
+  const float gain = camera_.kind() == view::CameraView::Page ? kPageDragGain : 1.0f;
+  const Eigen::Vector3f binding = sim_.pageNode(0, f.node % (sim_.gridY() + 1)).cast<float>();
+  Eigen::Vector3f target =
+      dragTarget(camera_.rayThrough(sx, sy), f.origin, camera_.forward(), book, defaultTent(book), gain);
+  // Paper does not shear: a grabbed point moves little along the binding (Z) from where it was
+  // taken, whatever the finger does (pulled far along Z, the sheet swings out of the book).
+  const float dz = kMaxAlongBinding * book.page_height;
+  target.z() = std::clamp(target.z(), f.origin.z() - dz, f.origin.z() + dz);
+  target = clampToReach(target, binding, f.reach);
   sim_.setGrab(f.grab, f.node, target.cast<double>());
 }
 

@@ -19,6 +19,12 @@ class GestureDriver {
  public:
   static constexpr int kSlots = 10;
   static constexpr int kMaxPageNodes = 23 * 17;  // the largest built-in grid
+  // On the page view the drag target moves this much faster across the book than the finger
+  // across the screen (the screen's width is one page; the turn needs both).
+  static constexpr float kPageDragGain = 2.0f;
+  // How far (a fraction of the page height) a drag target may move along the binding from where
+  // the page was taken.
+  static constexpr float kMaxAlongBinding = 0.05f;
 
   GestureDriver(sim::Simulation& sim, const view::Camera& camera);
 
@@ -26,8 +32,15 @@ class GestureDriver {
   // (the page keeps its last safe target).
   void apply(const TouchEvent& event);
 
-  // The default camera for a simulation's book and a screen aspect (width / height).
+  // The default camera for a simulation's book and a screen aspect (width / height):
+  // view::defaultView, the page view on a portrait screen, the spread on a landscape one.
   static view::Camera defaultCamera(const sim::Simulation& sim, float screen_aspect);
+  // The flat spread's camera (view::Camera::fitBook at 60 degrees: the whole flat book on screen,
+  // a lifted page may leave it; folio's default before the sweep was fitted). folio-sim's and
+  // folio-bench's gesture scripts are written for it, so their figures stay comparable.
+  static view::Camera flatSpreadCamera(const sim::Simulation& sim, float screen_aspect);
+  // The camera `view` for a simulation's book (half width: a page and half the spine).
+  static view::Camera camera(const sim::Simulation& sim, view::CameraView view, float screen_aspect);
   BookFootprint footprint() const;
 
   // The hand itself, one finger per slot (0..kSlots-1). press: grabs the active page, or makes
@@ -45,6 +58,7 @@ class GestureDriver {
     int grab = -1;  // simulation grab slot, -1 = this finger holds nothing
     int node = -1;
     Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+    float reach = -1.0f;  // the grabbed node's distance from its binding node when grabbed
   };
   int freeGrabSlot() const;
 

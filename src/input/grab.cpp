@@ -91,7 +91,8 @@ float tentHeight(const TentParams& tent, float x) {
 
 Eigen::Vector3f dragTarget(const view::Ray& ray, const Eigen::Vector3f& grab_origin,
                            const Eigen::Vector3f& camera_forward, const BookFootprint& book,
-                           const TentParams& tent) {
+                           const TentParams& tent, float x_gain) {
+  if (!std::isfinite(x_gain)) x_gain = 1.0f;
   if (!finiteRay(ray) || !grab_origin.allFinite() || !camera_forward.allFinite() ||
       !finiteBook(book) || !std::isfinite(tent.apex_height) || !std::isfinite(tent.half_span) ||
       !std::isfinite(tent.base_height)) {
@@ -120,12 +121,21 @@ Eigen::Vector3f dragTarget(const view::Ray& ray, const Eigen::Vector3f& grab_ori
   }
   // Paranoia: if anything overflowed after all, keep the finger's last known place.
   if (!p.allFinite()) p = g;
+  p.x() = g.x() + double(x_gain) * (p.x() - g.x());
 
   const double W = std::max(0.0, static_cast<double>(book.page_width));
   const double H = std::max(0.0, static_cast<double>(book.page_height));
   const float x = static_cast<float>(std::clamp(p.x(), -W, W));
   const float z = static_cast<float>(std::clamp(p.z(), 0.0, H));
   return Eigen::Vector3f(x, tentHeight(tent, x), z);
+}
+
+Eigen::Vector3f clampToReach(const Eigen::Vector3f& target, const Eigen::Vector3f& anchor, float reach) {
+  if (!target.allFinite() || !anchor.allFinite() || !std::isfinite(reach) || reach < 0.0f) return target;
+  const Eigen::Vector3f d = target - anchor;
+  const float n = d.norm();
+  if (!(n > reach)) return target;
+  return anchor + d * (reach / n);
 }
 
 }  // namespace folio::input

@@ -63,6 +63,8 @@ float tentHeight(const TentParams& tent, float x);
 //  1. p~ = intersection of the ray with the plane through grab_origin with normal
 //     camera_forward; if the ray is parallel to that plane or the intersection is behind the
 //     ray origin, p~ = the point of the ray (t >= 0) closest to grab_origin;
+//  1b. p~.x = grab_origin.x + x_gain * (p~.x - grab_origin.x): the page view (x_gain 2) lets a
+//     swipe across the screen, which shows one page, carry the page across the whole book;
 //  2. p~ is moved over the book: X clamped to [-W, W], Z clamped to [0, H];
 //  3. projected onto the tent: Y = tentHeight(tent, X).
 // The arithmetic is done in double, so any finite input (even huge or nearly parallel rays,
@@ -72,6 +74,12 @@ float tentHeight(const TentParams& tent, float x);
 // non-finite grab_origin is then returned as is).
 Eigen::Vector3f dragTarget(const view::Ray& ray, const Eigen::Vector3f& grab_origin,
                            const Eigen::Vector3f& camera_forward, const BookFootprint& book,
-                           const TentParams& tent);
+                           const TentParams& tent, float x_gain = 1.0f);
+
+// target pulled toward anchor until it is at most reach from it (unchanged if already within,
+// or if anything is non-finite or reach < 0): a finger cannot pull a point of paper farther from
+// the binding than the paper reaches; pulled farther, the sheet shears and swings out of the
+// book's footprint (a corner dragged to the far corner of the screen).
+Eigen::Vector3f clampToReach(const Eigen::Vector3f& target, const Eigen::Vector3f& anchor, float reach);
 
 }  // namespace folio::input

@@ -78,8 +78,12 @@ int pageTextureSize(int width, int height, double page_width, double page_height
   const float aspect = float(width) / float(std::max(1, height));
   const float hw = float(page_width), h = float(page_height);
   float px = 0.0f;
-  for (const view::Camera& cam : {view::Camera::defaultForBook(hw, h, aspect),
-                                  view::Camera::readingForBook(hw, h, aspect)}) {
+  // The spread's and the reading camera's page size. Not the page view's (larger: 1589 px tall
+  // for an A5 page on 1404x1872, which would make these 2048 instead of 1024, four times the
+  // texture memory): on the page view the page is magnified at rest, until the cache can size
+  // its textures to the camera on screen (issue 11, sharp text).
+  for (const view::CameraView v : {view::CameraView::Spread, view::CameraView::Reading}) {
+    const view::Camera cam = view::Camera::forBook(v, hw, h, aspect);
     const Eigen::Vector2f a = cam.project({hw * 0.5f, 0.0f, 0.0f});
     const Eigen::Vector2f b = cam.project({hw * 0.5f, 0.0f, h});
     px = std::max(px, (b - a).cwiseProduct(Eigen::Vector2f(float(width), float(height))).norm());

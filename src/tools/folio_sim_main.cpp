@@ -112,7 +112,7 @@ int run(const Options& o) {
 
   auto sim = folio::sim::createSimulationProbe(spec);
   const auto camera =
-      folio::input::GestureDriver::defaultCamera(*sim, float(o.screen_w) / float(o.screen_h));
+      folio::input::GestureDriver::flatSpreadCamera(*sim, float(o.screen_w) / float(o.screen_h));
   folio::input::GestureDriver driver(*sim, camera);
 
   const double dt = spec.sim.dt;

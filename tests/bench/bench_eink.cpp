@@ -33,7 +33,7 @@ double medianNs(int reps, int inner, const std::function<void()>& body) {
 int main() {
   using namespace folio;
   const int w = 1404, h = 1872;
-  const view::Camera cam = view::Camera::defaultForBook(0.15f, 0.2f, float(w) / h);
+  const view::Camera cam = view::Camera::fitBook(0.15f, 0.2f, float(w) / h, view::Camera::kDefaultElevationDeg);
 
   // A turn: the page's box rotates about the binding (X = 0) from the right block to the left.
   std::vector<Rect> turn;

@@ -29,7 +29,7 @@ int main() {
   using namespace folio;
   const std::string dir = FOLIO_SOURCE_DIR;
   auto sim = sim::createSimulationProbe(book::loadSceneFile(dir + "/assets/sample/book.ini"));
-  input::GestureDriver driver(*sim, input::GestureDriver::defaultCamera(*sim, 1404.0f / 1872.0f));
+  input::GestureDriver driver(*sim, input::GestureDriver::flatSpreadCamera(*sim, 1404.0f / 1872.0f));
   const auto events = input::loadGestureFile(dir + "/assets/sample/turn.gesture");
   mesh::BookMesh mesh(*sim);
   std::vector<double> with_page, without_page, bytes, damage_x;

@@ -49,7 +49,7 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
   auto display = folio::platform::HeadlessDisplay::open(w, h);
   auto sim = folio::sim::createSimulation(folder.scene);
   const float aspect = float(w) / float(h);
-  const auto camera = folio::input::GestureDriver::defaultCamera(*sim, aspect);
+  const auto camera = folio::input::GestureDriver::flatSpreadCamera(*sim, aspect);
   folio::input::GestureDriver driver(*sim, camera);
   folio::mesh::BookMesh mesh(*sim);
   folio::render::RendererOptions o;

@@ -23,7 +23,11 @@ empty=$w/empty.events
 : >"$w/empty.gesture"
 touch_tool synth "$w/empty.gesture" --range 4095x4095 --protocol b >"$empty" || { echo "FAIL synth of an empty gesture"; exit 1; }
 
-# Screen points inside the left and right pages at rest (default camera, 4:3).
+# The replays' points (tests/data/replay, scripts/make-replay-gestures.py: 0.85 and 0.15 across,
+# 0.5 down) lie on the pages of the whole flat spread: the reading camera, named here (the spread
+# camera leaves room above the book for a page standing up, so its pages are smaller).
+camera=reading
+# Screen points inside the left and right pages at rest (reading camera, 4:3).
 left_pt="0.30 0.45"; right_pt="0.70 0.45"
 
 replay() {  # replay NAME PROTOCOL FORWARD BACK GRIP_MAX
@@ -33,7 +37,7 @@ replay() {  # replay NAME PROTOCOL FORWARD BACK GRIP_MAX
   if ! touch_tool synth "$src/tests/data/replay/$name.gesture" --range 4095x4095 --protocol "$proto" >"$rec"; then
     echo "FAIL $name: folio-touch synth"; fails=$((fails + 1)); return
   fi
-  out=$(folio --book "$book" --headless --input-replay "$rec" --state "$state" --size $size --dpi "$dpi" \
+  out=$(folio --book "$book" --headless --input-replay "$rec" --state "$state" --size $size --dpi "$dpi" --camera $camera \
     --json --frames-out "$frames" 2>"$w/$name.err"); local rc=$?
   echo "$name ($proto): $(printf '%s\n' "$out" | tail -n 1)"
   check "$name: exit 0" "$rc == 0"
@@ -46,7 +50,7 @@ replay() {  # replay NAME PROTOCOL FORWARD BACK GRIP_MAX
   check "$name: grip max $(json grip_max) == $grip" "$(json grip_max) == $grip"
   check "$name: settled" "\"$(json settled)\" == \"true\""
   # The saved position: what the next start restores.
-  out=$(folio --book "$book" --headless --input-replay "$empty" --state "$state" --size 64x48 --json 2>/dev/null)
+  out=$(folio --book "$book" --headless --input-replay "$empty" --state "$state" --size 64x48 --camera $camera --json 2>/dev/null)
   if [ "$after" -ne "$before" ]; then
     check "$name: the next start opens at the saved leaf $(json left_leaves_before)" "$(json left_leaves_before) == $after"
   else

@@ -16,7 +16,7 @@ BoundaryRow boundaryRun(const sim::SimParams& p, const std::vector<input::TouchE
                         float aspect) {
   BoundaryRow row;
   auto sim = sim::createSimulationProbe(p);
-  const auto camera = input::GestureDriver::defaultCamera(*sim, aspect);
+  const auto camera = input::GestureDriver::flatSpreadCamera(*sim, aspect);
   input::GestureDriver driver(*sim, camera);
   const int leaves = sim->leftLeaves() + sim->rightLeaves();
   const double last_s = events.empty() ? 0 : events.back().t_ms * 1e-3;

@@ -64,7 +64,7 @@ void setUp(Run& r, const Bench& b) {
     pc.solver = SolverKind::Skyline;
     r.probe = sim::createSimulationProbe(sceneFor(b.scene_text, b.scene_source, pc));
   }
-  const auto camera = input::GestureDriver::defaultCamera(*r.sim, b.aspect);
+  const auto camera = input::GestureDriver::flatSpreadCamera(*r.sim, b.aspect);
   r.driver = std::make_unique<input::GestureDriver>(*r.sim, camera);
   r.samples.assign(std::size_t(b.frames), FrameSample{});
   for (auto* v : {&r.step_ms, &r.assembly, &r.factor, &r.solve, &r.line_search, &r.collisions,

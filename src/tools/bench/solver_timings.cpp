@@ -37,7 +37,7 @@ std::vector<KktSystem> captureSystems(const Bench& b, const Config& c, int every
   Capture capture(every, limit);
   auto sim = sim::createSimulationProbe(sceneFor(b.scene_text, b.scene_source, c));
   sim->setKktSolver(&capture);
-  input::GestureDriver driver(*sim, input::GestureDriver::defaultCamera(*sim, b.aspect));
+  input::GestureDriver driver(*sim, input::GestureDriver::flatSpreadCamera(*sim, b.aspect));
   std::size_t next = 0;
   reader::TurnLifecycle turns;
   for (int f = 0; f < b.frames; ++f) {

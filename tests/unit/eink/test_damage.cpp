@@ -62,7 +62,7 @@ TEST(Damage, BookCameraRectHoldsTheProjectedBoxTightly) {
   const int w = 1404, h = 1872;
   for (const bool reading : {false, true}) {
     const view::Camera cam = reading ? view::Camera::readingForBook(0.15f, 0.2f, float(w) / h)
-                                     : view::Camera::defaultForBook(0.15f, 0.2f, float(w) / h);
+                                     : view::Camera::fitBook(0.15f, 0.2f, float(w) / h, view::Camera::kDefaultElevationDeg);
     const Vector3f boxes[][2] = {
         {{0.0f, 0.0f, 0.0f}, {0.15f, 0.01f, 0.2f}},     // right block
         {{-0.02f, 0.0f, 0.0f}, {0.09f, 0.11f, 0.2f}},   // a page standing up mid-turn

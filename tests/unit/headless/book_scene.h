@@ -110,7 +110,7 @@ struct BookOnScreen {
     const float w = float(scene.book->width_mm * 1e-3), h = float(scene.book->height_mm * 1e-3);
     const float aspect = float(d.width()) / float(d.height());
     camera = reading_camera ? view::Camera::readingForBook(w, h, aspect)
-                            : view::Camera::defaultForBook(w, h, aspect);
+                            : view::Camera::fitBook(w, h, aspect, view::Camera::kDefaultElevationDeg);
     base.width = d.width();
     base.height = d.height();
     base.page_width = w;

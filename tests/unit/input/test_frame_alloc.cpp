@@ -16,7 +16,7 @@ namespace {
 TEST(FrameLoop, ThousandFramesAllocateNothing) {
   const std::string dir = std::string(FOLIO_SOURCE_DIR);
   auto sim = sim::createSimulationProbe(book::loadSceneFile(dir + "/assets/sample/book.ini"));
-  const view::Camera camera = input::GestureDriver::defaultCamera(*sim, 1872.0f / 1404.0f);
+  const view::Camera camera = input::GestureDriver::flatSpreadCamera(*sim, 1872.0f / 1404.0f);
   input::GestureDriver driver(*sim, camera);
   // Forward turn, reverse turn and a peek, one after the other (parsed before counting).
   std::vector<input::TouchEvent> events;
@@ -60,7 +60,7 @@ struct BenchGesture {
   BenchGesture(double t0_ms, double t1_ms)
       : sim(sim::createSimulationProbe(
             book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini"))),
-        driver(*sim, input::GestureDriver::defaultCamera(*sim, 1872.0f / 1404.0f)) {
+        driver(*sim, input::GestureDriver::flatSpreadCamera(*sim, 1872.0f / 1404.0f)) {
     for (auto e : input::loadGestureFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench.gesture"))
       if (e.t_ms >= t0_ms && e.t_ms <= t1_ms) {
         e.t_ms -= t0_ms;

@@ -26,7 +26,7 @@ BookFootprint book() {
   return b;
 }
 
-Camera cam() { return Camera::defaultForBook(kW, kH, 1872.0f / 1404.0f); }
+Camera cam() { return Camera::fitBook(kW, kH, 1872.0f / 1404.0f, Camera::kDefaultElevationDeg); }
 
 Ray rayTo(const Camera& c, const Eigen::Vector3f& p) {
   const Eigen::Vector2f s = c.project(p);
@@ -325,6 +325,33 @@ TEST(DragTarget, NonFiniteInputReturnsGrabOrigin) {
   TentParams tt = t;
   tt.apex_height = nan;
   EXPECT_EQ(dragTarget(r, grab, c.forward(), b, tt), grab);
+}
+
+TEST(DragTarget, PageViewGainCarriesThePageAcrossTheBook) {
+  // The page view's camera: a swipe from the fore-edge to the binding (the screen's left edge)
+  // takes the target across the binding to the left block with x_gain 2, to the binding without.
+  const Camera c = Camera::pageForBook(kW, kH, 1404.0f / 1872.0f);
+  const BookFootprint b = book();
+  const TentParams t = defaultTent(b);
+  const Eigen::Vector3f grab(0.9f * kW, b.right_top_y, 0.5f * kH);
+  const Ray to_binding = rayTo(c, Eigen::Vector3f(0.0f, b.right_top_y, 0.5f * kH));
+  EXPECT_NEAR(dragTarget(to_binding, grab, c.forward(), b, t).x(), 0.0f, 0.01f * kW);
+  EXPECT_LT(dragTarget(to_binding, grab, c.forward(), b, t, 2.0f).x(), -0.8f * kW);
+  // Not moving the finger does not move the target, whatever the gain.
+  EXPECT_NEAR(dragTarget(rayTo(c, grab), grab, c.forward(), b, t, 2.0f).x(), grab.x(), 1e-4f);
+}
+
+TEST(ClampToReach, PullsBackOnlyWhatIsOutOfReach) {
+  const Eigen::Vector3f anchor(0.0f, 0.01f, 0.1f);
+  const Eigen::Vector3f near(0.05f, 0.02f, 0.12f);
+  EXPECT_EQ(clampToReach(near, anchor, 0.1f), near);
+  const Eigen::Vector3f far(0.3f, 0.01f, 0.5f);
+  const Eigen::Vector3f c = clampToReach(far, anchor, 0.1f);
+  EXPECT_NEAR((c - anchor).norm(), 0.1f, 1e-6f);
+  EXPECT_NEAR((c - anchor).normalized().dot((far - anchor).normalized()), 1.0f, 1e-6f);
+  const float nan = std::nanf("");
+  EXPECT_EQ(clampToReach(far, anchor, nan), far);
+  EXPECT_EQ(clampToReach(far, anchor, -1.0f), far);
 }
 
 }  // namespace

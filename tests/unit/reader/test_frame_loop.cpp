@@ -40,7 +40,7 @@ TurnTiming runKeyTurn(platform::HeadlessDisplay& display, double frame_ms, int m
   display.beginFrame();
   render::Renderer renderer(ro, mesh);
   const float aspect = float(ro.width) / float(ro.height);
-  const view::Camera camera = input::GestureDriver::defaultCamera(*sim, aspect);
+  const view::Camera camera = input::GestureDriver::flatSpreadCamera(*sim, aspect);
   ReaderOptions rdo;
   rdo.gestures.screen_width_px = ro.width;
   rdo.gestures.screen_height_px = ro.height;

@@ -50,7 +50,7 @@ TEST(FrameLoop, RedrawsWhenAPageInViewArrives) {
   ro.decode = gate.fn();
   display->beginFrame();
   render::Renderer renderer(ro, mesh);  // waits for the opening's pages (the gate is open)
-  const view::Camera camera = input::GestureDriver::defaultCamera(*sim, float(ro.width) / float(ro.height));
+  const view::Camera camera = input::GestureDriver::flatSpreadCamera(*sim, float(ro.width) / float(ro.height));
   ReaderOptions rdo;
   rdo.gestures.screen_width_px = ro.width;
   rdo.gestures.screen_height_px = ro.height;

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "book/book_file.h"
 #include "input/gesture_driver.h"
+#include "input/gesture_script.h"
 #include "reader/reader.h"
 #include "sim/simulation.h"
 #include "support/alloc_counter.h"
@@ -47,6 +49,9 @@ struct Script {
 
 struct Session {
   std::unique_ptr<sim::Simulation> sim;
+  view::Camera camera;  // the one on screen
+  // Called after every frame (the page-on-screen tests look at the page in hand there).
+  std::function<void(double t)> after_frame;
   std::unique_ptr<Reader> reader;
   int left_before = 0;
   std::vector<int> saved;  // positions handed out to be saved, in order
@@ -59,12 +64,18 @@ struct Session {
   std::vector<TransitInfo> transits;
   std::vector<double> times, transit_edge_y, page_edge_y;
 
-  Session() {
+  // The flat spread's camera on a kW x kH screen: the one the drags below are written for
+  // (kRightX, kLeftX).
+  Session() { init(nullptr, kW, kH); }
+  // The events are normalized to a w x h screen showing `view`.
+  Session(view::CameraView view, int w, int h) { init(&view, w, h); }
+  void init(const view::CameraView* view, int w, int h) {
     sim = sim::createSimulation(book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/assets/sample/book.ini"));
-    const view::Camera camera = input::GestureDriver::defaultCamera(*sim, float(kW) / float(kH));
+    camera = view ? input::GestureDriver::camera(*sim, *view, float(w) / float(h))
+                  : input::GestureDriver::flatSpreadCamera(*sim, float(w) / float(h));
     ReaderOptions o;
-    o.gestures.screen_width_px = kW;
-    o.gestures.screen_height_px = kH;
+    o.gestures.screen_width_px = w;
+    o.gestures.screen_height_px = h;
     reader = std::make_unique<Reader>(*sim, camera, o);
     left_before = sim->leftLeaves();
     saved.reserve(64);
@@ -93,6 +104,7 @@ struct Session {
       transit_edge_y.push_back(reader->transitLeaf().active ? reader->transitLeaf().nodes[std::size_t(edge)].y() : 0.0);
       page_edge_y.push_back(sim->hasActivePage() ? sim->pageNode(sim->gridX(), sim->gridY() / 2).y() : 0.0);
       ++frames;
+      if (after_frame) after_frame(t);
       int leaves = 0;
       if (reader->takePositionToSave(leaves)) {
         saved.push_back(leaves);
@@ -393,6 +405,200 @@ TEST(Reader, AtRestNothingIsBusyAndNothingAllocates) {
   EXPECT_LT(s.reader->nextDeadlineMs(), 0.0);
   EXPECT_GT(s.reader->stats().turns_forward, 1);
 }
+
+// The page in hand on screen (issue 11): every node of the page in hand, every frame, projected
+// through the camera on screen. On the landscape spread it never leaves the screen; on the
+// portrait page view it leaves only over the binding (the screen's left edge): a node may be
+// left of the screen, but no node right of it, and none above or below it unless it is already
+// past the left edge.
+namespace on_screen {
+
+struct Screen {
+  const char* name;
+  int w, h;
+  view::CameraView view;
+};
+const Screen kPortraitPage{"1404x1872, page camera", 1404, 1872, view::CameraView::Page};
+const Screen kLandscapeSpread{"1872x1404, spread camera", 1872, 1404, view::CameraView::Spread};
+void PrintTo(const Screen& s, std::ostream* os) { *os << s.name; }
+
+// Where the page in hand went on screen over a run (normalized screen coordinates).
+struct Reach {
+  float min_x = 1e9f, max_x = -1e9f, min_y = 1e9f, max_y = -1e9f;  // every node
+  float vis_min_y = 1e9f, vis_max_y = -1e9f;  // nodes not past the left edge (sx >= 0)
+  long frames_in_hand = 0, behind_eye = 0;
+  double t_max_x = 0, t_min_y = 0, t_max_y = 0;  // when (ms) the extremes were reached
+};
+
+std::ostream& operator<<(std::ostream& os, const Reach& r) {
+  return os << "x [" << r.min_x << ", " << r.max_x << "] (max at " << r.t_max_x << " ms), y [" << r.min_y
+            << ", " << r.max_y << "], y right of the left edge [" << r.vis_min_y << " at " << r.t_min_y
+            << " ms, " << r.vis_max_y << " at " << r.t_max_y << " ms], " << r.frames_in_hand
+            << " frames in hand";
+}
+
+Reach replay(Session& s, const Script& g) {
+  Reach r;
+  s.after_frame = [&](double t) {
+    if (!s.sim->hasActivePage()) return;
+    ++r.frames_in_hand;
+    for (int i = 0; i <= s.sim->gridX(); ++i)
+      for (int j = 0; j <= s.sim->gridY(); ++j) {
+        const Eigen::Vector2f p = s.camera.project(s.sim->pageNode(i, j).cast<float>());
+        if (!p.allFinite()) {
+          ++r.behind_eye;
+          continue;
+        }
+        r.min_x = std::min(r.min_x, p.x());
+        r.min_y = std::min(r.min_y, p.y());
+        r.max_y = std::max(r.max_y, p.y());
+        if (p.x() > r.max_x) r.max_x = p.x(), r.t_max_x = t;
+        if (p.x() < 0.0f) continue;
+        if (p.y() < r.vis_min_y) r.vis_min_y = p.y(), r.t_min_y = t;
+        if (p.y() > r.vis_max_y) r.vis_max_y = p.y(), r.t_max_y = t;
+      }
+  };
+  s.run(g);
+  s.after_frame = nullptr;
+  return r;
+}
+
+void expectOnScreen(const Screen& sc, const Reach& r, const std::string& what) {
+  SCOPED_TRACE(std::string(sc.name) + ", " + what);
+  EXPECT_GT(r.frames_in_hand, 0) << r;
+  EXPECT_EQ(r.behind_eye, 0) << r;
+  EXPECT_LE(r.max_x, 1.0f) << r;
+  EXPECT_GE(r.vis_min_y, 0.0f) << r;
+  EXPECT_LE(r.vis_max_y, 1.0f) << r;
+  if (sc.view == view::CameraView::Page) return;  // past the left edge: anywhere
+  EXPECT_GE(r.min_x, 0.0f) << r;
+  EXPECT_GE(r.min_y, 0.0f) << r;
+  EXPECT_LE(r.max_y, 1.0f) << r;
+}
+
+// The camera on screen is the view asked for, at rest: on the page view the binding lies on the
+// screen's left edge, the left block off it, the recto over most of the width.
+void expectView(const Screen& sc, const Session& s) {
+  SCOPED_TRACE(sc.name);
+  const float w = float(s.sim->params().width), h = float(s.sim->params().height);
+  const Eigen::Vector2f binding = s.camera.project({0.0f, 0.0f, 0.5f * h});
+  const Eigen::Vector2f fore = s.camera.project({w, 0.0f, 0.5f * h});
+  const Eigen::Vector2f left = s.camera.project({-0.02f * w, 0.0f, 0.5f * h});
+  if (sc.view == view::CameraView::Page) {
+    EXPECT_NEAR(binding.x(), 0.0f, 0.01f);
+    EXPECT_LT(left.x(), 0.0f);
+    EXPECT_GT(fore.x(), 0.75f);
+  } else {
+    EXPECT_NEAR(binding.x(), 0.5f, 0.01f);
+    EXPECT_GT(left.x(), 0.0f);
+  }
+}
+
+Script fromFile(const std::string& name) {
+  Script g;
+  g.ev = input::loadGestureFile(std::string(FOLIO_SOURCE_DIR) + "/assets/sample/" + name);
+  return g;
+}
+
+// A point of the book on this session's screen, kept on the glass (a finger cannot be off it).
+Eigen::Vector2f onGlass(const Session& s, float x, float z) {
+  const float top = float(s.sim->tableHeight() + s.sim->blockThickness(x < 0 ? sim::Side::Left : sim::Side::Right));
+  const Eigen::Vector2f p = s.camera.project({x, top, z});
+  return p.cwiseMax(0.0f).cwiseMin(1.0f);
+}
+
+class PageOnScreen : public ::testing::TestWithParam<Screen> {};
+
+TEST_P(PageOnScreen, GestureFilesStayOnScreen) {
+  for (const char* file : {"turn.gesture", "tour.gesture", "tour-portrait.gesture"}) {
+    Session s(GetParam().view, GetParam().w, GetParam().h);
+    expectView(GetParam(), s);
+    const Reach r = replay(s, fromFile(file));
+    expectOnScreen(GetParam(), r, file);
+    // On the page view the turn carries the page out over the binding's edge.
+    if (GetParam().view == view::CameraView::Page) {
+      EXPECT_LT(r.min_x, 0.0f) << file;
+    }
+    EXPECT_GE(s.reader->stats().turns_forward, 1) << file;  // the page did cross the binding
+    if (std::string(file) == "tour-portrait.gesture") {
+      EXPECT_EQ(s.reader->stats().turns_back, 1);  // its tap on the left third
+    }
+  }
+}
+
+TEST_P(PageOnScreen, TapTurnsStayOnScreen) {
+  Session s(GetParam().view, GetParam().w, GetParam().h);
+  Script g;
+  g.tap(0, 0.9, kMidY);     // the right part of the screen: forward
+  g.tap(3000, 0.1, kMidY);  // the left part: back
+  g.tap(6000, 0.1, kMidY);
+  expectView(GetParam(), s);
+  const Reach r = replay(s, g);
+  expectOnScreen(GetParam(), r, "taps");
+  EXPECT_EQ(s.reader->stats().turns_forward, 1);
+  EXPECT_EQ(s.reader->stats().turns_back, 2);
+}
+
+TEST_P(PageOnScreen, ExtremeDragsStayOnScreen) {
+  const float w = 0.148f, h = 0.210f;  // the sample book's page
+  struct Case {
+    const char* name;
+    std::function<void(const Session&, Script&)> make;
+  };
+  const Case cases[] = {
+      // A corner taken and pulled to the screen's opposite corner, held, let go.
+      {"corner to the far corner",
+       [&](const Session& s, Script& g) {
+         const Eigen::Vector2f a = onGlass(s, 0.97f * w, 0.02f * h);
+         g.drag(0, 0, a.x(), a.y(), 0.0, 1.0, 400, false);
+         g.at(1400, TouchKind::Up, 0, 0.0, 1.0);
+       }},
+      {"bottom corner to the top",
+       [&](const Session& s, Script& g) {
+         const Eigen::Vector2f a = onGlass(s, 0.97f * w, 0.98f * h);
+         g.drag(0, 0, a.x(), a.y(), 0.3, 0.0, 300);
+       }},
+      // The finger far beyond the page: to the screen's left edge fast and to its top.
+      {"far target, fast",
+       [&](const Session& s, Script& g) {
+         const Eigen::Vector2f a = onGlass(s, 0.9f * w, 0.5f * h);
+         g.drag(0, 0, a.x(), a.y(), 0.0, 0.5, 100, false);
+         g.drag(200, 0, 0.0, 0.5, 0.0, 0.0, 200, false);
+         g.at(1200, TouchKind::Up, 0, 0.0, 0.0);
+       }},
+      {"far target up and back",
+       [&](const Session& s, Script& g) {
+         const Eigen::Vector2f a = onGlass(s, 0.9f * w, 0.5f * h);
+         g.drag(0, 0, a.x(), a.y(), 0.5, 0.0, 150, false);
+         g.drag(300, 0, 0.5, 0.0, 1.0, 1.0, 150);
+       }},
+      // A jumping target (a glitching panel): across the screen in single events.
+      {"jumping target",
+       [&](const Session& s, Script& g) {
+         const Eigen::Vector2f a = onGlass(s, 0.9f * w, 0.5f * h);
+         g.at(0, TouchKind::Down, 0, a.x(), a.y());
+         const float xs[] = {0.0f, 1.0f, 0.0f, 1.0f, 0.2f, 0.9f, 0.0f, 0.5f};
+         const float ys[] = {0.0f, 1.0f, 1.0f, 0.0f, 0.5f, 0.1f, 0.9f, 0.5f};
+         for (int k = 0; k < 24; ++k) g.at(60 + 40 * k, TouchKind::Move, 0, xs[k % 8], ys[(k + 3) % 8]);
+         g.at(60 + 40 * 24, TouchKind::Up, 0, 0.0, 0.5);
+       }},
+  };
+  for (const Case& c : cases) {
+    Session s(GetParam().view, GetParam().w, GetParam().h);
+    expectView(GetParam(), s);
+    Script g;
+    c.make(s, g);
+    expectOnScreen(GetParam(), replay(s, g), c.name);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Screens, PageOnScreen, ::testing::Values(kPortraitPage, kLandscapeSpread),
+                         [](const ::testing::TestParamInfo<Screen>& i) {
+                           return i.param.view == view::CameraView::Page ? std::string("PortraitPage")
+                                                                         : std::string("LandscapeSpread");
+                         });
+
+}  // namespace on_screen
 
 }  // namespace
 }  // namespace folio::reader

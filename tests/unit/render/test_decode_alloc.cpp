@@ -47,7 +47,7 @@ TEST(RenderFrame, AllocatesNothingWhileDecoding) {
   }
   auto sim = sim::createSimulation(scene);
   mesh::BookMesh mesh(*sim);
-  const auto camera = view::Camera::defaultForBook(0.148f, 0.210f, 320.0f / 240.0f);
+  const auto camera = view::Camera::fitBook(0.148f, 0.210f, 320.0f / 240.0f, view::Camera::kDefaultElevationDeg);
   d->beginFrame();
   Renderer renderer(o, mesh);
   ASSERT_TRUE(sim->beginActivePage(sim::Side::Right));

@@ -24,8 +24,10 @@ Eigen::Vector3f boxCorner(int k) {
   return Eigen::Vector3f((k & 1) ? kHW : -kHW, (k & 2) ? 0.1f * kHW : 0.0f, (k & 4) ? kH : 0.0f);
 }
 
+// The two flat-book fits: fitBook at 60 degrees (the flat spread, folio's default camera before
+// the sweep was fitted) and the reading camera.
 Camera bothCameras(int which, float aspect) {
-  return which == 0 ? Camera::defaultForBook(kHW, kH, aspect)
+  return which == 0 ? Camera::fitBook(kHW, kH, aspect, Camera::kDefaultElevationDeg)
                     : Camera::readingForBook(kHW, kH, aspect);
 }
 
@@ -99,8 +101,8 @@ TEST(Camera, BookFitsScreenWithMargin) {
   }
 }
 
-TEST(Camera, DefaultConventions) {
-  const Camera cam = Camera::defaultForBook(kHW, kH, 1872.0f / 1404.0f);
+TEST(Camera, FlatSpreadConventions) {
+  const Camera cam = Camera::fitBook(kHW, kH, 1872.0f / 1404.0f, Camera::kDefaultElevationDeg);
   // Elevation 60 deg above the table from the +Z side, looking at the book center.
   const Eigen::Vector3f center(0.0f, 0.0f, 0.5f * kH);
   const Eigen::Vector3f to_eye = (cam.eye() - center).normalized();
@@ -190,6 +192,110 @@ TEST(Camera, DegenerateArgumentsAreRepaired) {
   const Ray r = c3.rayThrough(1e30f, -1e30f);
   EXPECT_TRUE(r.dir.allFinite());
   EXPECT_NEAR(r.dir.norm(), 1.0f, 1e-5f);
+}
+
+// The cameras folio shows (issue 11): the spread keeps everything a turn sweeps on screen, the
+// page view lets it leave only over the binding. The sweep: a page rotating rigidly about the
+// binding, a page width from it (the simulation's pages stay within 1 % of that).
+Eigen::Vector3f sweep(int k, int n, float z, float reach = kHW) {
+  const float th = std::numbers::pi_v<float> * float(k) / float(n);
+  return Eigen::Vector3f(reach * std::cos(th), reach * std::sin(th), z);
+}
+
+TEST(Camera, DefaultViewIsThePageOnPortraitAndTheSpreadOnLandscape) {
+  EXPECT_EQ(defaultView(1404.0f / 1872.0f), CameraView::Page);
+  EXPECT_EQ(defaultView(1872.0f / 1404.0f), CameraView::Spread);
+  EXPECT_EQ(defaultView(1.0f), CameraView::Spread);
+  EXPECT_EQ(defaultView(std::nanf("")), CameraView::Spread);
+  CameraView v = CameraView::Reading;
+  EXPECT_TRUE(parseView("default", 0.75f, v));
+  EXPECT_EQ(v, CameraView::Page);
+  EXPECT_TRUE(parseView("default", 4.0f / 3.0f, v));
+  EXPECT_EQ(v, CameraView::Spread);
+  for (CameraView w : {CameraView::Spread, CameraView::Page, CameraView::Reading}) {
+    EXPECT_TRUE(parseView(viewName(w), 0.75f, v));
+    EXPECT_EQ(v, w);
+  }
+  EXPECT_FALSE(parseView("top", 1.0f, v));
+  EXPECT_FALSE(parseView("", 1.0f, v));
+  const Camera d = Camera::defaultForBook(kHW, kH, 0.75f), p = Camera::pageForBook(kHW, kH, 0.75f);
+  EXPECT_EQ(d.eye(), p.eye());
+}
+
+TEST(Camera, SpreadCameraKeepsTheSweepOnScreen) {
+  for (const AspectCase& a : kAspects) {
+    SCOPED_TRACE(a.name);
+    const Camera cam = Camera::spreadForBook(kHW, kH, a.aspect);
+    float hi_y = 0.0f;
+    for (float z : {0.0f, 0.25f * kH, 0.5f * kH, kH})
+      for (int k = 0; k <= 64; ++k) {
+        const Eigen::Vector2f s = cam.project(sweep(k, 64, z, 1.01f * kHW));
+        EXPECT_GE(s.x(), 0.0f);
+        EXPECT_LE(s.x(), 1.0f);
+        EXPECT_GE(s.y(), 0.0f);
+        EXPECT_LE(s.y(), 1.0f);
+        hi_y = std::max(hi_y, s.y());
+      }
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector2f s = cam.project(boxCorner(k));
+      EXPECT_GE(s.minCoeff(), Camera::kSpreadMargin - 1e-4f);
+      EXPECT_LE(s.maxCoeff(), 1.0f - Camera::kSpreadMargin + 1e-4f);
+    }
+    // Both pages, left block on the left, the binding in the middle.
+    EXPECT_NEAR(cam.project({0.0f, 0.0f, 0.5f * kH}).x(), 0.5f, 1e-4f);
+    EXPECT_LT(cam.project({-kHW, 0.0f, 0.5f * kH}).x(), 0.3f);
+    EXPECT_GT(cam.project({kHW, 0.0f, 0.5f * kH}).x(), 0.7f);
+  }
+  // The flat spread's fit (folio's default before) loses a page standing up at the binding off
+  // the top of a landscape screen: what this camera is for.
+  const Camera flat = Camera::fitBook(kHW, kH, 1872.0f / 1404.0f, Camera::kDefaultElevationDeg);
+  EXPECT_LT(flat.project(sweep(32, 64, 0.0f)).y(), 0.0f);
+}
+
+TEST(Camera, PageCameraShowsTheRectoWithTheBindingOnTheLeftEdge) {
+  for (float aspect : {1404.0f / 1872.0f, 1264.0f / 1680.0f, 1072.0f / 1448.0f, 0.5f, 1.0f}) {
+    SCOPED_TRACE(aspect);
+    const Camera cam = Camera::pageForBook(kHW, kH, aspect);
+    EXPECT_NEAR((cam.forward() + Eigen::Vector3f::UnitY()).norm(), 0.0f, 1e-6f);  // straight down
+    EXPECT_NEAR((cam.right() - Eigen::Vector3f::UnitX()).norm(), 0.0f, 1e-6f);
+    EXPECT_NEAR((cam.up() + Eigen::Vector3f::UnitZ()).norm(), 0.0f, 1e-6f);
+    // The binding on the left edge, the left block off-screen, the recto as large as it can be:
+    // it touches the margin at the right or at the top and bottom.
+    for (float z : {0.0f, 0.5f * kH, kH}) {
+      EXPECT_NEAR(cam.project({0.0f, 0.0f, z}).x(), 0.0f, 1e-5f);
+      EXPECT_LT(cam.project({-0.01f, 0.0f, z}).x(), 0.0f);
+    }
+    const Eigen::Vector2f fore_top = cam.project({kHW, 0.0f, 0.0f});
+    const Eigen::Vector2f fore_bottom = cam.project({kHW, 0.0f, kH});
+    EXPECT_LE(fore_top.x(), 1.0f - Camera::kPageMargin + 1e-5f);
+    EXPECT_GT(fore_top.y(), Camera::kPageMargin - 1e-5f);
+    EXPECT_LT(fore_bottom.y(), 1.0f - Camera::kPageMargin + 1e-5f);
+    // Most of the screen: at least 80 % of the limiting dimension at rest.
+    EXPECT_GT(std::max(fore_top.x(), fore_bottom.y() - fore_top.y()), 0.8f);
+  }
+  // 1404x1872 and an A5 page (148 x 210 mm): the page's height limits it.
+  const Camera a5 = Camera::pageForBook(0.148f, 0.210f, 1404.0f / 1872.0f);
+  EXPECT_GT(a5.project({0.148f, 0.0f, 0.0f}).x(), 0.79f);
+}
+
+TEST(Camera, PageCameraLetsTheSweepLeaveOnlyOverTheBinding) {
+  for (float aspect : {1404.0f / 1872.0f, 1072.0f / 1448.0f, 0.5f, 1.0f, 4.0f / 3.0f}) {
+    SCOPED_TRACE(aspect);
+    const Camera cam = Camera::pageForBook(kHW, kH, aspect);
+    int left = 0;
+    for (float z : {0.0f, 0.25f * kH, 0.5f * kH, kH})
+      for (int k = 0; k <= 64; ++k) {
+        const Eigen::Vector2f s = cam.project(sweep(k, 64, z, 1.01f * kHW));
+        EXPECT_LE(s.x(), 1.0f);
+        if (s.x() < 0.0f) {
+          ++left;
+          continue;  // over the binding's edge: anywhere
+        }
+        EXPECT_GE(s.y(), 0.0f) << k;
+        EXPECT_LE(s.y(), 1.0f) << k;
+      }
+    EXPECT_GT(left, 0);  // it does leave (the turn carries it over the binding)
+  }
 }
 
 }  // namespace
