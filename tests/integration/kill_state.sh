@@ -29,7 +29,10 @@ fi
 w=${FOLIO_WORK_DIR:-$(mktemp -d)}
 src=$FOLIO_SOURCE_DIR
 book=$src/assets/sample
-run() { ${FOLIO_EMULATOR:-} "$FOLIO" "$@"; }
+# The drags' points (0.85 -> 0.12 across) lie on the pages of the whole flat spread: the reading
+# camera, named here as in reader_replay.sh (the spread camera leaves room above the book for a
+# page standing up, so its pages are smaller and one of the three drags missed).
+run() { ${FOLIO_EMULATOR:-} "$FOLIO" "$@" --camera reading; }
 now_ms() { echo $(($(date +%s%N) / 1000000)); }
 
 # ---- the session: three right-to-left drags over a single-touch panel ------------------------
