@@ -55,7 +55,10 @@
 #                               scripts/device-cost.sh); what differs on armhf (the FPU, the
 #                               32-bit ABI: time_t in input_event, size_t in book files, llvmpipe's
 #                               ARM32 JIT) is covered there by the unit tests, which all run, and
-#                               the other integration scripts. ARMHF_EXCLUDE='^$' adds nothing.
+#                               the other integration scripts. Also Screens/PageOnScreen (the
+#                               page in hand on screen over whole gesture files: 109 CPU-s under
+#                               qemu-aarch64, GL-free camera and simulation arithmetic that the
+#                               host and aarch64 runs check). ARMHF_EXCLUDE='^$' adds nothing.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
 #   SYSTEM_LIMIT=1500           seconds for the whole system test (its own steps have their own limits)
 #   SYSTEM_OVERLAP=1            0: the system stage runs last, alone (as before; a stage's time is then
@@ -76,7 +79,7 @@ ARMHF_NEON_EXCLUDE=${ARMHF_NEON_EXCLUDE:-'^ClampedSheet\.'}
 CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
-ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$'}
+ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$|^Screens/PageOnScreen\.'}
 armhf_filter=("${cross_filter[@]}")
 if [ -n "$ARMHF_EXCLUDE" ] && [ "$ARMHF_EXCLUDE" != '^$' ]; then
   armhf_filter=(-E "${CROSS_EXCLUDE:+$CROSS_EXCLUDE|}$ARMHF_EXCLUDE")
