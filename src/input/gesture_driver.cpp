@@ -97,6 +97,7 @@ bool GestureDriver::press(int slot, float sx, float sy) {
   f.node = node;
   f.origin = nodes_[node];
   f.reach = (f.origin - nodes_[node % (ny + 1)]).norm();  // node (0, j): its row's binding node
+  f.goal = f.hand = f.origin;
   sim_.setGrab(grab, node, f.origin.cast<double>());
   return true;
 }
@@ -115,8 +116,36 @@ void GestureDriver::drag(int slot, float sx, float sy) {
   // taken, whatever the finger does (pulled far along Z, the sheet swings out of the book).
   const float dz = kMaxAlongBinding * book.page_height;
   target.z() = std::clamp(target.z(), f.origin.z() - dz, f.origin.z() + dz);
-  target = clampToReach(target, binding, f.reach);
-  sim_.setGrab(f.grab, f.node, target.cast<double>());
+  f.goal = clampToReach(target, binding, f.reach);
+  if (lead_ > 0.0f) return;  // follow() carries the hand there
+  f.hand = f.goal;
+  sim_.setGrab(f.grab, f.node, f.hand.cast<double>());
+}
+
+void GestureDriver::setLead(float metres) {
+  lead_ = std::isfinite(metres) ? std::max(metres, 0.0f) : 0.0f;
+}
+
+void GestureDriver::follow() {
+  if (!(lead_ > 0.0f) || !sim_.hasActivePage()) return;
+  const TentParams tent = defaultTent(footprint());
+  const int ny = sim_.gridY() + 1;
+  for (Finger& f : fingers_) {
+    if (!f.down || f.grab < 0) continue;
+    const float node_x = float(sim_.pageNode(f.node / ny, f.node % ny).x());
+    Eigen::Vector3f next = f.goal;
+    const float x = std::clamp(f.goal.x(), node_x - lead_, node_x + lead_);
+    if (x != f.goal.x()) {
+      // Short of the goal, on the tent; along the binding in proportion, so both arrive at once.
+      const float span = f.goal.x() - f.hand.x();
+      const float s = std::abs(span) > 1e-6f ? (x - f.hand.x()) / span : 1.0f;
+      next = {x, tentHeight(tent, x), f.hand.z() + s * (f.goal.z() - f.hand.z())};
+      next = clampToReach(next, sim_.pageNode(0, f.node % ny).cast<float>(), f.reach);
+    }
+    if (next == f.hand) continue;
+    f.hand = next;
+    sim_.setGrab(f.grab, f.node, f.hand.cast<double>());
+  }
 }
 
 void GestureDriver::lift(int slot) {

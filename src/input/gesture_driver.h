@@ -28,6 +28,17 @@ class GestureDriver {
 
   GestureDriver(sim::Simulation& sim, const view::Camera& camera);
 
+  // How far across the book (X, metres) a finger's target may run ahead of the node it holds;
+  // 0 = no limit: the target follows each event at once (folio-sim's and folio-bench's dense
+  // scripts). With a lead the target moves only in follow(), along the tent: a hand carries a
+  // page over, it does not run ahead of it. A slow device that stalls a frame delivers a drag
+  // as one jump across the book, and a page pulled straight there folds into the binding
+  // instead of lifting over it (Reader.JumpAcrossTheBookTurnsALeaf).
+  void setLead(float metres);
+  // Moves each finger's target toward its finger along the tent, at most the lead ahead of its
+  // node across the book; call once before each step. Nothing happens without a lead.
+  void follow();
+
   // Applies one event. Non-finite or out-of-range coordinates and unknown slots are ignored
   // (the page keeps its last safe target).
   void apply(const TouchEvent& event);
@@ -59,11 +70,14 @@ class GestureDriver {
     int node = -1;
     Eigen::Vector3f origin = Eigen::Vector3f::Zero();
     float reach = -1.0f;  // the grabbed node's distance from its binding node when grabbed
+    Eigen::Vector3f goal = Eigen::Vector3f::Zero();  // where the finger wants the node
+    Eigen::Vector3f hand = Eigen::Vector3f::Zero();  // the target the simulation has
   };
   int freeGrabSlot() const;
 
   sim::Simulation& sim_;
   view::Camera camera_;
+  float lead_ = 0.0f;
   std::array<Finger, kSlots> fingers_{};
   std::array<Eigen::Vector3f, kMaxPageNodes> nodes_{};  // scratch copy of the page for picking
 };

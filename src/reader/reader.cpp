@@ -17,11 +17,19 @@ constexpr float kBackZone = 1.0f / 3.0f, kForwardZone = 2.0f / 3.0f;
 // reader's thumb takes a page) and at mid height.
 constexpr float kTurnGrip = 0.9f;
 
+// How far (page widths) the hand may run ahead of the paper it holds across the book
+// (input::GestureDriver::setLead). Measured on the marker book at 320x240 through the spread
+// camera, jumps from 0.80-0.85 to 0.10-0.20 across the screen after 17-300 ms: a lead of 0.1
+// never turns (the target stays too near the node to lift it), 0.25-1.0 turn all 81, none (the
+// old behaviour) 15 of 27 fail.
+constexpr float kHandLead = 0.5f;
+
 }  // namespace
 
 Reader::Reader(sim::Simulation& sim, const view::Camera& touch_camera, const ReaderOptions& options)
     : sim_(sim), camera_(touch_camera), o_(options), gestures_(options.gestures),
       hand_(sim, touch_camera) {
+  hand_.setLead(kHandLead * float(sim.params().width));
   last_saved_ = sim_.leftLeaves();
 }
 
@@ -53,6 +61,7 @@ sim::StepInfo Reader::frame(double now_ms) {
     page_leaves_ = sim_.activeLeaves();
     if (holding_ || sim_.grabbed()) stats_.grip_max = std::max(stats_.grip_max, page_leaves_);
   }
+  hand_.follow();
   const sim::StepInfo info = turns_.step(sim_, holding_);
   ++steps_;
   if (info.merged) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,36 @@ TEST(Reader, DragsTurnThreeForwardAndOneBack) {
   EXPECT_EQ(s.saved.back(), s.left());
   EXPECT_FALSE(s.saved_while_moving);
   EXPECT_EQ(s.saved, (std::vector<int>{s.left_before + 1, s.left_before + 2, s.left_before + 3, s.left_before + 2}));
+}
+
+// A device that stalls a frame (the first lift's shader build, a lost stretch of the touch
+// stream) hands the reader a drag across the book as one jump: down at the fore-edge, one move
+// to the far page, held there. The hand carries the page over the tent rather than yanking the
+// grabbed node straight at the far page, where it folds into the binding and falls back (the
+// system test's first drag on the emulated device; on the spread camera 15 of 27 such jumps did
+// not turn before GestureDriver::setLead).
+TEST(Reader, JumpAcrossTheBookTurnsALeaf) {
+  struct Case {
+    const char* camera;
+    std::optional<view::CameraView> view;
+    double from_x, y, to_x, after_ms;
+  };
+  const Case cases[] = {{"flat spread", std::nullopt, 0.85, 0.40, 0.20, 50},
+                        {"spread", view::CameraView::Spread, 0.85, 0.50, 0.15, 50},
+                        {"spread", view::CameraView::Spread, 0.80, 0.40, 0.10, 17}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message() << c.camera << " camera, " << c.from_x << " -> " << c.to_x
+                                      << " at y " << c.y << " after " << c.after_ms << " ms");
+    Session s = c.view ? Session(*c.view, kW, kH) : Session();
+    Script g;
+    g.at(0, TouchKind::Down, 0, c.from_x, c.y);
+    g.at(c.after_ms, TouchKind::Move, 0, c.to_x, c.y);
+    g.at(3000, TouchKind::Up, 0, c.to_x, c.y);
+    s.run(g);
+    EXPECT_EQ(s.reader->stats().contacts, 1);
+    EXPECT_EQ(s.reader->stats().turns_forward, 1);
+    EXPECT_EQ(s.left(), s.left_before + 1);
+  }
 }
 
 TEST(Reader, TapsTurnForwardAndBack) {
