@@ -191,10 +191,6 @@ int run(const Options& o) {
   folio::book::BookFolder folder = folio::book::loadBookFolder(o.book);
   for (const std::string& w : folder.warnings) warn(w);
   auto& book = *folder.scene.book;
-  // The key is read, but the mirrored book (binding on the right) is not built yet: say so
-  // rather than show it left to right without a word.
-  if (book.direction == folio::book::Direction::Rtl)
-    warn(o.book + ": direction = rtl is not supported yet; the book is shown left to right");
 
   // The input first: a bad script or recording fails before any work.
   std::unique_ptr<folio::input::ReplayTouchSource> replay;
@@ -250,7 +246,10 @@ int run(const Options& o) {
   // Gestures and picking go through the camera on screen ("default" picks it by the aspect).
   folio::view::CameraView view = folio::view::CameraView::Spread;
   folio::view::parseView(o.camera, aspect, view);
-  const folio::view::Camera camera = folio::input::GestureDriver::camera(*sim, view, aspect);
+  folio::view::Camera camera = folio::input::GestureDriver::camera(*sim, view, aspect);
+  // A right-to-left book is the mirror image of the left-to-right one (binding on the right):
+  // the simulation, the saved position and the leaf counts stay in reading order.
+  camera.setMirrored(book.direction == folio::book::Direction::Rtl);
 
   folio::mesh::BookMesh mesh(*sim);
   folio::render::RendererOptions ro;

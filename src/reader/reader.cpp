@@ -89,10 +89,14 @@ void Reader::apply(const input::Intent& in) {
       hand_.cancel(kHand);
       holding_ = hold_made_page_ = false;
       break;
-    case input::IntentKind::Tap:
-      if (in.x >= kForwardZone) startTurn(true, in.t_ms);
-      else if (in.x < kBackZone) startTurn(false, in.t_ms);
+    case input::IntentKind::Tap: {
+      // The zones are the screen's: a mirrored camera (a right-to-left book) turns forward from
+      // the left third. Drags and synthesized turns go through the camera and mirror by themselves.
+      const float x = camera_.mirrored() ? 1.0f - in.x : in.x;
+      if (x >= kForwardZone) startTurn(true, in.t_ms);
+      else if (x < kBackZone) startTurn(false, in.t_ms);
       break;  // the middle third: nothing yet
+    }
     case input::IntentKind::PageForward:
       startTurn(true, in.t_ms);
       break;

@@ -4,7 +4,8 @@
 // simulation's hand (input/gesture_driver.h):
 //  - a drag grabs the top leaf of the block under the finger and carries it (a turn when it
 //    lands on the other block, a peek when it falls back);
-//  - a tap on the right third of the screen turns one leaf forward, on the left third one back,
+//  - a tap on the right third of the screen turns one leaf forward, on the left third one back
+//    (mirrored through a mirrored camera: a right-to-left book turns forward from the left),
 //    animated as a physical turn (a synthesized drag through the same simulation); page keys do
 //    the same; a tap while a page is still falling waits for it (at most kMaxQueuedTurns);
 //  - finger bookmarking (seed Sec. 4.1): while one finger holds a page, each swipe of a second
@@ -48,7 +49,8 @@ struct TransitInfo {
 
 struct ReaderStats {
   std::int64_t contacts = 0;  // distinct touches
-  int turns_forward = 0;      // leaves turned forward (right block to left)
+  int turns_forward = 0;      // leaves turned forward (the simulation's right block to its left:
+                              // forward in reading order, a mirrored book too)
   int turns_back = 0;         // leaves turned back
   int grip_max = 0;           // the largest grip in hand (leaves)
 };

@@ -137,7 +137,7 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
               u("u_diffuse"),       u("u_eye"),             u("u_light_pos"),   u("u_light_intensity"),
               u("u_sh"),            u("u_env_scale"),       u("u_roughness"),   u("u_f0"),
               u("u_shadow_on"),     u("u_shadow_packed"),   u("u_shadow_texel"), u("u_shadow_bias"),
-              u("u_exposure"),      u("u_block_top")};
+              u("u_exposure"),      u("u_block_top"),     u("u_flip_u")};
   }
   shadow_prog_ = buildProgram("shadow", shaders::kShadowVertex, shaders::kShadowFragment,
                               shaders::kMeshAttributes);
@@ -502,6 +502,7 @@ void Renderer::setFrameUniforms(int m, const view::Camera& camera) {
   glUniform1f(u.shadow_bias, shadow_bias_);
   glUniform1f(u.exposure, options_.exposure);
   glUniform2f(u.block_top, block_top_.x(), block_top_.y());
+  glUniform1f(u.flip_u, camera.mirrored() ? 1.0f : 0.0f);
 }
 
 void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect& region,

@@ -17,6 +17,10 @@
 // are decoded into buffers made at start-up, on a worker thread with decode_thread
 // (texture_cache.h, page_decoder.h).
 //
+// A mirrored camera (view/camera.h: right-to-left books) gives the mirror image of the same book
+// state, page images excepted: their u is flipped so print reads normally (the recto's right
+// edge at the binding). Nothing else changes: culling is off and the shaders light in the world.
+//
 // The GL context must be current (display.beginFrame() called) for construction, every call
 // and destruction.
 #include <Eigen/Core>
@@ -169,7 +173,7 @@ class Renderer {
   struct SceneUniforms {
     GLint view_proj, light_view_proj, albedo, other, shadow, env_spec, tint, transmit,
         diffuse, eye, light_pos, light_intensity, sh, env_scale, roughness, f0, shadow_on, shadow_packed,
-        shadow_texel, shadow_bias, exposure, block_top;
+        shadow_texel, shadow_bias, exposure, block_top, flip_u;
   };
   void buildShadowMap();
   float pageOffset(const view::Camera& camera) const;  // the page in hand's depth offset

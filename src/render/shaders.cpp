@@ -26,6 +26,8 @@ attribute vec2 a_uv;
 uniform mat4 u_view_proj;
 uniform mat4 u_light_view_proj;
 uniform vec3 u_sh[9];           // environment irradiance E(n), cosine-convolved SH
+uniform float u_flip_u;         // 1 through a mirrored camera (right-to-left books): the picture
+                                // is mirrored, so the images' u is too, and print reads normally
 varying vec3 v_world;
 varying vec3 v_normal;
 varying highp vec2 v_uv;
@@ -44,7 +46,7 @@ void main() {
   v_irr_neg = max(even - odd, vec3(0.0));
   v_world = a_pos;
   v_normal = a_normal;
-  v_uv = a_uv;
+  v_uv = vec2(a_uv.x + u_flip_u * (1.0 - 2.0 * a_uv.x), a_uv.y);
   v_light_clip = u_light_view_proj * vec4(a_pos, 1.0);
   gl_Position = u_view_proj * vec4(a_pos, 1.0);
 }

@@ -200,6 +200,11 @@ void Camera::setAspect(float aspect) {
   rebuild();
 }
 
+void Camera::setMirrored(bool mirrored) {
+  mirrored_ = mirrored;
+  rebuild();
+}
+
 void Camera::rebuild() {
   tan_half_y_ = std::tan(0.5f * fovy_);
   tan_half_x_ = tan_half_y_ * aspect_;
@@ -214,7 +219,7 @@ void Camera::rebuild() {
 
   const float fy = 1.0f / tan_half_y_;
   proj_.setZero();
-  proj_(0, 0) = fy / aspect_;
+  proj_(0, 0) = (mirrored_ ? -fy : fy) / aspect_;
   proj_(1, 1) = fy;
   proj_(2, 2) = (far_ + near_) / (near_ - far_);
   proj_(2, 3) = 2.0f * far_ * near_ / (near_ - far_);
@@ -228,7 +233,7 @@ Eigen::Vector4f Camera::clip(const Eigen::Vector3f& p) const {
 }
 
 Ray Camera::rayThrough(float sx, float sy) const {
-  const float ndc_x = 2.0f * sx - 1.0f;
+  const float ndc_x = mirrored_ ? 1.0f - 2.0f * sx : 2.0f * sx - 1.0f;
   const float ndc_y = 1.0f - 2.0f * sy;
   Eigen::Vector3f d = forward_ + (ndc_x * tan_half_x_) * right_ + (ndc_y * tan_half_y_) * up_;
   Ray r;
@@ -244,7 +249,7 @@ Eigen::Vector2f Camera::project(const Eigen::Vector3f& p) const {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     return Eigen::Vector2f(nan, nan);
   }
-  const float ndc_x = right_.dot(pe) / (z * tan_half_x_);
+  const float ndc_x = (mirrored_ ? -1.0f : 1.0f) * right_.dot(pe) / (z * tan_half_x_);
   const float ndc_y = up_.dot(pe) / (z * tan_half_y_);
   return Eigen::Vector2f(0.5f * (ndc_x + 1.0f), 0.5f * (1.0f - ndc_y));
 }

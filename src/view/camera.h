@@ -13,6 +13,13 @@
 // The book cameras below put the left block on the left of the screen (screen-right = +X) and
 // the Z = 0 edge of the pages nearer the top of the screen (screen-up has a -Z component).
 //
+// A mirrored camera (setMirrored, right-to-left books) shows the mirror image of what it shows
+// unmirrored: screen x -> 1 - x in project(), rayThrough() and the projection (clip x negated).
+// That is the world mirrored about the binding (X -> -X) seen through the mirrored camera, so the
+// book, its simulation and its lighting stay in the left-to-right frame: the block at -X (the
+// leaves read) is on the screen's right, the binding of the page view on the screen's right edge.
+// Only what is printed must not mirror: the renderer flips the page images' u (renderer.h).
+//
 // All member functions are allocation-free and cheap (no matrix inversion per call).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -120,6 +127,11 @@ class Camera {
   // Changes the aspect (window resize) keeping position, orientation and vertical fov.
   void setAspect(float aspect);
 
+  // The screen shows the mirror image (see the top of this file); right(), eye() and view() stay
+  // the unmirrored camera's, projection() and viewProjection() negate clip x.
+  void setMirrored(bool mirrored);
+  bool mirrored() const { return mirrored_; }
+
   const Eigen::Vector3f& eye() const { return eye_; }
   const Eigen::Vector3f& forward() const { return forward_; }
   const Eigen::Vector3f& right() const { return right_; }
@@ -155,6 +167,7 @@ class Camera {
   float fovy_, aspect_, near_, far_;
   float tan_half_y_, tan_half_x_;
   CameraView kind_ = CameraView::Spread;
+  bool mirrored_ = false;
   Eigen::Matrix4f view_, proj_, view_proj_;
 };
 

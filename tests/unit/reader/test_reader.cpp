@@ -69,10 +69,13 @@ struct Session {
   Session() { init(nullptr, kW, kH); }
   // The events are normalized to a w x h screen showing `view`.
   Session(view::CameraView view, int w, int h) { init(&view, w, h); }
-  void init(const view::CameraView* view, int w, int h) {
+  // mirrored: the camera of a right-to-left book (the flat spread's, mirrored).
+  explicit Session(bool mirrored) { init(nullptr, kW, kH, mirrored); }
+  void init(const view::CameraView* view, int w, int h, bool mirrored = false) {
     sim = sim::createSimulation(book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/assets/sample/book.ini"));
     camera = view ? input::GestureDriver::camera(*sim, *view, float(w) / float(h))
                   : input::GestureDriver::flatSpreadCamera(*sim, float(w) / float(h));
+    camera.setMirrored(mirrored);
     ReaderOptions o;
     o.gestures.screen_width_px = w;
     o.gestures.screen_height_px = h;
@@ -193,6 +196,26 @@ TEST(Reader, PageKeysTurnLikeTaps) {
   EXPECT_EQ(s.reader->stats().turns_forward, 2);
   EXPECT_EQ(s.reader->stats().turns_back, 1);
   EXPECT_EQ(s.left(), s.left_before + 1);
+}
+
+// A right-to-left book (a mirrored camera): the same script does the opposite. A drag from the
+// left page's fore-edge to the right and a tap on the left third turn forward there, a tap on
+// the right third back; the leaf counts are in reading order (forward: the left block grows).
+TEST(Reader, RightToLeftMirrorsDragsAndTapZones) {
+  Script g;
+  g.drag(0, 0, kLeftX, kMidY, kRightX, kMidY, 800);
+  g.tap(2500, 0.1, kMidY);
+  g.tap(5500, 0.9, kMidY);
+  for (const bool rtl : {false, true}) {
+    SCOPED_TRACE(rtl ? "rtl" : "ltr");
+    Session s(rtl);
+    s.run(g);
+    EXPECT_EQ(s.reader->stats().turns_forward, rtl ? 2 : 1);
+    EXPECT_EQ(s.reader->stats().turns_back, rtl ? 1 : 2);
+    EXPECT_EQ(s.left(), s.left_before + (rtl ? 1 : -1));
+    ASSERT_FALSE(s.saved.empty());
+    EXPECT_EQ(s.saved.back(), s.left());
+  }
 }
 
 // Finger bookmarking: finger 0 lifts the right page and holds it; finger 1 swipes toward the

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 namespace folio::view {
 namespace {
@@ -295,6 +296,48 @@ TEST(Camera, PageCameraLetsTheSweepLeaveOnlyOverTheBinding) {
         EXPECT_LE(s.y(), 1.0f) << k;
       }
     EXPECT_GT(left, 0);  // it does leave (the turn carries it over the binding)
+  }
+}
+
+// A right-to-left book: the mirrored camera shows the mirror image (screen x -> 1 - x) in its
+// projection, its matrix and its rays, for every view; the page view's binding is then on the
+// screen's right edge and the recto (the simulation's right page) left of it.
+TEST(Camera, MirroredCameraShowsTheMirrorImage) {
+  for (CameraView v : {CameraView::Spread, CameraView::Page, CameraView::Reading})
+    for (float aspect : {1404.0f / 1872.0f, 1872.0f / 1404.0f}) {
+      SCOPED_TRACE(std::string(viewName(v)) + " " + std::to_string(aspect));
+      const Camera plain = Camera::forBook(v, kHW, kH, aspect);
+      Camera mirror = plain;
+      mirror.setMirrored(true);
+      EXPECT_TRUE(mirror.mirrored());
+      EXPECT_FALSE(plain.mirrored());
+      EXPECT_EQ(mirror.kind(), plain.kind());
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3f p = boxCorner(k);
+        const Eigen::Vector2f a = plain.project(p), b = mirror.project(p);
+        EXPECT_NEAR(b.x(), 1.0f - a.x(), 1e-5f);
+        EXPECT_NEAR(b.y(), a.y(), 1e-6f);
+        const Eigen::Vector4f c = mirror.clip(p);  // what the renderer draws
+        EXPECT_NEAR(0.5f * (c.x() / c.w() + 1.0f), b.x(), 1e-5f);
+        EXPECT_NEAR(0.5f * (1.0f - c.y() / c.w()), b.y(), 1e-5f);
+      }
+      for (float sx : {0.0f, 0.2f, 0.5f, 0.9f})
+        for (float sy : {0.1f, 0.6f}) {
+          const Ray r = mirror.rayThrough(sx, sy), q = plain.rayThrough(1.0f - sx, sy);
+          EXPECT_NEAR((r.dir - q.dir).norm(), 0.0f, 1e-6f);
+          const Eigen::Vector2f back = mirror.project(r.origin + 0.5f * r.dir);
+          EXPECT_NEAR(back.x(), sx, 2e-5f);
+          EXPECT_NEAR(back.y(), sy, 2e-5f);
+        }
+      mirror.setMirrored(false);
+      EXPECT_NEAR((mirror.viewProjection() - plain.viewProjection()).norm(), 0.0f, 1e-6f);
+    }
+  Camera page = Camera::pageForBook(kHW, kH, 1404.0f / 1872.0f);
+  page.setMirrored(true);
+  for (float z : {0.0f, 0.5f * kH, kH}) {
+    EXPECT_NEAR(page.project({0.0f, 0.0f, z}).x(), 1.0f, 1e-5f);  // the binding: the right edge
+    EXPECT_GT(page.project({-0.01f, 0.0f, z}).x(), 1.0f);          // the other block off-screen
+    EXPECT_LT(page.project({kHW, 0.0f, z}).x(), 0.5f);              // the fore-edge on the left
   }
 }
 
