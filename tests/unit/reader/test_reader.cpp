@@ -213,8 +213,9 @@ TEST(Reader, RightToLeftMirrorsDragsAndTapZones) {
     EXPECT_EQ(s.reader->stats().turns_forward, rtl ? 2 : 1);
     EXPECT_EQ(s.reader->stats().turns_back, rtl ? 1 : 2);
     EXPECT_EQ(s.left(), s.left_before + (rtl ? 1 : -1));
-    ASSERT_FALSE(s.saved.empty());
-    EXPECT_EQ(s.saved.back(), s.left());
+    // Turn by turn (the order tells each gesture's direction): saved at rest after each.
+    const int b = s.left_before, d = rtl ? 1 : -1;
+    EXPECT_EQ(s.saved, (std::vector<int>{b + d, b + 2 * d, b + d}));
   }
 }
 
