@@ -75,13 +75,14 @@ if [ ! -d /dev/dri ]; then
 fi
 
 # A page image gone: one warning naming it, the run goes on. The same run has the book marked
-# right to left, which the reader reads but does not mirror yet: one warning saying so.
+# right to left (shown mirrored, binding on the right): a tap on the right third turns back.
 rm -rf "$w/book" && cp -r "$src/assets/sample" "$w/book" && rm "$w/book/pages/025.png"
 sed -i 's/^\[book\]$/[book]\ndirection = rtl/' "$w/book/book.ini"
 printf '0 down 0 0.85 0.5\n300 up 0 0.85 0.5\n' > "$w/press.gesture"
-run --book "$w/book" --headless --gesture "$w/press.gesture" --frames-out "$w/frames2" --size 160x120 \
-  >/dev/null 2>"$w/err2"; rc=$?
+out2=$(run --book "$w/book" --headless --gesture "$w/press.gesture" --frames-out "$w/frames2" --size 160x120 \
+  2>"$w/err2"); rc=$?
 check "missing page: runs on" "$rc == 0"
 check "missing page: one warning naming 025.png" "$(grep -c '025.png' "$w/err2") == 1"
-check "rtl: one warning that it is not mirrored yet" "$(grep -c 'direction = rtl is not supported yet' "$w/err2") == 1"
+check "rtl: no other warning" "$(grep -c 'warning' "$w/err2") == 1"
+check "rtl: the tap on the right third turned one leaf back" "$(printf '%s' "$out2" | grep -c '(0 forward, 1 back)') == 1"
 finish
