@@ -39,7 +39,12 @@
 #                               own measuring logic, bash), reader_replay (every scenario of it runs
 #                               on ARM as test_reader's Reader.* and the recording path as
 #                               test_evdev; the ARM binary end to end is the ARM-guest system
-#                               test's). armhf runs what aarch64 runs but ARMHF_EXCLUDE (below).
+#                               test's), Reader.RightToLeftMirrorsDragsAndTapZones (six whole
+#                               turns, 28 CPU-s under qemu-aarch64; what it relies on that could
+#                               differ on ARM, the mirrored camera's rays and projection, runs
+#                               there as Camera.MirroredCameraShowsTheMirrorImage, 0.06 CPU-s, and
+#                               the turns as the other Reader.*). armhf runs what aarch64 runs but
+#                               ARMHF_EXCLUDE (below).
 #                               qemu-arm needs a /proc/cpuinfo for the
 #                               emulated core or llvmpipe computes floor(x) == x: the armhf toolchain
 #                               gives it one (toolchains/qemu-arm-root.cmake, docs/armhf-llvmpipe.md).
@@ -58,7 +63,11 @@
 #                               the other integration scripts. Also Screens/PageOnScreen (the
 #                               page in hand on screen over whole gesture files: 109 CPU-s under
 #                               qemu-aarch64, GL-free camera and simulation arithmetic that the
-#                               host and aarch64 runs check). ARMHF_EXCLUDE='^$' adds nothing.
+#                               host and aarch64 runs check), and RightToLeft.* (a right-to-left
+#                               frame against the mirrored left-to-right one at 64x48: 15 CPU-s
+#                               under qemu-aarch64 and under qemu-arm, two renderers' shader
+#                               variants; it passes on armhf, run by hand). ARMHF_EXCLUDE='^$' adds
+#                               nothing.
 #   FOLIO_FUZZ_SECONDS=20       seconds per fuzz target
 #   SYSTEM_LIMIT=1500           seconds for the whole system test (its own steps have their own limits)
 #   SYSTEM_OVERLAP=1            0: the system stage runs last, alone (as before; a stage's time is then
@@ -76,10 +85,10 @@ AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-1}
 ARMHF_NEON=${ARMHF_NEON:-1}
 ARMHF_NEON_EXCLUDE=${ARMHF_NEON_EXCLUDE:-'^ClampedSheet\.'}
-CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$)'}
+CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
-ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$|^Screens/PageOnScreen\.'}
+ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$|^Screens/PageOnScreen\.|^RightToLeft\.'}
 armhf_filter=("${cross_filter[@]}")
 if [ -n "$ARMHF_EXCLUDE" ] && [ "$ARMHF_EXCLUDE" != '^$' ]; then
   armhf_filter=(-E "${CROSS_EXCLUDE:+$CROSS_EXCLUDE|}$ARMHF_EXCLUDE")

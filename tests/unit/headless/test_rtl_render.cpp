@@ -57,44 +57,45 @@ int barPixels(const Frame& f, int x0, int x1) {
   return n;
 }
 
+// At rest, read from the screen: the rtl spread's left page is the first unread one (the
+// simulation's right block: recto 2k), its right page the last read (verso 2k - 1); ltr the other
+// way round. Print reads unmirrored on both: each image's left edge (its bar) is on the page's
+// left, the left page's outer edge and the right page's inner one.
+void expectPagesInReadingOrder(const Frame& f, bool rtl) {
+  auto imageAt = [&](float sx) {
+    const int x = int(sx * kW), y = kH / 2;
+    return test::closestPage(Eigen::Vector3f(f.at(x, y, 0), f.at(x, y, 1), f.at(x, y, 2)) / 255.0f, kImages);
+  };
+  EXPECT_EQ(imageAt(0.3f), rtl ? 2 * kOpen : 2 * kOpen - 1);
+  EXPECT_EQ(imageAt(0.7f), rtl ? 2 * kOpen - 1 : 2 * kOpen);
+  const int q = kW / 4;
+  EXPECT_GT(barPixels(f, 0, q), 4 * barPixels(f, q, 2 * q) + 8);
+  EXPECT_GT(barPixels(f, 2 * q, 3 * q), 4 * barPixels(f, 3 * q, kW) + 8);
+}
+
 TEST(RightToLeft, FrameIsTheMirrorImageWithPrintUnmirrored) {
   FOLIO_OPEN_DISPLAY_OR_SKIP(d, kW, kH);
   BookOnScreen book(*d, test::bookScene(kLeaves, kOpen), markerPages("rtl", false), true);
   BookOnScreen flipped(*d, test::bookScene(kLeaves, kOpen), markerPages("rtl_flipped", true), true);
   const int total = kW * kH;
-  for (const char* state : {"at rest", "mid-turn"}) {
-    SCOPED_TRACE(state);
-    if (std::string(state) == "mid-turn") {  // the same turn in both: the page in hand half over
+  for (const bool mid_turn : {false, true}) {
+    SCOPED_TRACE(mid_turn ? "mid-turn" : "at rest");
+    if (mid_turn) {  // the same turn in both: the page in hand half over
       book.turn(0.5, 30);
       flipped.turn(0.5, 30);
     }
     const Frame rtl = drawWith(book, true);
-    book.dump(std::string("rtl_") + (state[0] == 'a' ? "rest" : "mid"));
+    book.dump(mid_turn ? "rtl_mid" : "rtl_rest");
     const Frame ltr = drawWith(book, false);
     const Frame ltr_flipped = drawWith(flipped, false);
     // The mirror image of the flipped book's ltr frame, within rounding.
     EXPECT_LE(mirrorMismatches(rtl, ltr_flipped), total / 500);
     // ... and not the plain mirror image: the print is not mirrored (the bars are elsewhere).
     EXPECT_GT(mirrorMismatches(rtl, ltr), total / 10);
-  }
-  // At rest, read from the screen: the rtl spread's left page is the first unread one (the
-  // simulation's right block: recto 2k), its right page the last read (verso 2k - 1); ltr the
-  // other way round. Print reads unmirrored on both: each image's left edge (its bar) is on the
-  // page's left, the left page's outer edge and the right page's inner one.
-  BookOnScreen rest(*d, test::bookScene(kLeaves, kOpen), markerPages("rtl_rest", false), true);
-  const Frame rtl = drawWith(rest, true), ltr = drawWith(rest, false);
-  auto imageAt = [&](const Frame& f, float sx) {
-    const int x = int(sx * kW), y = kH / 2;
-    return test::closestPage(Eigen::Vector3f(f.at(x, y, 0), f.at(x, y, 1), f.at(x, y, 2)) / 255.0f, kImages);
-  };
-  EXPECT_EQ(imageAt(rtl, 0.3f), 2 * kOpen);
-  EXPECT_EQ(imageAt(rtl, 0.7f), 2 * kOpen - 1);
-  EXPECT_EQ(imageAt(ltr, 0.3f), 2 * kOpen - 1);
-  EXPECT_EQ(imageAt(ltr, 0.7f), 2 * kOpen);
-  const int q = kW / 4;
-  for (const Frame* f : {&rtl, &ltr}) {
-    EXPECT_GT(barPixels(*f, 0, q), 4 * barPixels(*f, q, 2 * q) + 8);
-    EXPECT_GT(barPixels(*f, 2 * q, 3 * q), 4 * barPixels(*f, 3 * q, kW) + 8);
+    if (!mid_turn) {
+      expectPagesInReadingOrder(rtl, true);
+      expectPagesInReadingOrder(ltr, false);
+    }
   }
 }
 
