@@ -7,7 +7,7 @@
 //   [book]    leaves 1..5000, width_mm 20..1000, height_mm 20..1000 (height/width 0.3..3),
 //             open_at_leaf 0..leaves (default leaves / 2), paper = copy|book|art|seed,
 //             direction = ltr|rtl (default ltr; rtl: binding on the right, for manga, Arabic,
-//             Hebrew; read, not yet applied by the reader, see book_spec.h)
+//             Hebrew; folio shows it mirrored, see book_spec.h)
 //   [sheet]   width_mm 20..1000 (along X from the clamp), height_mm 20..1000, clamp = none|x0,
 //             clamp_angle_deg -89..89, paper; a validation scene, takes no [cover] or [binding]
 //   [paper]   grammage_gsm 20..2000, bending_stiffness_mNm 0.001..100000, thickness_um 20..5000,

@@ -8,7 +8,8 @@ namespace folio::book {
 
 enum class CoverType { None, Soft, Hard };
 // Reading direction: Rtl books (manga, Arabic, Hebrew) bind on the right and turn toward it.
-// Parsed and kept; the reader does not mirror the book yet (issue 11 part 6) and says so.
+// The simulation stays left to right; folio shows an Rtl book through a mirrored camera
+// (view/camera.h: setMirrored), the leaf counts and the saved position in reading order.
 enum class Direction { Ltr, Rtl };
 enum class Precision { Float, Double };
 enum class Clamp { None, X0 };
