@@ -7,6 +7,7 @@
 
 #include "eink/eink.h"
 #include "render/shaders.h"
+#include "view/page_pixels.h"
 
 namespace folio::render {
 namespace {
@@ -75,20 +76,35 @@ const void* indexOffset(int first) {
 }  // namespace
 
 int pageTextureSize(int width, int height, double page_width, double page_height) {
-  const float aspect = float(width) / float(std::max(1, height));
-  const float hw = float(page_width), h = float(page_height);
-  float px = 0.0f;
-  // The spread's and the reading camera's page size. Not the page view's (larger: 1589 px tall
-  // for an A5 page on 1404x1872, which would make these 2048 instead of 1024, four times the
-  // texture memory): on the page view the page is magnified at rest, until the cache can size
-  // its textures to the camera on screen (issue 11, sharp text).
-  for (const view::CameraView v : {view::CameraView::Spread, view::CameraView::Reading}) {
-    const view::Camera cam = view::Camera::forBook(v, hw, h, aspect);
-    const Eigen::Vector2f a = cam.project({hw * 0.5f, 0.0f, 0.0f});
-    const Eigen::Vector2f b = cam.project({hw * 0.5f, 0.0f, h});
-    px = std::max(px, (b - a).cwiseProduct(Eigen::Vector2f(float(width), float(height))).norm());
+  // The spread's and the reading camera's page (view::kTextureViews). Not the page view's
+  // (larger: 1589 px tall for an A5 page on 1404x1872): sized for it, these would be 2048, four
+  // times the memory, and the page view magnifies the page at rest.
+  const view::PagePixels p = view::texturePageOnScreen(float(page_width), float(page_height), width, height);
+  return std::clamp(nearestPowerOfTwo(p.height), 256, 2048);
+}
+
+TextureExtent pageTextureExtent(int width, int height, double page_width, double page_height, bool npot,
+                                int side, int max_side) {
+  const float pw = float(page_width), ph = float(page_height);
+  TextureExtent e;
+  if (!npot) {
+    const int h = side > 0 ? nearestPowerOfTwo(side) : pageTextureSize(width, height, page_width, page_height);
+    e.height = std::min(h, max_side);
+    e.width = std::min(e.height, nearestPowerOfTwo(e.height * page_width / page_height));
+    return e;
   }
-  return std::clamp(nearestPowerOfTwo(px), 256, 2048);
+  float w = 0.0f, h = 0.0f;
+  if (side > 0) {
+    h = float(side);
+    w = h * pw / ph;
+  } else {
+    const view::PagePixels p = view::texturePageOnScreen(pw, ph, width, height);
+    w = p.width;
+    h = p.height;
+  }
+  e.width = std::clamp(int(std::ceil(w)), 16, max_side);
+  e.height = std::clamp(int(std::ceil(h)), 16, max_side);
+  return e;
 }
 
 int shadowMapSize(int width, int height) {
@@ -108,14 +124,14 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   glGetIntegerv(GL_DEPTH_BITS, &depth_bits);
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
 
-  // Page textures: sized to the display, the page's aspect, powers of two (mipmaps in ES 2.0).
-  const int side = std::min(options_.page_texture_size > 0 ? nearestPowerOfTwo(options_.page_texture_size)
-                                                           : pageTextureSize(options_.width, options_.height,
-                                                                             options_.page_width,
-                                                                             options_.page_height),
-                            std::max(64, max_tex));
-  page_tex_h_ = side;
-  page_tex_w_ = std::min(side, nearestPowerOfTwo(side * options_.page_width / options_.page_height));
+  // Page textures (pageTextureExtent): with OES_texture_npot, mipmaps of any size, at least the
+  // page on screen; else powers of two (ES 2.0 mipmaps).
+  const bool npot = !options_.force_pot_textures && hasGlExtension("GL_OES_texture_npot");
+  const TextureExtent ext = pageTextureExtent(options_.width, options_.height, options_.page_width,
+                                              options_.page_height, npot, options_.page_texture_size,
+                                              std::max(64, max_tex));
+  page_tex_w_ = ext.width;
+  page_tex_h_ = ext.height;
   TextureCacheOptions co;
   co.slots = std::max(4, options_.cache_slots);
   co.width = page_tex_w_;
@@ -123,6 +139,12 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   co.decode_thread = options_.decode_thread;
   co.decode_buffers = options_.decode_buffers;
   co.decode = options_.decode;
+  // Anisotropic filtering, for the page in hand only (draw()).
+  if (options_.anisotropy > 1.0f && hasGlExtension("GL_EXT_texture_filter_anisotropic")) {
+    GLfloat most = 1.0f;
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &most);
+    anisotropy_ = std::max(1.0f, std::min(options_.anisotropy, most));
+  }
   cache_ = std::make_unique<TextureCache>(options_.pages, co, options_.warn);
 
   // Programs: the scene shader once per material (shaders.h), the shadow and the last passes.
@@ -553,10 +575,18 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
                         : r.part == Part::TransitFront ? transit_back
                         : r.part == Part::TransitBack  ? transit_front
                                                        : book::otherSideImage(r.page);
+      // The page in hand tilts: anisotropic filtering keeps it sharp along the tilt. Pages at
+      // rest face the camera (a round footprint), and there llvmpipe's anisotropic path samples
+      // coarser than trilinear filtering (test_sharp_text.cpp: 13.8 against 36.8 dB), so they
+      // get none. Set at every bind: a texture's setting must not depend on its history.
+      const bool tilted = r.part == Part::PageFront || r.part == Part::PageBack || transit;
+      const GLfloat aniso = tilted ? anisotropy_ : 1.0f;
       glActiveTexture(GL_TEXTURE0);
       glBindTexture(GL_TEXTURE_2D, cache_->texture(r.page));
+      if (anisotropy_ > 1.0f) glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, aniso);
       glActiveTexture(GL_TEXTURE1);
       glBindTexture(GL_TEXTURE_2D, cache_->texture(other));
+      if (anisotropy_ > 1.0f) glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, aniso);
     }
     const bool in_hand = inHand(r.part);
     if (in_hand) {

@@ -49,7 +49,10 @@ struct RendererOptions {
   int decode_buffers = 3;               // decodes in flight at once with decode_thread
   PageDecodeFn decode;                  // empty: the image decoder (tests slow it down)
   bool wait_for_opening = true;         // the constructor waits for the opening's pages
-  int page_texture_size = 0;            // longest side; 0: from the display (pageTextureSize)
+  int page_texture_size = 0;            // page textures' height; 0: from the display (pageTextureExtent)
+  bool force_pot_textures = false;      // powers of two even where the driver has OES_texture_npot
+  float anisotropy = 4.0f;              // the page in hand's most samples along its tilt, where the
+                                        // driver has EXT_texture_filter_anisotropic (1: none)
   int shadow_size = 1024;               // shadow map, square; 0: from the display (shadowMapSize)
   bool shadows = true;
   bool translucency = true;             // off: the page in hand opaque, k_t = 0, k_d = 1 - F
@@ -116,6 +119,18 @@ int pageTextureSize(int width, int height, double page_width, double page_height
 // core) the shadow pass would cost more than the picture.
 int shadowMapSize(int width, int height);
 
+// The page textures' size (texels). npot (the driver has OES_texture_npot: mipmaps of any size):
+// the page's largest size on screen at rest through the spread and the reading camera
+// (view::pageOnScreen), rounded up, so neither magnifies it; side > 0 sets the height instead.
+// Else powers of two: the height pageTextureSize (or the nearest power of two to side), the
+// width the nearest power of two to the page's aspect (ES 2.0 has mipmaps only for those).
+// Both at most max_side.
+struct TextureExtent {
+  int width = 0, height = 0;
+};
+TextureExtent pageTextureExtent(int width, int height, double page_width, double page_height, bool npot,
+                                int side, int max_side);
+
 class Renderer {
  public:
   // Uploads the whole mesh (static index buffer, vertex buffer sized once), builds the
@@ -163,6 +178,9 @@ class Renderer {
   bool depthTextureShadows() const { return !packed_; }
   const Eigen::Vector3f& lightPosition() const { return light_pos_; }
   long long textureBytes() const;
+  int pageTextureWidth() const { return page_tex_w_; }   // every page texture's size (texels)
+  int pageTextureHeight() const { return page_tex_h_; }
+  float anisotropy() const { return anisotropy_; }      // 1: none (no extension or option)
   const RendererOptions& options() const { return options_; }
 
  private:
@@ -205,6 +223,7 @@ class Renderer {
   float shadow_bias_ = 0.002f;
   ShowThrough grip_{}, leaf_{}, block_{};  // the page in hand, the travelling leaf, a block's top
   int page_tex_w_ = 0, page_tex_h_ = 0;
+  float anisotropy_ = 1.0f;
   int missing_[kVisiblePages] = {};  // pages in view the last draw lacked (decode_thread)
   int missing_count_ = 0;
   float warmed_offset_ = -1.0f;

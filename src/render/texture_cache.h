@@ -39,7 +39,8 @@ struct PageSource {
 
 struct TextureCacheOptions {
   int slots = 10;
-  int width = 1024, height = 1024;  // texture size of every slot (powers of two for mipmaps)
+  int width = 1024, height = 1024;  // texture size of every slot (powers of two for mipmaps,
+                                    // unless the driver has OES_texture_npot)
   bool decode_thread = false;       // decode on a worker thread (see above)
   int decode_buffers = 3;           // the decoder's pool (decode_thread only; else 1)
   int uploads_per_call = 1;         // decode_thread: finished pages uploaded per prepare()

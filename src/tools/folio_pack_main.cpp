@@ -5,8 +5,12 @@
 //              [--dpi N] [--height-mm MM] [--paper copy|book|art|seed] [--cover none|soft|hard]
 //              [--gray] [--rtl] [--jobs N] [--quiet]
 //
-// An open book shows two pages side by side, so each page is scaled to fit (W/2) x H, keeping
-// the first page's aspect; pages of another shape are fitted inside it on white. The page size
+// Pages are rendered at the size the reader shows them at rest, so it never magnifies them: the
+// page's size on screen through the camera folio uses by default on that display (the page view
+// on a portrait screen, the spread on a landscape one; view::pageOnScreen), or the size of the
+// renderer's page textures for it if larger (view::texturePageOnScreen), whichever side needs
+// more, at the first page's aspect; the line "pages rendered at ..." says what was chosen and why.
+// Pages of another shape are fitted inside it on white. The page size
 // in millimetres is the PDF's own, or for images --height-mm (default 210) at the first image's
 // aspect. Images are taken in natural name order (page2 before page10). An odd page count
 // leaves the last verso blank ([pages] fill = blank). --rtl marks a right-to-left book ([book]
@@ -49,6 +53,7 @@
 #include "image/pnm.h"
 #include "tools/pack/child_process.h"
 #include "tools/pack/work_pool.h"
+#include "view/page_pixels.h"
 
 namespace folio::pack {
 namespace {
@@ -323,6 +328,39 @@ std::string fixed(double v) {
   return buf;
 }
 
+// The page images' size for a display and a page aspect (width / height): at least the page on
+// screen at rest through the reader's default camera and at least the page textures, so that
+// neither the decoder nor the screen enlarges it.
+struct PageChoice {
+  int width = 0, height = 0;
+  view::CameraView camera = view::CameraView::Spread;
+  view::PagePixels on_screen, texture;
+};
+
+PageChoice choosePageSize(int display_w, int display_h, double aspect) {
+  PageChoice c;
+  c.camera = view::defaultView(float(display_w) / float(display_h));
+  // Metres only for the camera fits (which scale with the book): an A-series height.
+  const float h = 0.210f, hw = float(h * aspect);
+  c.on_screen = view::pageOnScreen(c.camera, hw, h, display_w, display_h);
+  c.texture = view::texturePageOnScreen(hw, h, display_w, display_h);
+  const double need_w = std::max(c.on_screen.width, c.texture.width);
+  const double need_h = std::max(c.on_screen.height, c.texture.height);
+  c.width = std::max(1, int(std::ceil(std::max(need_w, need_h * aspect) - 1e-3)));
+  c.height = std::max(1, int(std::lround(c.width / aspect)));
+  return c;
+}
+
+std::string describe(const PageChoice& c, int display_w, int display_h) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "pages rendered at %dx%d px (%s camera at %dx%d: page %.0fx%.0f px on screen; page textures "
+                "up to %.0fx%.0f)",
+                c.width, c.height, view::viewName(c.camera), display_w, display_h, c.on_screen.width,
+                c.on_screen.height, c.texture.width, c.texture.height);
+  return buf;
+}
+
 int run(int argc, char** argv) {
   const auto started = std::chrono::steady_clock::now();
   const Options o = parseArgs(argc, argv);
@@ -351,8 +389,9 @@ int run(int argc, char** argv) {
     const PdfInfo info = pdfInfo(o.pdf, partial.path());
     int dpi = o.dpi;
     if (dpi == 0 && info.width_pt > 0 && info.height_pt > 0) {
-      // 1.5 x the display's resolution, so the area filter has samples to average.
-      const double need = std::max(o.display_w / 2.0 / info.width_pt, o.display_h / info.height_pt);
+      // 1.5 x the pages' pixels, so the area filter has samples to average.
+      const PageChoice c = choosePageSize(o.display_w, o.display_h, info.width_pt / info.height_pt);
+      const double need = std::max(c.width / info.width_pt, c.height / info.height_pt);
       dpi = std::clamp(int(std::ceil(72.0 * 1.5 * need)), 20, 1200);
     }
     if (dpi == 0) dpi = 150;
@@ -379,15 +418,9 @@ int run(int argc, char** argv) {
     throw InputError(o.pdf.empty() ? sources[0] : o.pdf, 0,
                      "page aspect width/height " + fixed(aspect) + " is outside what a book page can be (0.33..3.3)");
   }
-  const double box_w = o.display_w / 2.0, box_h = o.display_h;
-  int page_w = 0, page_h = 0;
-  if (box_w / box_h < aspect) {
-    page_w = int(box_w);
-    page_h = std::max(1, int(std::lround(page_w / aspect)));
-  } else {
-    page_h = int(box_h);
-    page_w = std::max(1, int(std::lround(page_h * aspect)));
-  }
+  const PageChoice choice = choosePageSize(o.display_w, o.display_h, aspect);
+  const int page_w = choice.width, page_h = choice.height;
+  if (!o.quiet) std::cout << "folio-pack: " << describe(choice, o.display_w, o.display_h) << "\n" << std::flush;
   double height_mm = o.height_mm;
   if (height_mm == 0) height_mm = mm_per_px > 0 ? first.height * mm_per_px : 210.0;
   double width_mm = height_mm * page_w / page_h;

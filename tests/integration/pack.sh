@@ -104,17 +104,33 @@ light() {
   [ -z "$v" ] && { echo "skip $1 (no python3)"; return; }
   check "$1: pixel ($3, $4) = $v is paper" "$v > 200"
 }
+# sc V S: V scaled by S, an integer pixel coordinate.
+sc() { awk -v v="$1" -v s="$2" 'BEGIN { printf "%d", v * s }'; }
+# pngsize FILE: WxH from the IHDR.
+pngsize() { od -An -tu1 -j16 -N8 "$1" | awk '{print $3*256+$4 "x" $7*256+$8}'; }
+# choice OUT CAMERA DISPLAY: checks folio-pack's "pages rendered at WxH px (CAMERA camera at
+# DISPLAY: page AxB px on screen; ...)" line against the page image FILE=$4 and sets W and H:
+# the images are that size and at least the page on screen (ceil >= the rounded figure).
+choice() {
+  local line; line=$(echo "$1" | grep -E "^folio-pack: pages rendered at [0-9]+x[0-9]+ px \($2 camera at $3: page [0-9]+x[0-9]+ px on screen; page textures up to [0-9]+x[0-9]+\)$")
+  check "$5: the chosen size is printed ($2 camera at $3)" "$(echo "$line" | grep -c .) == 1"
+  W=$(echo "$line" | sed -E 's/.* at ([0-9]+)x([0-9]+) px .*/\1/'); H=$(echo "$line" | sed -E 's/.* at ([0-9]+)x([0-9]+) px .*/\2/')
+  local ow oh; ow=$(echo "$line" | sed -E 's/.*page ([0-9]+)x([0-9]+) px on screen.*/\1/'); oh=$(echo "$line" | sed -E 's/.*page ([0-9]+)x([0-9]+) px on screen.*/\2/')
+  check "$5: page image $(pngsize "$4") is the chosen ${W:-?}x${H:-?}" "\"$(pngsize "$4")\" == \"${W:-0}x${H:-0}\""
+  check "$5: ${W:-0}x${H:-0} covers the page on screen (${ow:-?}x${oh:-?})" "${W:-0} >= ${ow:-1} && ${H:-0} >= ${oh:-1}"
+}
 ini() { sed -n "s/^$2 *= *\([^ #]*\).*/\1/p" "$1"; }
 loads() {  # the book file parses and its scene simulates one frame
   if sim --scene "$1/book.ini" --frames 1 >/dev/null 2>sim.err; then echo "ok   $1 loads in folio-sim"
   else echo "FAIL $1 does not load: $(cat sim.err)"; fails=$((fails + 1)); fi
 }
 
-# --- a PDF: 3 pages for an 800x600 display: each page fits 400x600, the PDF's own aspect.
+# --- a PDF: 3 pages for an 800x600 display (landscape: the spread camera), at the size folio
+# shows a page at rest, the PDF's own aspect (2:3).
 make_pdf doc.pdf
 pdfinfo doc.pdf 2>&1 | grep -q "^Pages: *3" || { echo "FAIL the test PDF is not a valid 3-page PDF"; exit 1; }
 out=$(pack --pdf doc.pdf --display 800x600 --out pdfbook --gray 2>pack.err); rc=$?
-echo "$out" | tail -n 1
+echo "$out" | grep "pages rendered"; echo "$out" | tail -n 1
 check "pdf: exit $rc" "$rc == 0"
 check "pdf: progress reported" "$(echo "$out" | grep -c 'folio-pack: wrote page') >= 1"
 check "pdf: the pack time on the last line" "$(echo "$out" | tail -n 1 | grep -Ec 'packed in [0-9.]+ s \([0-9.]+ s a page, [0-9]+ jobs?\)$') == 1"
@@ -123,20 +139,30 @@ check "pdf: count = 3 with fill = blank" "$(ini pdfbook/book.ini count) == 3 && 
 check "pdf: width_mm $(ini pdfbook/book.ini width_mm) = 200 pt" "$(ini pdfbook/book.ini width_mm) > 70.4 && $(ini pdfbook/book.ini width_mm) < 70.8"
 check "pdf: three page images" "$(ls pdfbook/pages | wc -l) == 3"
 check "pdf: no temporary files left" "$(ls -a | grep -c partial) == 0 && $(ls pdfbook | wc -l) == 2"
-size=$(od -An -tu1 -j16 -N8 pdfbook/pages/001.png | awk '{print $3*256+$4 "x" $7*256+$8}')
-check "pdf: page image is $size, expected 400x600" "\"$size\" == \"400x600\""
-# Page 1's rectangle: x 50..150 pt -> 100..300 px, y 50..200 pt up -> 200..500 px down.
-dark "pdf page 1 inside the rectangle" pdfbook/pages/001.png 200 350
-light "pdf page 1 left of it" pdfbook/pages/001.png 60 350
-light "pdf page 1 below it" pdfbook/pages/001.png 200 540
-light "pdf page 2 is blank" pdfbook/pages/002.png 200 350
-dark "pdf page 3 its own rectangle" pdfbook/pages/003.png 300 520
+choice "$out" spread 800x600 pdfbook/pages/001.png pdf
+check "pdf: ${W}x${H} is 2:3" "$(( (3 * W - 2 * H) * (3 * W - 2 * H) )) <= 9"
+# Page 1's rectangle: x 50..150 pt, y 50..200 pt up, of 200x300 pt (as pixels of a 400x600 page:
+# x 100..300, y 200..500 down), scaled to the page's width.
+s=$(awk -v w="$W" 'BEGIN { print w / 400 }')
+dark "pdf page 1 inside the rectangle" pdfbook/pages/001.png "$(sc 200 "$s")" "$(sc 350 "$s")"
+light "pdf page 1 left of it" pdfbook/pages/001.png "$(sc 60 "$s")" "$(sc 350 "$s")"
+light "pdf page 1 below it" pdfbook/pages/001.png "$(sc 200 "$s")" "$(sc 540 "$s")"
+light "pdf page 2 is blank" pdfbook/pages/002.png "$(sc 200 "$s")" "$(sc 350 "$s")"
+dark "pdf page 3 its own rectangle" pdfbook/pages/003.png "$(sc 300 "$s")" "$(sc 520 "$s")"
 loads pdfbook
+# A portrait display: the page camera, one page most of the screen's width (more than the half
+# a spread would give it).
+out=$(pack --pdf doc.pdf --display 300x400 --out portrait 2>pack.err); rc=$?
+echo "$out" | grep "pages rendered"
+check "portrait: exit $rc ($(cat pack.err))" "$rc == 0"
+choice "$out" page 300x400 portrait/pages/001.png portrait
+check "portrait: the page ${W:-0} px wide, more than half of 300" "${W:-0} > 150"
 # --rtl: the same book marked right to left ([book] direction = rtl), pages in the PDF's order.
 out=$(pack --pdf doc.pdf --display 200x150 --dpi 30 --rtl --out rtlbook 2>pack.err); rc=$?
 check "rtl: exit $rc ($(cat pack.err))" "$rc == 0"
 check "rtl: direction = rtl in [book]" "\"$(ini rtlbook/book.ini direction)\" == \"rtl\" && \"$(ini pdfbook/book.ini direction)\" == \"\""
-dark "rtl: page 1 first" rtlbook/pages/001.png 50 88
+s=$(awk -v w="$(pngsize rtlbook/pages/001.png | cut -dx -f1)" 'BEGIN { print w / 100 }')
+dark "rtl: page 1 first" rtlbook/pages/001.png "$(sc 50 "$s")" "$(sc 88 "$s")"
 loads rtlbook
 
 # --- pages in parallel: --jobs 2 writes what --jobs 1 writes, with the same progress lines (a
@@ -185,7 +211,7 @@ check "in flight: runs of 1..4 pages" "$(awk '$1 < 1 || $1 > 4' runs.log | wc -l
 check "in flight: no rendered page waiting when a run starts" "$(awk '$2 != 0' runs.log | wc -l) == 0"
 
 # --- a folder of images, in natural order (page2 before page10), PNG and JPEG mixed, for a
-# display whose half is wider than the pages: they fit its height.
+# display whose half is wider than the pages (the spread camera fits them by their height).
 mkdir imgs
 pdftoppm -r 36 -png doc.pdf raw    # 100x150 px each
 mv raw-1.png imgs/page1.png; pdftoppm -r 36 -jpeg -f 2 -l 2 doc.pdf imgs/j; mv imgs/j-2.jpg imgs/page2.jpg
@@ -196,11 +222,12 @@ echo "$out" | tail -n 1
 check "images: exit $rc ($(cat pack.err))" "$rc == 0"
 check "images: leaves 2, count 3" "$(ini imgbook/book.ini leaves) == 2 && $(ini imgbook/book.ini count) == 3"
 check "images: height_mm 150, width_mm 100" "$(ini imgbook/book.ini height_mm) == 150 && $(ini imgbook/book.ini width_mm) == 100"
-size=$(od -An -tu1 -j16 -N8 imgbook/pages/003.png | awk '{print $3*256+$4 "x" $7*256+$8}')
-check "images: page image is $size, expected 200x300" "\"$size\" == \"200x300\""
-dark "images: page1.png first" imgbook/pages/001.png 100 175
-light "images: page2.jpg second (blank)" imgbook/pages/002.png 100 175
-dark "images: page10.png third" imgbook/pages/003.png 150 260
+choice "$out" spread 1000x300 imgbook/pages/003.png images
+check "images: ${W}x${H} is 2:3" "$(( (3 * W - 2 * H) * (3 * W - 2 * H) )) <= 9"
+s=$(awk -v w="$W" 'BEGIN { print w / 200 }')   # probes as pixels of a 200x300 page
+dark "images: page1.png first" imgbook/pages/001.png "$(sc 100 "$s")" "$(sc 175 "$s")"
+light "images: page2.jpg second (blank)" imgbook/pages/002.png "$(sc 100 "$s")" "$(sc 175 "$s")"
+dark "images: page10.png third" imgbook/pages/003.png "$(sc 150 "$s")" "$(sc 260 "$s")"
 loads imgbook
 
 # --- bad input: exit 2, one line on stderr naming the thing, no folder left behind.

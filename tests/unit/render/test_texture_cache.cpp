@@ -9,6 +9,7 @@
 #include "platform/headless/headless_display.h"
 #include "render/renderer.h"
 #include "render/texture_cache.h"
+#include "view/page_pixels.h"
 
 namespace folio::render {
 namespace {
@@ -93,6 +94,25 @@ TEST(PageTextureSize, FollowsTheDisplay) {
     EXPECT_LE(s, 2048);
   }
   EXPECT_GT(big, small);
+}
+
+// Any size (OES_texture_npot): never smaller than the page on screen through the spread or the
+// reading camera. Powers of two otherwise, as pageTextureSize.
+TEST(PageTextureExtent, CoversThePageOnScreen) {
+  for (const auto& [w, h] : {std::pair{640, 480}, std::pair{1404, 1872}, std::pair{1872, 1404}}) {
+    const TextureExtent e = pageTextureExtent(w, h, 0.148, 0.210, true, 0, 4096);
+    const view::PagePixels p = view::texturePageOnScreen(0.148f, 0.210f, w, h);
+    EXPECT_GE(e.width, p.width) << w << "x" << h;
+    EXPECT_GE(e.height, p.height) << w << "x" << h;
+    EXPECT_LT(e.width, p.width + 1.0f) << w << "x" << h;
+    EXPECT_LT(e.height, p.height + 1.0f) << w << "x" << h;
+    const TextureExtent pot = pageTextureExtent(w, h, 0.148, 0.210, false, 0, 4096);
+    EXPECT_EQ(pot.height, pageTextureSize(w, h, 0.148, 0.210));
+    EXPECT_EQ(pot.width & (pot.width - 1), 0) << pot.width;
+    EXPECT_LE(pot.width, pot.height);
+  }
+  const TextureExtent capped = pageTextureExtent(1872, 1404, 0.148, 0.210, true, 0, 512);
+  EXPECT_EQ(capped.height, 512);
 }
 
 }  // namespace
