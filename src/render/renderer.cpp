@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 #include "eink/eink.h"
 #include "render/shaders.h"
@@ -139,11 +140,16 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   co.decode_thread = options_.decode_thread;
   co.decode_buffers = options_.decode_buffers;
   co.decode = options_.decode;
-  // Anisotropic filtering, for the page in hand only (draw()).
-  if (options_.anisotropy > 1.0f && hasGlExtension("GL_EXT_texture_filter_anisotropic")) {
+  // Anisotropic filtering, for the page in hand only (draw()). Automatic: 4 samples on a GPU,
+  // none on llvmpipe, where it costs 1.4-2x the CPU of a turn's frame (bench_render).
+  const char* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const bool software = gl_renderer && (std::string_view(gl_renderer).starts_with("llvmpipe") ||
+                                        std::string_view(gl_renderer).starts_with("softpipe"));
+  const float want = options_.anisotropy > 0.0f ? options_.anisotropy : software ? 1.0f : 4.0f;
+  if (want > 1.0f && hasGlExtension("GL_EXT_texture_filter_anisotropic")) {
     GLfloat most = 1.0f;
     glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY_EXT, &most);
-    anisotropy_ = std::max(1.0f, std::min(options_.anisotropy, most));
+    anisotropy_ = std::max(1.0f, std::min(want, most));
   }
   cache_ = std::make_unique<TextureCache>(options_.pages, co, options_.warn);
 

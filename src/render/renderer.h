@@ -51,8 +51,9 @@ struct RendererOptions {
   bool wait_for_opening = true;         // the constructor waits for the opening's pages
   int page_texture_size = 0;            // page textures' height; 0: from the display (pageTextureExtent)
   bool force_pot_textures = false;      // powers of two even where the driver has OES_texture_npot
-  float anisotropy = 4.0f;              // the page in hand's most samples along its tilt, where the
-                                        // driver has EXT_texture_filter_anisotropic (1: none)
+  float anisotropy = 0.0f;              // the page in hand's most samples along its tilt, where the
+                                        // driver has EXT_texture_filter_anisotropic; 1: none; 0:
+                                        // 4 on a GPU, none on llvmpipe (its cost, renderer.cpp)
   int shadow_size = 1024;               // shadow map, square; 0: from the display (shadowMapSize)
   bool shadows = true;
   bool translucency = true;             // off: the page in hand opaque, k_t = 0, k_d = 1 - F

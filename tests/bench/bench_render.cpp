@@ -3,7 +3,9 @@
 // llvmpipe on one thread (LP_NUM_THREADS=1 unless already set). Prints medians over the frames
 // of the turn: full-frame time, e-ink partial-frame time, draw calls, texture memory and the
 // e-ink partial-update area per frame (eink::UpdatePolicy, gray16 at rest).
-// FOLIO_BENCH_NO_SHADOWS=1 turns the shadow map off (to see what it costs).
+// FOLIO_BENCH_NO_SHADOWS=1 turns the shadow map off (to see what it costs); FOLIO_BENCH_ANISOTROPY=N
+// sets the page in hand's anisotropic filtering (1: none), FOLIO_BENCH_POT_TEXTURES=1 the
+// power-of-two page textures of a driver without OES_texture_npot.
 //   cmake --build build/host --target bench_render && build/host/tests/unit/headless/bench_render
 #include <GLES2/gl2.h>
 
@@ -65,6 +67,8 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
   o.soft_cover = folder.scene.cover.type == folio::book::CoverType::Soft;
   o.shadows = !std::getenv("FOLIO_BENCH_NO_SHADOWS");
   if (const char* s = std::getenv("FOLIO_BENCH_SHADOW_SIZE")) o.shadow_size = std::atoi(s);
+  if (const char* s = std::getenv("FOLIO_BENCH_ANISOTROPY")) o.anisotropy = float(std::atof(s));
+  o.force_pot_textures = std::getenv("FOLIO_BENCH_POT_TEXTURES") != nullptr;
   display->beginFrame();
   folio::render::Renderer renderer(o, mesh);
   folio::eink::UpdatePolicy policy({w, h});
@@ -111,9 +115,10 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
   }
   std::vector<double> calls_d(calls.begin(), calls.end());
   std::printf("%4dx%-4d %-6s frames %3zu  frame median %7.2f ms wall, %7.2f ms CPU  draw calls median %2.0f  "
-              "texture memory %5.1f MiB",
+              "texture memory %5.1f MiB (pages %dx%d, anisotropy %.0f)",
               w, h, eink ? "e-ink" : "colour", frame_ms.size(), median(frame_ms), median(cpu_ms), median(calls_d),
-              double(renderer.textureBytes()) / 1048576.0);
+              double(renderer.textureBytes()) / 1048576.0, renderer.pageTextureWidth(),
+              renderer.pageTextureHeight(), double(renderer.anisotropy()));
   if (eink) {
     double mean = 0;
     for (double a : area_pct) mean += a;

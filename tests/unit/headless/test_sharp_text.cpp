@@ -241,6 +241,22 @@ TEST(SharpText, ReadingCameraAtRestMatchesTheAreaAverage) {
   EXPECT_GT(s.psnr, kBoundDb);
   EXPECT_GT(s.ssim, 0.99);
   EXPECT_LT(h.psnr, kBoundDb - 10.0);
+  // Anisotropic filtering asked for (llvmpipe gets none by default): the page at rest keeps
+  // trilinear filtering, so the same figure.
+  float aniso = 1.0f;
+  const auto tilted = [&] {
+    render::RendererOptions base;
+    base.anisotropy = 4.0f;
+    BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), pages("aniso", source), /*reading_camera=*/true, base);
+    b.draw();
+    b.draw();
+    aniso = b.renderer->anisotropy();
+    return d->frame();
+  }();
+  const Score a = compare(page, source, tilted, white, black, kW, kH);
+  std::printf("  anisotropy %.0f for the page in hand: at rest PSNR %.2f dB, SSIM %.4f\n", double(aniso), a.psnr, a.ssim);
+  EXPECT_GT(aniso, 1.0f) << "the driver has no EXT_texture_filter_anisotropic";
+  EXPECT_GT(a.psnr, kBoundDb);
 }
 
 }  // namespace
