@@ -39,7 +39,11 @@
 #                               own measuring logic, bash), reader_replay (every scenario of it runs
 #                               on ARM as test_reader's Reader.* and the recording path as
 #                               test_evdev; the ARM binary end to end is the ARM-guest system
-#                               test's). armhf runs what aarch64 runs but ARMHF_EXCLUDE (below).
+#                               test's), SharpText (five renderers through llvmpipe: 31 CPU-s under
+#                               qemu-aarch64; the filtering it checks is llvmpipe's, the same code
+#                               on every architecture, and the sizing it relies on runs on ARM as
+#                               test_view's PagePixels and test_render's PageTextureExtent).
+#                               armhf runs what aarch64 runs but ARMHF_EXCLUDE (below).
 #                               qemu-arm needs a /proc/cpuinfo for the
 #                               emulated core or llvmpipe computes floor(x) == x: the armhf toolchain
 #                               gives it one (toolchains/qemu-arm-root.cmake, docs/armhf-llvmpipe.md).
@@ -76,7 +80,7 @@ AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-1}
 ARMHF_NEON=${ARMHF_NEON:-1}
 ARMHF_NEON_EXCLUDE=${ARMHF_NEON_EXCLUDE:-'^ClampedSheet\.'}
-CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$)'}
+CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|SharpText|kill_state$|idle_measure$|reader_replay$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
 ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$|^Screens/PageOnScreen\.'}
