@@ -10,11 +10,11 @@
 // on a portrait screen, the spread on a landscape one; view::pageOnScreen), or the size of the
 // renderer's page textures for it if larger (view::texturePageOnScreen), whichever side needs
 // more, at the first page's aspect; the line "pages rendered at ..." says what was chosen and why.
-// Pages of another shape are fitted inside it on white. The page size
-// in millimetres is the PDF's own, or for images --height-mm (default 210) at the first image's
-// aspect. Images are taken in natural name order (page2 before page10). An odd page count
-// leaves the last verso blank ([pages] fill = blank). --rtl marks a right-to-left book ([book]
-// direction = rtl); the pages stay in the source's order, page 1 the first recto.
+// Pages of another shape are fitted inside it on white. The page size in millimetres is the
+// PDF's own, or for images --height-mm (default 210) at the first image's aspect. Images are
+// taken in natural name order (page2 before page10). An odd page count leaves the last verso
+// blank ([pages] fill = blank). --rtl marks a right-to-left book ([book] direction = rtl); the
+// pages stay in the source's order, page 1 the first recto.
 //
 // Everything is written to DIR.partial-PID next to DIR and renamed to DIR at the end, after
 // the finished folder has been loaded back with loadBookFolder; on any error the partial
@@ -412,7 +412,7 @@ int run(int argc, char** argv) {
     first = probeImage(sources[0]);
   }
 
-  // The book's page: the first page's aspect, as large as fits half the display.
+  // The book's page: the first page's aspect, the size folio shows it at rest (choosePageSize).
   const double aspect = double(first.width) / first.height;
   if (aspect < 1.0 / 3.0 || aspect > 1.0 / 0.3) {
     throw InputError(o.pdf.empty() ? sources[0] : o.pdf, 0,
