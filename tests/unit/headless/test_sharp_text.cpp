@@ -1,7 +1,8 @@
 // Sharp text: at rest in the reading camera the rendered page matches its source image resampled
 // to the page's size on screen. The source is a page of fine line pairs and glyph-like marks at
-// the resolution folio-pack renders for this display (view::pageOnScreen); the reference is an
-// area (box) average of it over each screen pixel's footprint, computed here on the CPU.
+// the page's size on screen (view::pageOnScreen; at 640x480 also what folio-pack writes: the
+// reading camera's page is the larger there); the reference is an area (box) average of it over
+// each screen pixel's footprint, computed here on the CPU. A 640x480 display keeps it cheap.
 //
 // The page on screen is lit (point light, environment, paper tint), so the rendered page is first
 // turned back into the image's values pixel by pixel: the same book with the recto all white and
@@ -227,6 +228,7 @@ TEST(SharpText, ReadingCameraAtRestMatchesTheAreaAverage) {
   const auto black = restFrame(*d, "black", flat(0), 0, nullptr);
   const auto text = restFrame(*d, "text", source, 0, &page, &tex_h);
   ASSERT_LT(page.residual, 0.5f) << "the page at rest is not flat on screen";
+  ASSERT_LT(std::abs(page.map(0, 1)) + std::abs(page.map(1, 0)), 0.5f) << "the page is not axis-aligned";
   const Score s = compare(page, source, text, white, black, kW, kH);
   std::printf("reading camera %dx%d: page %.1fx%.1f px on screen, source %dx%d, texture %d tall: "
               "PSNR %.2f dB, SSIM %.4f over %ld px\n",
