@@ -97,7 +97,7 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   co.decode_buffers = options_.decode_buffers;
   co.decode = options_.decode;
   // Anisotropic filtering, for the page in hand only (draw()). Automatic: 4 samples on a GPU,
-  // none on llvmpipe, where it costs 1.4-2x the CPU of a turn's frame (bench_render).
+  // none on llvmpipe, where it cost 1.3-2.2x the CPU of a turn's frame (bench_render, README).
   const char* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const bool software = gl_renderer && (std::string_view(gl_renderer).starts_with("llvmpipe") ||
                                         std::string_view(gl_renderer).starts_with("softpipe"));
