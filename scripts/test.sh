@@ -43,8 +43,15 @@
 #                               turns, 28 CPU-s under qemu-aarch64; what it relies on that could
 #                               differ on ARM, the mirrored camera's rays and projection, runs
 #                               there as Camera.MirroredCameraShowsTheMirrorImage, 0.06 CPU-s, and
-#                               the turns as the other Reader.*). armhf runs what aarch64 runs but
-#                               ARMHF_EXCLUDE (below).
+#                               the turns as the other Reader.*), Reader.JumpAcrossTheBookTurnsALeaf
+#                               (three turns held 3 s; the hand's lead is GestureDriver arithmetic
+#                               that the other Reader.* run on ARM, and the ARM binary's jumped drag
+#                               is the system test's first drag), SharpText (five renderers through
+#                               llvmpipe: 31 CPU-s under qemu-aarch64; the filtering it checks is
+#                               llvmpipe's, the same code on every architecture, and the sizing it
+#                               relies on runs on ARM as test_view's PagePixels and test_render's
+#                               PageTextureExtent). armhf runs what aarch64 runs but ARMHF_EXCLUDE
+#                               (below).
 #                               qemu-arm needs a /proc/cpuinfo for the
 #                               emulated core or llvmpipe computes floor(x) == x: the armhf toolchain
 #                               gives it one (toolchains/qemu-arm-root.cmake, docs/armhf-llvmpipe.md).
@@ -85,7 +92,7 @@ AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-1}
 ARMHF_NEON=${ARMHF_NEON:-1}
 ARMHF_NEON_EXCLUDE=${ARMHF_NEON_EXCLUDE:-'^ClampedSheet\.'}
-CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$)'}
+CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|SharpText|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$|Reader\.JumpAcrossTheBookTurnsALeaf$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
 ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$|^Screens/PageOnScreen\.|^RightToLeft\.'}
