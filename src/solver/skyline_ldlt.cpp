@@ -13,113 +13,12 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "solver/tile_kernels.h"
+
 namespace folio::solver {
 namespace {
 
-constexpr int kB = 8;  // == SkylineLdlt::kBlock
-
-// The tile product, the hot loop: c[q][r] -= sum_k w[k][r] p[k][q] (q, r < 8), w and p panels of
-// `len` columns. Eight separate accumulator rows of eight: GCC keeps them in registers and turns
-// each k into one load of w, eight broadcasts of p and eight vector multiply-adds (fmla by element
-// on NEON). Plain a * b + c: C++ contracts it to an fma where the target has one.
-template <class T>
-inline void tileProduct(const T* __restrict w, const T* __restrict p, int len, T* __restrict c) {
-  T a0[kB] = {}, a1[kB] = {}, a2[kB] = {}, a3[kB] = {}, a4[kB] = {}, a5[kB] = {}, a6[kB] = {},
-    a7[kB] = {};
-  for (int k = 0; k < len; ++k) {
-    const T* wk = w + k * kB;
-    const T* pk = p + k * kB;
-    for (int r = 0; r < kB; ++r) {
-      const T x = wk[r];
-      a0[r] += x * pk[0];
-      a1[r] += x * pk[1];
-      a2[r] += x * pk[2];
-      a3[r] += x * pk[3];
-      a4[r] += x * pk[4];
-      a5[r] += x * pk[5];
-      a6[r] += x * pk[6];
-      a7[r] += x * pk[7];
-    }
-  }
-  for (int r = 0; r < kB; ++r) {
-    c[0 * kB + r] -= a0[r];
-    c[1 * kB + r] -= a1[r];
-    c[2 * kB + r] -= a2[r];
-    c[3 * kB + r] -= a3[r];
-    c[4 * kB + r] -= a4[r];
-    c[5 * kB + r] -= a5[r];
-    c[6 * kB + r] -= a6[r];
-    c[7 * kB + r] -= a7[r];
-  }
-}
-
-// The triangle of a column block: tile column q (q >= cs) -= sum_{cs <= u < q} tile column u
-// L(j0 + q, j0 + u), right-looking; diag[u * kB + q] = L(j0 + q, j0 + u). The whole block
-// (cs = 0, nearly always) is written out on named columns, as tileProduct, so that it stays in
-// registers; the partial first block of a row takes the loop.
-template <class T>
-inline void triangleSolve(T* __restrict tile, const T* __restrict diag, int cs) {
-  if (cs == 0) {
-    T c0[kB], c1[kB], c2[kB], c3[kB], c4[kB], c5[kB], c6[kB], c7[kB];
-    for (int r = 0; r < kB; ++r) {
-      c0[r] = tile[0 * kB + r];
-      c1[r] = tile[1 * kB + r];
-      c2[r] = tile[2 * kB + r];
-      c3[r] = tile[3 * kB + r];
-      c4[r] = tile[4 * kB + r];
-      c5[r] = tile[5 * kB + r];
-      c6[r] = tile[6 * kB + r];
-      c7[r] = tile[7 * kB + r];
-    }
-#define FOLIO_TRIANGLE_STEP(u, q) \
-  for (int r = 0; r < kB; ++r) c##q[r] -= c##u[r] * diag[u * kB + q];
-    FOLIO_TRIANGLE_STEP(0, 1)
-    FOLIO_TRIANGLE_STEP(0, 2)
-    FOLIO_TRIANGLE_STEP(0, 3)
-    FOLIO_TRIANGLE_STEP(0, 4)
-    FOLIO_TRIANGLE_STEP(0, 5)
-    FOLIO_TRIANGLE_STEP(0, 6)
-    FOLIO_TRIANGLE_STEP(0, 7)
-    FOLIO_TRIANGLE_STEP(1, 2)
-    FOLIO_TRIANGLE_STEP(1, 3)
-    FOLIO_TRIANGLE_STEP(1, 4)
-    FOLIO_TRIANGLE_STEP(1, 5)
-    FOLIO_TRIANGLE_STEP(1, 6)
-    FOLIO_TRIANGLE_STEP(1, 7)
-    FOLIO_TRIANGLE_STEP(2, 3)
-    FOLIO_TRIANGLE_STEP(2, 4)
-    FOLIO_TRIANGLE_STEP(2, 5)
-    FOLIO_TRIANGLE_STEP(2, 6)
-    FOLIO_TRIANGLE_STEP(2, 7)
-    FOLIO_TRIANGLE_STEP(3, 4)
-    FOLIO_TRIANGLE_STEP(3, 5)
-    FOLIO_TRIANGLE_STEP(3, 6)
-    FOLIO_TRIANGLE_STEP(3, 7)
-    FOLIO_TRIANGLE_STEP(4, 5)
-    FOLIO_TRIANGLE_STEP(4, 6)
-    FOLIO_TRIANGLE_STEP(4, 7)
-    FOLIO_TRIANGLE_STEP(5, 6)
-    FOLIO_TRIANGLE_STEP(5, 7)
-    FOLIO_TRIANGLE_STEP(6, 7)
-#undef FOLIO_TRIANGLE_STEP
-    for (int r = 0; r < kB; ++r) {
-      tile[1 * kB + r] = c1[r];
-      tile[2 * kB + r] = c2[r];
-      tile[3 * kB + r] = c3[r];
-      tile[4 * kB + r] = c4[r];
-      tile[5 * kB + r] = c5[r];
-      tile[6 * kB + r] = c6[r];
-      tile[7 * kB + r] = c7[r];
-    }
-    return;
-  }
-  for (int u = cs; u < kB - 1; ++u) {
-    for (int q = u + 1; q < kB; ++q) {
-      const T l = diag[u * kB + q];
-      for (int r = 0; r < kB; ++r) tile[q * kB + r] -= tile[u * kB + r] * l;
-    }
-  }
-}
+constexpr int kB = tile::kB;  // == SkylineLdlt::kBlock
 
 // sum_k |w[k][r] p[k][r]|: the size of the terms of the pivots, for their tolerance.
 template <class T>
@@ -309,8 +208,8 @@ bool SkylineLdlt<Scalar>::factorAttempt(double delta) {
       for (int q = cs; q < kB; ++q)
         for (int r = 0; r < kB; ++r) tile[q * kB + r] = P[(j0 + q - f) * kB + r];
       const int kc = std::max(f, fj);
-      if (kc < j0) tileProduct(W + (kc - f) * kB, PJ + (kc - fj) * kB, j0 - kc, tile);
-      triangleSolve(tile, PJ + (j0 - fj) * kB, cs);
+      if (kc < j0) tile::product(W + (kc - f) * kB, PJ + (kc - fj) * kB, j0 - kc, tile);
+      tile::triangle(tile, PJ + (j0 - fj) * kB, cs);
       for (int q = cs; q < kB; ++q) {
         const Scalar* t = tile + q * kB;
         const Scalar inv = inv_pivot_[j0 + q];
@@ -329,7 +228,7 @@ bool SkylineLdlt<Scalar>::factorAttempt(double delta) {
     Scalar diag_k[kB], size[kB] = {};
     for (int r = 0; r < kB; ++r) diag_k[r] = tile[r * kB + r];
     if (f < i0) {
-      tileProduct(W, P, i0 - f, tile);
+      tile::product(W, P, i0 - f, tile);
       diagonalSize(W, P, i0 - f, size);
     }
     for (int q = 0; q < kB; ++q) {

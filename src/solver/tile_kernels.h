@@ -1,0 +1,295 @@
+#pragma once
+// The dense 8x8 tile kernels of the blocked skyline LDL^T (skyline_ldlt.cpp): the tile product
+// (the Schur updates, about half of a solved step's instructions on ARM) and the triangle of a
+// column block. Tile layout: t[q * 8 + r] is row r, column q (the 8 rows of a column contiguous).
+//
+// tile::portable is the reference and the fallback: plain loops that GCC vectorizes for SSE and
+// for aarch64's Advanced SIMD. GCC 12 does not vectorize float for ARMv7 NEON at all (its V4SF
+// arithmetic needs -funsafe-math-optimizations, because ARMv7 NEON flushes denormals to zero), so
+// with __ARM_NEON the float kernels are written with arm_neon.h intrinsics, on aarch64 too (one
+// NEON path; there it also keeps the accumulators in registers, where GCC's vectorized loop
+// spilled them every iteration).
+//
+// Rounding: the NEON kernels do the same multiply-adds in the same order as the portable loops,
+// fused where the target has FMA (aarch64, ARMv7 with VFPv4: as GCC contracts the portable loop),
+// so they differ from them only by ARMv7 NEON's flush-to-zero, and on ARMv7 NEON without VFPv4
+// (-mfpu=neon, a Cortex-A9) by the rounding of VMLA's separate multiply. Flush-to-zero is harmless
+// here: the matrix is Ruiz-equilibrated (entries of order 1), a flushed product is below 1.2e-38,
+// ~1e31 times smaller than the rounding of the sums it enters, and the pivots are decided in
+// scalar VFP code (IEEE, denormals kept) against a tolerance of 64 float roundings of their
+// terms plus a regularization of at least 3.8e-6: no pivot sign or tiny-pivot decision can turn
+// on a denormal term.
+#if defined(__ARM_NEON)
+#include <arm_neon.h>
+#endif
+#include <type_traits>
+
+namespace folio::solver::tile {
+
+constexpr int kB = 8;
+
+namespace portable {
+
+// c[q][r] -= sum_k w[k][r] p[k][q] (q, r < 8), w and p panels of `len` columns. Eight separate
+// accumulator rows: GCC keeps them in registers and vectorizes over r. Plain a * b + c: C++
+// contracts it to an fma where the target has one.
+template <class T>
+inline void product(const T* __restrict w, const T* __restrict p, int len, T* __restrict c) {
+  T a0[kB] = {}, a1[kB] = {}, a2[kB] = {}, a3[kB] = {}, a4[kB] = {}, a5[kB] = {}, a6[kB] = {},
+    a7[kB] = {};
+  for (int k = 0; k < len; ++k) {
+    const T* wk = w + k * kB;
+    const T* pk = p + k * kB;
+    for (int r = 0; r < kB; ++r) {
+      const T x = wk[r];
+      a0[r] += x * pk[0];
+      a1[r] += x * pk[1];
+      a2[r] += x * pk[2];
+      a3[r] += x * pk[3];
+      a4[r] += x * pk[4];
+      a5[r] += x * pk[5];
+      a6[r] += x * pk[6];
+      a7[r] += x * pk[7];
+    }
+  }
+  for (int r = 0; r < kB; ++r) {
+    c[0 * kB + r] -= a0[r];
+    c[1 * kB + r] -= a1[r];
+    c[2 * kB + r] -= a2[r];
+    c[3 * kB + r] -= a3[r];
+    c[4 * kB + r] -= a4[r];
+    c[5 * kB + r] -= a5[r];
+    c[6 * kB + r] -= a6[r];
+    c[7 * kB + r] -= a7[r];
+  }
+}
+
+// The triangle of a column block: tile column q (q >= cs) -= sum_{cs <= u < q} tile column u
+// L(j0 + q, j0 + u), right-looking; diag[u * kB + q] = L(j0 + q, j0 + u). The whole block
+// (cs = 0, nearly always) is written out on named columns, as product(), so that it stays in
+// registers; the partial first block of a row takes the loop.
+template <class T>
+inline void triangle(T* __restrict tile, const T* __restrict diag, int cs) {
+  if (cs == 0) {
+    T c0[kB], c1[kB], c2[kB], c3[kB], c4[kB], c5[kB], c6[kB], c7[kB];
+    for (int r = 0; r < kB; ++r) {
+      c0[r] = tile[0 * kB + r];
+      c1[r] = tile[1 * kB + r];
+      c2[r] = tile[2 * kB + r];
+      c3[r] = tile[3 * kB + r];
+      c4[r] = tile[4 * kB + r];
+      c5[r] = tile[5 * kB + r];
+      c6[r] = tile[6 * kB + r];
+      c7[r] = tile[7 * kB + r];
+    }
+#define FOLIO_TRIANGLE_STEP(u, q) \
+  for (int r = 0; r < kB; ++r) c##q[r] -= c##u[r] * diag[u * kB + q];
+    FOLIO_TRIANGLE_STEP(0, 1)
+    FOLIO_TRIANGLE_STEP(0, 2)
+    FOLIO_TRIANGLE_STEP(0, 3)
+    FOLIO_TRIANGLE_STEP(0, 4)
+    FOLIO_TRIANGLE_STEP(0, 5)
+    FOLIO_TRIANGLE_STEP(0, 6)
+    FOLIO_TRIANGLE_STEP(0, 7)
+    FOLIO_TRIANGLE_STEP(1, 2)
+    FOLIO_TRIANGLE_STEP(1, 3)
+    FOLIO_TRIANGLE_STEP(1, 4)
+    FOLIO_TRIANGLE_STEP(1, 5)
+    FOLIO_TRIANGLE_STEP(1, 6)
+    FOLIO_TRIANGLE_STEP(1, 7)
+    FOLIO_TRIANGLE_STEP(2, 3)
+    FOLIO_TRIANGLE_STEP(2, 4)
+    FOLIO_TRIANGLE_STEP(2, 5)
+    FOLIO_TRIANGLE_STEP(2, 6)
+    FOLIO_TRIANGLE_STEP(2, 7)
+    FOLIO_TRIANGLE_STEP(3, 4)
+    FOLIO_TRIANGLE_STEP(3, 5)
+    FOLIO_TRIANGLE_STEP(3, 6)
+    FOLIO_TRIANGLE_STEP(3, 7)
+    FOLIO_TRIANGLE_STEP(4, 5)
+    FOLIO_TRIANGLE_STEP(4, 6)
+    FOLIO_TRIANGLE_STEP(4, 7)
+    FOLIO_TRIANGLE_STEP(5, 6)
+    FOLIO_TRIANGLE_STEP(5, 7)
+    FOLIO_TRIANGLE_STEP(6, 7)
+#undef FOLIO_TRIANGLE_STEP
+    for (int r = 0; r < kB; ++r) {
+      tile[1 * kB + r] = c1[r];
+      tile[2 * kB + r] = c2[r];
+      tile[3 * kB + r] = c3[r];
+      tile[4 * kB + r] = c4[r];
+      tile[5 * kB + r] = c5[r];
+      tile[6 * kB + r] = c6[r];
+      tile[7 * kB + r] = c7[r];
+    }
+    return;
+  }
+  for (int u = cs; u < kB - 1; ++u) {
+    for (int q = u + 1; q < kB; ++q) {
+      const T l = diag[u * kB + q];
+      for (int r = 0; r < kB; ++r) tile[q * kB + r] -= tile[u * kB + r] * l;
+    }
+  }
+}
+
+}  // namespace portable
+
+#if defined(__ARM_NEON)
+namespace neon {
+
+// acc + x * s[L], and acc - x * s[L]: fused where the target has FMA (as the portable loops are
+// contracted), VMLA/VMLS by scalar on ARMv7 NEON without VFPv4. GCC turns the fused forms on
+// aarch64 into fmla/fmls by element; ARMv7 has no fused by-scalar form, so there it is a vdup
+// and a vfma.
+template <int L>
+inline float32x4_t maddLane(float32x4_t acc, float32x4_t x, float32x2_t s) {
+#if defined(__ARM_FEATURE_FMA)
+  return vfmaq_f32(acc, x, vdupq_lane_f32(s, L));
+#else
+  return vmlaq_lane_f32(acc, x, s, L);
+#endif
+}
+template <int L>
+inline float32x4_t msubLane(float32x4_t acc, float32x4_t x, float32x2_t s) {
+#if defined(__ARM_FEATURE_FMA)
+  return vfmsq_f32(acc, x, vdupq_lane_f32(s, L));
+#else
+  return vmlsq_lane_f32(acc, x, s, L);
+#endif
+}
+
+// portable::product on 4 columns (c and p offset to the first of them): 8 accumulators, a
+// quarter of the register file of ARMv7 (16 q registers) that the 16 of all 8 columns would fill.
+inline void productColumns4(const float* __restrict w, const float* __restrict p, int len,
+                            float* __restrict c) {
+  float32x4_t a00 = vdupq_n_f32(0), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00,
+              a30 = a00, a31 = a00;  // a<column><row half>
+  for (int k = 0; k < len; ++k) {
+    const float32x4_t w0 = vld1q_f32(w + k * kB), w1 = vld1q_f32(w + k * kB + 4);
+    const float32x4_t pk = vld1q_f32(p + k * kB);
+    const float32x2_t p01 = vget_low_f32(pk), p23 = vget_high_f32(pk);
+    a00 = maddLane<0>(a00, w0, p01);
+    a01 = maddLane<0>(a01, w1, p01);
+    a10 = maddLane<1>(a10, w0, p01);
+    a11 = maddLane<1>(a11, w1, p01);
+    a20 = maddLane<0>(a20, w0, p23);
+    a21 = maddLane<0>(a21, w1, p23);
+    a30 = maddLane<1>(a30, w0, p23);
+    a31 = maddLane<1>(a31, w1, p23);
+  }
+  vst1q_f32(c + 0 * kB, vsubq_f32(vld1q_f32(c + 0 * kB), a00));
+  vst1q_f32(c + 0 * kB + 4, vsubq_f32(vld1q_f32(c + 0 * kB + 4), a01));
+  vst1q_f32(c + 1 * kB, vsubq_f32(vld1q_f32(c + 1 * kB), a10));
+  vst1q_f32(c + 1 * kB + 4, vsubq_f32(vld1q_f32(c + 1 * kB + 4), a11));
+  vst1q_f32(c + 2 * kB, vsubq_f32(vld1q_f32(c + 2 * kB), a20));
+  vst1q_f32(c + 2 * kB + 4, vsubq_f32(vld1q_f32(c + 2 * kB + 4), a21));
+  vst1q_f32(c + 3 * kB, vsubq_f32(vld1q_f32(c + 3 * kB), a30));
+  vst1q_f32(c + 3 * kB + 4, vsubq_f32(vld1q_f32(c + 3 * kB + 4), a31));
+}
+
+inline void product(const float* __restrict w, const float* __restrict p, int len,
+                    float* __restrict c) {
+  productColumns4(w, p, len, c);
+  productColumns4(w, p + 4, len, c + 4 * kB);
+}
+
+// portable::triangle with cs = 0 on the 4 rows h .. h + 3 (rows are independent): 8 columns
+// in registers, column u's multipliers diag[u * kB + q] as lanes.
+inline void triangleRows4(float* __restrict tile, const float* __restrict diag, int h) {
+  float32x4_t c0 = vld1q_f32(tile + 0 * kB + h), c1 = vld1q_f32(tile + 1 * kB + h),
+              c2 = vld1q_f32(tile + 2 * kB + h), c3 = vld1q_f32(tile + 3 * kB + h),
+              c4 = vld1q_f32(tile + 4 * kB + h), c5 = vld1q_f32(tile + 5 * kB + h),
+              c6 = vld1q_f32(tile + 6 * kB + h), c7 = vld1q_f32(tile + 7 * kB + h);
+  // d<u>[q / 2] holds diag[u * kB + q] in lane q % 2.
+#define FOLIO_DIAG(u)                                                                  \
+  const float32x4_t lo##u = vld1q_f32(diag + u * kB), hi##u = vld1q_f32(diag + u * kB + 4); \
+  const float32x2_t d##u##_01 = vget_low_f32(lo##u), d##u##_23 = vget_high_f32(lo##u),      \
+                    d##u##_45 = vget_low_f32(hi##u), d##u##_67 = vget_high_f32(hi##u);      \
+  (void)d##u##_01, (void)d##u##_23, (void)d##u##_45, (void)d##u##_67;
+  // The column u pairs of lanes: q = 1 .. 7 below, each c<q> -= c<u> L(q, u) in u order.
+  {
+    FOLIO_DIAG(0)
+    c1 = msubLane<1>(c1, c0, d0_01);
+    c2 = msubLane<0>(c2, c0, d0_23);
+    c3 = msubLane<1>(c3, c0, d0_23);
+    c4 = msubLane<0>(c4, c0, d0_45);
+    c5 = msubLane<1>(c5, c0, d0_45);
+    c6 = msubLane<0>(c6, c0, d0_67);
+    c7 = msubLane<1>(c7, c0, d0_67);
+  }
+  {
+    FOLIO_DIAG(1)
+    c2 = msubLane<0>(c2, c1, d1_23);
+    c3 = msubLane<1>(c3, c1, d1_23);
+    c4 = msubLane<0>(c4, c1, d1_45);
+    c5 = msubLane<1>(c5, c1, d1_45);
+    c6 = msubLane<0>(c6, c1, d1_67);
+    c7 = msubLane<1>(c7, c1, d1_67);
+  }
+  {
+    FOLIO_DIAG(2)
+    c3 = msubLane<1>(c3, c2, d2_23);
+    c4 = msubLane<0>(c4, c2, d2_45);
+    c5 = msubLane<1>(c5, c2, d2_45);
+    c6 = msubLane<0>(c6, c2, d2_67);
+    c7 = msubLane<1>(c7, c2, d2_67);
+  }
+  {
+    FOLIO_DIAG(3)
+    c4 = msubLane<0>(c4, c3, d3_45);
+    c5 = msubLane<1>(c5, c3, d3_45);
+    c6 = msubLane<0>(c6, c3, d3_67);
+    c7 = msubLane<1>(c7, c3, d3_67);
+  }
+  {
+    FOLIO_DIAG(4)
+    c5 = msubLane<1>(c5, c4, d4_45);
+    c6 = msubLane<0>(c6, c4, d4_67);
+    c7 = msubLane<1>(c7, c4, d4_67);
+  }
+  {
+    FOLIO_DIAG(5)
+    c6 = msubLane<0>(c6, c5, d5_67);
+    c7 = msubLane<1>(c7, c5, d5_67);
+  }
+  {
+    FOLIO_DIAG(6)
+    c7 = msubLane<1>(c7, c6, d6_67);
+  }
+#undef FOLIO_DIAG
+  vst1q_f32(tile + 1 * kB + h, c1);
+  vst1q_f32(tile + 2 * kB + h, c2);
+  vst1q_f32(tile + 3 * kB + h, c3);
+  vst1q_f32(tile + 4 * kB + h, c4);
+  vst1q_f32(tile + 5 * kB + h, c5);
+  vst1q_f32(tile + 6 * kB + h, c6);
+  vst1q_f32(tile + 7 * kB + h, c7);
+}
+
+inline void triangle(float* __restrict tile, const float* __restrict diag, int cs) {
+  if (cs != 0) return portable::triangle(tile, diag, cs);  // the rare partial block
+  triangleRows4(tile, diag, 0);
+  triangleRows4(tile, diag, 4);
+}
+
+}  // namespace neon
+#endif
+
+// What the factorization calls: NEON for float where there is NEON, else the portable loops.
+template <class T>
+inline void product(const T* __restrict w, const T* __restrict p, int len, T* __restrict c) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>) return neon::product(w, p, len, c);
+#endif
+  portable::product(w, p, len, c);
+}
+
+template <class T>
+inline void triangle(T* __restrict tile, const T* __restrict diag, int cs) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>) return neon::triangle(tile, diag, cs);
+#endif
+  portable::triangle(tile, diag, cs);
+}
+
+}  // namespace folio::solver::tile

@@ -1,0 +1,127 @@
+// The skyline's 8x8 tile kernels (solver/tile_kernels.h) against a double-precision reference on
+// random tiles: the kernel the factorization calls (NEON intrinsics for float on ARM, the portable
+// loops elsewhere) and the portable reference itself, for panel lengths that are and are not
+// multiples of 4, and with products in the denormal range (flushed to zero by ARMv7 NEON).
+#include "solver/tile_kernels.h"
+
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace folio::solver {
+namespace {
+
+constexpr int kB = tile::kB;
+
+template <class T>
+std::vector<T> randomPanel(std::mt19937& rng, int columns, double magnitude) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<T> v(static_cast<size_t>(columns) * kB);
+  for (T& x : v) x = static_cast<T>(u(rng) * magnitude);
+  return v;
+}
+
+// c - w^T p in double and the size of its terms, |c| + sum |w p|, per entry.
+template <class T>
+void productReference(const std::vector<T>& w, const std::vector<T>& p, int len,
+                      const std::vector<T>& c, std::vector<double>& ref,
+                      std::vector<double>& size) {
+  ref.assign(kB * kB, 0.0);
+  size.assign(kB * kB, 0.0);
+  for (int q = 0; q < kB; ++q)
+    for (int r = 0; r < kB; ++r) {
+      double s = static_cast<double>(c[q * kB + r]), m = std::abs(s);
+      for (int k = 0; k < len; ++k) {
+        const double t = static_cast<double>(w[k * kB + r]) * static_cast<double>(p[k * kB + q]);
+        s -= t;
+        m += std::abs(t);
+      }
+      ref[q * kB + r] = s;
+      size[q * kB + r] = m;
+    }
+}
+
+// Each entry within (len + 2) roundings of the size of its terms, plus, for float, one smallest
+// normal per term: what a product flushed to zero may lose.
+template <class T>
+void expectProductClose(const std::vector<T>& got, const std::vector<double>& ref,
+                        const std::vector<double>& size, int len, const char* which) {
+  const double eps = std::numeric_limits<T>::epsilon();
+  const double ftz = sizeof(T) == 4 ? (len + 1) * static_cast<double>(FLT_MIN) : 0.0;
+  for (int i = 0; i < kB * kB; ++i)
+    ASSERT_LE(std::abs(static_cast<double>(got[i]) - ref[i]), (len + 2) * eps * size[i] + ftz)
+        << which << ", len " << len << ", column " << i / kB << ", row " << i % kB;
+}
+
+template <class T>
+void checkProduct(double w_magnitude, double p_magnitude) {
+  std::mt19937 rng(12);
+  for (int len : {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13, 16, 23, 40}) {
+    const auto w = randomPanel<T>(rng, len, w_magnitude);
+    const auto p = randomPanel<T>(rng, len, p_magnitude);
+    const auto c = randomPanel<T>(rng, kB, w_magnitude * p_magnitude);
+    std::vector<double> ref, size;
+    productReference(w, p, len, c, ref, size);
+    auto got = c;
+    tile::product(w.data(), p.data(), len, got.data());
+    expectProductClose(got, ref, size, len, "tile::product");
+    got = c;
+    tile::portable::product(w.data(), p.data(), len, got.data());
+    expectProductClose(got, ref, size, len, "tile::portable::product");
+  }
+}
+
+// One test each (the binary's start-up under qemu costs more than the checks).
+TEST(TileKernels, Product) {
+  checkProduct<float>(1.0, 1.0);
+  checkProduct<double>(1.0, 1.0);
+  // Products near 1e-40: below float's smallest normal (1.2e-38), flushed by ARMv7 NEON.
+  checkProduct<float>(1e-20, 1e-20);
+}
+
+// The triangle: columns q >= cs become x_q = t_q - sum_{cs <= u < q} x_u L(q, u).
+template <class T>
+void checkTriangle() {
+  std::mt19937 rng(7);
+  const double eps = std::numeric_limits<T>::epsilon();
+  for (int trial = 0; trial < 4; ++trial)
+    for (int cs = 0; cs < kB; ++cs) {
+      const auto t = randomPanel<T>(rng, kB, 1.0);
+      const auto l = randomPanel<T>(rng, kB, 0.5);  // diag[u * kB + q] = L(q, u), u < q used
+      std::vector<double> x(kB * kB), size(kB * kB);
+      for (int q = 0; q < kB; ++q)
+        for (int r = 0; r < kB; ++r) {
+          double s = static_cast<double>(t[q * kB + r]), m = std::abs(s);
+          for (int u = cs; u < q && q >= cs; ++u) {
+            const double v = x[u * kB + r] * static_cast<double>(l[u * kB + q]);
+            s -= v;
+            m += std::abs(v) + size[u * kB + r] * std::abs(static_cast<double>(l[u * kB + q]));
+          }
+          x[q * kB + r] = s;
+          size[q * kB + r] = m;
+        }
+      for (int pass = 0; pass < 2; ++pass) {
+        auto got = t;
+        if (pass == 0)
+          tile::triangle(got.data(), l.data(), cs);
+        else
+          tile::portable::triangle(got.data(), l.data(), cs);
+        for (int i = 0; i < kB * kB; ++i)
+          ASSERT_LE(std::abs(static_cast<double>(got[i]) - x[i]), 2 * kB * eps * size[i])
+              << (pass == 0 ? "tile::triangle" : "tile::portable::triangle") << ", cs " << cs
+              << ", column " << i / kB << ", row " << i % kB;
+      }
+    }
+}
+
+TEST(TileKernels, Triangle) {
+  checkTriangle<float>();
+  checkTriangle<double>();
+}
+
+}  // namespace
+}  // namespace folio::solver
