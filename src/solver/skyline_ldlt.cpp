@@ -20,57 +20,9 @@ namespace {
 
 constexpr int kB = tile::kB;  // == SkylineLdlt::kBlock
 
-// sum_k |w[k][r] p[k][r]|: the size of the terms of the pivots, for their tolerance.
-template <class T>
-inline void diagonalSize(const T* __restrict w, const T* __restrict p, int len, T* size) {
-  T m[kB] = {};
-  for (int k = 0; k < len; ++k)
-    for (int r = 0; r < kB; ++r) m[r] += std::abs(w[k * kB + r] * p[k * kB + r]);
-  for (int r = 0; r < kB; ++r) size[r] = m[r];
-}
+using tile::Bits;
 
-// Equilibration norms of one panel of `columns` columns: row_max[r] and col_norm[k] take the max
-// of |panel(k, r)| sr[r] sc[k]. The maxima are taken on the bit patterns (for non-negative
-// finite floats they order as the integers do), so that the loops vectorize without
-// -ffinite-math-only.
-template <class T>
-using Bits = std::conditional_t<sizeof(T) == 4, std::int32_t, std::int64_t>;
-
-template <class T>
-inline void panelNorms(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
-                       int columns, Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
-  using I = Bits<T>;
-  I rm[kB] = {};
-  for (int k = 0; k < columns; ++k) {
-    I v[kB];
-    for (int r = 0; r < kB; ++r)
-      v[r] = std::bit_cast<I>(std::abs(panel[k * kB + r]) * sr[r] * sc[k]);
-    for (int r = 0; r < kB; ++r) rm[r] = std::max(rm[r], v[r]);
-    for (int r = 0; r < kB / 2; ++r) v[r] = std::max(v[r], v[r + kB / 2]);
-    for (int r = 0; r < kB / 4; ++r) v[r] = std::max(v[r], v[r + kB / 4]);
-    col_norm[k] = std::max(col_norm[k], std::max(v[0], v[1]));
-  }
-  for (int r = 0; r < kB; ++r) row_max[r] = rm[r];
-}
-
-// Sum of v[0 .. kB) as a tree (independent of the order of the loop around it: vectorizes).
-template <class T>
-inline T treeSum(T* v) {
-  for (int r = 0; r < kB / 2; ++r) v[r] += v[r + kB / 2];
-  for (int r = 0; r < kB / 4; ++r) v[r] += v[r + kB / 4];
-  return v[0] + v[1];
-}
-
-// y[k] -= sum_r p[k][r] x[r]: the transposed panel times the 8 values of its rows.
-template <class T>
-inline void transposedProduct(const T* __restrict p, const T* __restrict x, int columns,
-                              T* __restrict y) {
-  for (int k = 0; k < columns; ++k) {
-    T v[kB];
-    for (int r = 0; r < kB; ++r) v[r] = p[k * kB + r] * x[r];
-    y[k] -= treeSum(v);
-  }
-}
+using tile::portable::treeSum;
 
 // The two halves of a symmetric product with one panel, in double (as two loops: mixing the float
 // to double conversions of both in one loop keeps GCC from vectorizing it).
@@ -123,8 +75,8 @@ bool SkylineLdlt<Scalar>::equilibrate() {
     for (int b = 0; b < num_blocks_; ++b) {
       const int f = block_first_[b], i0 = b * kB, columns = i0 + kB - f;
       Bits<Scalar> row_max[kB];
-      panelNorms(values_.data() + panel_start_[b], scale_.data() + i0, scale_.data() + f, columns,
-                 row_max, norm + f);
+      tile::panelNorms(values_.data() + panel_start_[b], scale_.data() + i0, scale_.data() + f,
+                       columns, row_max, norm + f);
       for (int r = 0; r < kB; ++r) norm[i0 + r] = std::max(norm[i0 + r], row_max[r]);
     }
     if (sweep == 0) {  // scales are 1: the norms are the largest |A_rc|; inf and NaN order last
@@ -178,10 +130,7 @@ bool SkylineLdlt<Scalar>::factorAttempt(double delta) {
     const Scalar* a = values_.data() + panel_start_[b];
     Scalar* k = F + panel_start_[b];
     const Scalar* sr = scale_.data() + i0;
-    for (int c = 0; c < columns; ++c) {
-      const Scalar sc = scale_[f + c];
-      for (int r = 0; r < kB; ++r) k[c * kB + r] = a[c * kB + r] * sc * sr[r];
-    }
+    tile::scalePanel(a, sr, scale_.data() + f, columns, k);
     for (int r = 0; r < kB; ++r) {
       Scalar& d = k[(i0 + r - f) * kB + r];
       if (i0 + r >= n_)
@@ -210,16 +159,8 @@ bool SkylineLdlt<Scalar>::factorAttempt(double delta) {
       const int kc = std::max(f, fj);
       if (kc < j0) tile::product(W + (kc - f) * kB, PJ + (kc - fj) * kB, j0 - kc, tile);
       tile::triangle(tile, PJ + (j0 - fj) * kB, cs);
-      for (int q = cs; q < kB; ++q) {
-        const Scalar* t = tile + q * kB;
-        const Scalar inv = inv_pivot_[j0 + q];
-        Scalar* wq = W + (j0 + q - f) * kB;
-        Scalar* lq = P + (j0 + q - f) * kB;
-        for (int r = 0; r < kB; ++r) {
-          wq[r] = t[r];
-          lq[r] = t[r] * inv;
-        }
-      }
+      tile::splitColumns(tile + cs * kB, inv_pivot_.data() + j0 + cs, kB - cs,
+                         W + (j0 + cs - f) * kB, P + (j0 + cs - f) * kB);
     }
 
     // Diagonal block: the Schur complement of the columns left of it, then a dense LDL^T.
@@ -229,7 +170,7 @@ bool SkylineLdlt<Scalar>::factorAttempt(double delta) {
     for (int r = 0; r < kB; ++r) diag_k[r] = tile[r * kB + r];
     if (f < i0) {
       tile::product(W, P, i0 - f, tile);
-      diagonalSize(W, P, i0 - f, size);
+      tile::diagonalSize(W, P, i0 - f, size);
     }
     for (int q = 0; q < kB; ++q) {
       const int i = i0 + q;
@@ -319,19 +260,9 @@ void SkylineLdlt<Scalar>::substitute(Scalar* y) const {
   for (int b = 0; b < num_blocks_; ++b) {  // L z = y
     const int f = block_first_[b], i0 = b * kB, columns = i0 - f;
     const Scalar* P = F + panel_start_[b];
-    Scalar a0[kB], a1[kB] = {};
+    Scalar a0[kB];
     for (int r = 0; r < kB; ++r) a0[r] = y[i0 + r];
-    int k = 0;
-    for (; k + 2 <= columns; k += 2) {
-      const Scalar y0 = y[f + k], y1 = y[f + k + 1];
-      for (int r = 0; r < kB; ++r) {
-        a0[r] -= P[k * kB + r] * y0;
-        a1[r] -= P[(k + 1) * kB + r] * y1;
-      }
-    }
-    if (k < columns)
-      for (int r = 0; r < kB; ++r) a0[r] -= P[k * kB + r] * y[f + k];
-    for (int r = 0; r < kB; ++r) a0[r] += a1[r];
+    tile::columnsUpdate(P, y + f, columns, a0);
     // The diagonal block on all 8 lanes: its column q is 0 above the pivot, which is there in
     // row q, where it lands on a0[q] once that is no longer needed.
     const Scalar* D = P + columns * kB;
@@ -353,7 +284,7 @@ void SkylineLdlt<Scalar>::substitute(Scalar* y) const {
       x[q] = y[i0 + q] - treeSum(v);
       y[i0 + q] = x[q];
     }
-    transposedProduct(P, x, columns, y + f);
+    tile::transposedProduct(P, x, columns, y + f);
   }
 }
 

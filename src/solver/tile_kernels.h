@@ -22,11 +22,19 @@
 #if defined(__ARM_NEON)
 #include <arm_neon.h>
 #endif
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <type_traits>
 
 namespace folio::solver::tile {
 
 constexpr int kB = 8;
+
+// Floats as integers of their size: for maxima of non-negative values on their bit patterns.
+template <class T>
+using Bits = std::conditional_t<sizeof(T) == 4, std::int32_t, std::int64_t>;
 
 namespace portable {
 
@@ -132,6 +140,95 @@ inline void triangle(T* __restrict tile, const T* __restrict diag, int cs) {
   }
 }
 
+// k[c][r] = a[c][r] sc[c] sr[r] over `columns` columns: the equilibrated panel.
+template <class T>
+inline void scalePanel(const T* __restrict a, const T* __restrict sr, const T* __restrict sc,
+                       int columns, T* __restrict k) {
+  for (int c = 0; c < columns; ++c)
+    for (int r = 0; r < kB; ++r) k[c * kB + r] = a[c * kB + r] * sc[c] * sr[r];
+}
+
+// The first `columns` columns of a solved tile t: w[q] = t[q] (W = L D), l[q] = t[q] inv[q] (L).
+template <class T>
+inline void splitColumns(const T* __restrict t, const T* __restrict inv, int columns,
+                         T* __restrict w, T* __restrict l) {
+  for (int q = 0; q < columns; ++q)
+    for (int r = 0; r < kB; ++r) {
+      w[q * kB + r] = t[q * kB + r];
+      l[q * kB + r] = t[q * kB + r] * inv[q];
+    }
+}
+
+// size[r] = sum_k |w[k][r] p[k][r]|: the size of the terms of the pivots, for their tolerance.
+template <class T>
+inline void diagonalSize(const T* __restrict w, const T* __restrict p, int len,
+                         T* __restrict size) {
+  T m[kB] = {};
+  for (int k = 0; k < len; ++k)
+    for (int r = 0; r < kB; ++r) m[r] += std::abs(w[k * kB + r] * p[k * kB + r]);
+  for (int r = 0; r < kB; ++r) size[r] = m[r];
+}
+
+// Equilibration norms of one panel of `columns` columns: row_max[r] and col_norm[k] take the max
+// of |panel(k, r)| sr[r] sc[k]. The maxima are taken on the bit patterns (for non-negative
+// finite floats they order as the integers do), so that the loops vectorize without
+// -ffinite-math-only.
+template <class T>
+inline void panelNorms(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
+                       int columns, Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
+  using I = Bits<T>;
+  I rm[kB] = {};
+  for (int k = 0; k < columns; ++k) {
+    I v[kB];
+    for (int r = 0; r < kB; ++r)
+      v[r] = std::bit_cast<I>(std::abs(panel[k * kB + r]) * sr[r] * sc[k]);
+    for (int r = 0; r < kB; ++r) rm[r] = std::max(rm[r], v[r]);
+    for (int r = 0; r < kB / 2; ++r) v[r] = std::max(v[r], v[r + kB / 2]);
+    for (int r = 0; r < kB / 4; ++r) v[r] = std::max(v[r], v[r + kB / 4]);
+    col_norm[k] = std::max(col_norm[k], std::max(v[0], v[1]));
+  }
+  for (int r = 0; r < kB; ++r) row_max[r] = rm[r];
+}
+
+// The solves' panel products. columnsUpdate: a[r] -= sum_k p[k][r] y[k] (forward substitution;
+// two interleaved sums, even and odd k, added at the end: half the dependency chain).
+template <class T>
+inline void columnsUpdate(const T* __restrict p, const T* __restrict y, int columns,
+                          T* __restrict a) {
+  T a1[kB] = {};
+  int k = 0;
+  for (; k + 2 <= columns; k += 2) {
+    const T y0 = y[k], y1 = y[k + 1];
+    for (int r = 0; r < kB; ++r) {
+      a[r] -= p[k * kB + r] * y0;
+      a1[r] -= p[(k + 1) * kB + r] * y1;
+    }
+  }
+  if (k < columns)
+    for (int r = 0; r < kB; ++r) a[r] -= p[k * kB + r] * y[k];
+  for (int r = 0; r < kB; ++r) a[r] += a1[r];
+}
+
+// Sum of v[0 .. kB) as a tree (independent of the order of the loop around it: vectorizes).
+template <class T>
+inline T treeSum(T* v) {
+  for (int r = 0; r < kB / 2; ++r) v[r] += v[r + kB / 2];
+  for (int r = 0; r < kB / 4; ++r) v[r] += v[r + kB / 4];
+  return v[0] + v[1];
+}
+
+// y[k] -= sum_r p[k][r] x[r]: the transposed panel times the 8 values of its rows (back
+// substitution).
+template <class T>
+inline void transposedProduct(const T* __restrict p, const T* __restrict x, int columns,
+                              T* __restrict y) {
+  for (int k = 0; k < columns; ++k) {
+    T v[kB];
+    for (int r = 0; r < kB; ++r) v[r] = p[k * kB + r] * x[r];
+    y[k] -= treeSum(v);
+  }
+}
+
 }  // namespace portable
 
 #if defined(__ARM_NEON)
@@ -189,8 +286,43 @@ inline void productColumns4(const float* __restrict w, const float* __restrict p
 
 inline void product(const float* __restrict w, const float* __restrict p, int len,
                     float* __restrict c) {
+#if defined(__aarch64__)
+  // 32 vector registers: all 8 columns in one pass (16 accumulators), each w loaded once.
+  float32x4_t a00 = vdupq_n_f32(0), a01 = a00, a10 = a00, a11 = a00, a20 = a00, a21 = a00,
+              a30 = a00, a31 = a00, a40 = a00, a41 = a00, a50 = a00, a51 = a00, a60 = a00,
+              a61 = a00, a70 = a00, a71 = a00;
+  for (int k = 0; k < len; ++k) {
+    const float32x4_t w0 = vld1q_f32(w + k * kB), w1 = vld1q_f32(w + k * kB + 4);
+    const float32x4_t p0 = vld1q_f32(p + k * kB), p1 = vld1q_f32(p + k * kB + 4);
+#define FOLIO_MADD(q, pv, lane)                      \
+  a##q##0 = vfmaq_laneq_f32(a##q##0, w0, pv, lane); \
+  a##q##1 = vfmaq_laneq_f32(a##q##1, w1, pv, lane);
+    FOLIO_MADD(0, p0, 0)
+    FOLIO_MADD(1, p0, 1)
+    FOLIO_MADD(2, p0, 2)
+    FOLIO_MADD(3, p0, 3)
+    FOLIO_MADD(4, p1, 0)
+    FOLIO_MADD(5, p1, 1)
+    FOLIO_MADD(6, p1, 2)
+    FOLIO_MADD(7, p1, 3)
+#undef FOLIO_MADD
+  }
+#define FOLIO_STORE(q)                                                          \
+  vst1q_f32(c + q * kB, vsubq_f32(vld1q_f32(c + q * kB), a##q##0));         \
+  vst1q_f32(c + q * kB + 4, vsubq_f32(vld1q_f32(c + q * kB + 4), a##q##1));
+  FOLIO_STORE(0)
+  FOLIO_STORE(1)
+  FOLIO_STORE(2)
+  FOLIO_STORE(3)
+  FOLIO_STORE(4)
+  FOLIO_STORE(5)
+  FOLIO_STORE(6)
+  FOLIO_STORE(7)
+#undef FOLIO_STORE
+#else
   productColumns4(w, p, len, c);
   productColumns4(w, p + 4, len, c + 4 * kB);
+#endif
 }
 
 // portable::triangle with cs = 0 on the 4 rows h .. h + 3 (rows are independent): 8 columns
@@ -272,6 +404,99 @@ inline void triangle(float* __restrict tile, const float* __restrict diag, int c
   triangleRows4(tile, diag, 4);
 }
 
+inline void scalePanel(const float* __restrict a, const float* __restrict sr,
+                       const float* __restrict sc, int columns, float* __restrict k) {
+  const float32x4_t s0 = vld1q_f32(sr), s1 = vld1q_f32(sr + 4);
+  for (int c = 0; c < columns; ++c) {
+    const float* ac = a + c * kB;
+    vst1q_f32(k + c * kB, vmulq_f32(vmulq_n_f32(vld1q_f32(ac), sc[c]), s0));
+    vst1q_f32(k + c * kB + 4, vmulq_f32(vmulq_n_f32(vld1q_f32(ac + 4), sc[c]), s1));
+  }
+}
+
+inline void splitColumns(const float* __restrict t, const float* __restrict inv, int columns,
+                         float* __restrict w, float* __restrict l) {
+  for (int q = 0; q < columns; ++q) {
+    const float32x4_t t0 = vld1q_f32(t + q * kB), t1 = vld1q_f32(t + q * kB + 4);
+    vst1q_f32(w + q * kB, t0);
+    vst1q_f32(w + q * kB + 4, t1);
+    vst1q_f32(l + q * kB, vmulq_n_f32(t0, inv[q]));
+    vst1q_f32(l + q * kB + 4, vmulq_n_f32(t1, inv[q]));
+  }
+}
+
+inline void diagonalSize(const float* __restrict w, const float* __restrict p, int len,
+                         float* __restrict size) {
+  float32x4_t m0 = vdupq_n_f32(0), m1 = m0;
+  for (int k = 0; k < len; ++k) {
+    m0 = vaddq_f32(m0, vabsq_f32(vmulq_f32(vld1q_f32(w + k * kB), vld1q_f32(p + k * kB))));
+    m1 = vaddq_f32(m1, vabsq_f32(vmulq_f32(vld1q_f32(w + k * kB + 4), vld1q_f32(p + k * kB + 4))));
+  }
+  vst1q_f32(size, m0);
+  vst1q_f32(size + 4, m1);
+}
+
+#if !defined(__aarch64__)  // see tile::panelNorms
+inline void panelNorms(const float* __restrict panel, const float* __restrict sr,
+                       const float* __restrict sc, int columns, std::int32_t* __restrict row_max,
+                       std::int32_t* __restrict col_norm) {
+  const float32x4_t s0 = vld1q_f32(sr), s1 = vld1q_f32(sr + 4);
+  int32x4_t rm0 = vdupq_n_s32(0), rm1 = rm0;
+  for (int k = 0; k < columns; ++k) {
+    const float* pk = panel + k * kB;
+    const int32x4_t v0 =
+        vreinterpretq_s32_f32(vmulq_n_f32(vmulq_f32(vabsq_f32(vld1q_f32(pk)), s0), sc[k]));
+    const int32x4_t v1 =
+        vreinterpretq_s32_f32(vmulq_n_f32(vmulq_f32(vabsq_f32(vld1q_f32(pk + 4)), s1), sc[k]));
+    rm0 = vmaxq_s32(rm0, v0);
+    rm1 = vmaxq_s32(rm1, v1);
+    const int32x4_t v = vmaxq_s32(v0, v1);
+    int32x2_t h = vpmax_s32(vget_low_s32(v), vget_high_s32(v));
+    h = vpmax_s32(h, h);
+    col_norm[k] = std::max(col_norm[k], vget_lane_s32(h, 0));
+  }
+  vst1q_s32(row_max, rm0);
+  vst1q_s32(row_max + 4, rm1);
+}
+#endif
+
+inline void columnsUpdate(const float* __restrict p, const float* __restrict y, int columns,
+                          float* __restrict a) {
+  float32x4_t a00 = vld1q_f32(a), a01 = vld1q_f32(a + 4), a10 = vdupq_n_f32(0), a11 = a10;
+  int k = 0;
+  for (; k + 2 <= columns; k += 2) {
+    const float32x2_t yk = vld1_f32(y + k);  // y[k], y[k + 1]
+    a00 = msubLane<0>(a00, vld1q_f32(p + k * kB), yk);
+    a01 = msubLane<0>(a01, vld1q_f32(p + k * kB + 4), yk);
+    a10 = msubLane<1>(a10, vld1q_f32(p + (k + 1) * kB), yk);
+    a11 = msubLane<1>(a11, vld1q_f32(p + (k + 1) * kB + 4), yk);
+  }
+  if (k < columns) {
+    const float32x2_t yk = vld1_dup_f32(y + k);
+    a00 = msubLane<0>(a00, vld1q_f32(p + k * kB), yk);
+    a01 = msubLane<0>(a01, vld1q_f32(p + k * kB + 4), yk);
+  }
+  vst1q_f32(a, vaddq_f32(a00, a10));
+  vst1q_f32(a + 4, vaddq_f32(a01, a11));
+}
+
+// The tree of portable::treeSum: lanes r + 4, then r + 2, then the last pair; the first level
+// fused where there is FMA, p[r] x[r] + (p[r + 4] x[r + 4]), as GCC contracts the portable loop.
+inline void transposedProduct(const float* __restrict p, const float* __restrict x, int columns,
+                              float* __restrict y) {
+  const float32x4_t x0 = vld1q_f32(x), x1 = vld1q_f32(x + 4);
+  for (int k = 0; k < columns; ++k) {
+    const float32x4_t upper = vmulq_f32(vld1q_f32(p + k * kB + 4), x1);
+#if defined(__ARM_FEATURE_FMA)
+    const float32x4_t v = vfmaq_f32(upper, vld1q_f32(p + k * kB), x0);
+#else
+    const float32x4_t v = vaddq_f32(vmulq_f32(vld1q_f32(p + k * kB), x0), upper);
+#endif
+    const float32x2_t h = vadd_f32(vget_low_f32(v), vget_high_f32(v));
+    y[k] -= vget_lane_f32(vpadd_f32(h, h), 0);
+  }
+}
+
 }  // namespace neon
 #endif
 
@@ -290,6 +515,63 @@ inline void triangle(T* __restrict tile, const T* __restrict diag, int cs) {
   if constexpr (std::is_same_v<T, float>) return neon::triangle(tile, diag, cs);
 #endif
   portable::triangle(tile, diag, cs);
+}
+
+template <class T>
+inline void scalePanel(const T* __restrict a, const T* __restrict sr, const T* __restrict sc,
+                       int columns, T* __restrict k) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>) return neon::scalePanel(a, sr, sc, columns, k);
+#endif
+  portable::scalePanel(a, sr, sc, columns, k);
+}
+
+template <class T>
+inline void splitColumns(const T* __restrict t, const T* __restrict inv, int columns,
+                         T* __restrict w, T* __restrict l) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>) return neon::splitColumns(t, inv, columns, w, l);
+#endif
+  portable::splitColumns(t, inv, columns, w, l);
+}
+
+template <class T>
+inline void diagonalSize(const T* __restrict w, const T* __restrict p, int len,
+                         T* __restrict size) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>) return neon::diagonalSize(w, p, len, size);
+#endif
+  portable::diagonalSize(w, p, len, size);
+}
+
+template <class T>
+inline void panelNorms(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
+                       int columns, Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
+  // Not on aarch64, where GCC vectorizes the portable loop into fewer instructions (0.93 M per
+  // solved step against 1.04 M for neon::panelNorms, default scene).
+#if defined(__ARM_NEON) && !defined(__aarch64__)
+  if constexpr (std::is_same_v<T, float>)
+    return neon::panelNorms(panel, sr, sc, columns, row_max, col_norm);
+#endif
+  portable::panelNorms(panel, sr, sc, columns, row_max, col_norm);
+}
+
+template <class T>
+inline void columnsUpdate(const T* __restrict p, const T* __restrict y, int columns,
+                          T* __restrict a) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>) return neon::columnsUpdate(p, y, columns, a);
+#endif
+  portable::columnsUpdate(p, y, columns, a);
+}
+
+template <class T>
+inline void transposedProduct(const T* __restrict p, const T* __restrict x, int columns,
+                              T* __restrict y) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>) return neon::transposedProduct(p, x, columns, y);
+#endif
+  portable::transposedProduct(p, x, columns, y);
 }
 
 }  // namespace folio::solver::tile

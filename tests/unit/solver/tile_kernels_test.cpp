@@ -1,11 +1,14 @@
 // The skyline's 8x8 tile kernels (solver/tile_kernels.h) against a double-precision reference on
 // random tiles: the kernel the factorization calls (NEON intrinsics for float on ARM, the portable
 // loops elsewhere) and the portable reference itself, for panel lengths that are and are not
-// multiples of 4, and with products in the denormal range (flushed to zero by ARMv7 NEON).
+// multiples of 4, and with products in the denormal range (flushed to zero by ARMv7 NEON); the
+// elementwise panel kernels (scaling, norms, pivot sizes) exactly or within their roundings, and
+// the solves' panel products.
 #include "solver/tile_kernels.h"
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cfloat>
 #include <cmath>
 #include <limits>
@@ -121,6 +124,145 @@ void checkTriangle() {
 TEST(TileKernels, Triangle) {
   checkTriangle<float>();
   checkTriangle<double>();
+}
+
+// Powers of two in [2^-8, 2^8]: the equilibration's scales (products with them are exact).
+template <class T>
+std::vector<T> randomScales(std::mt19937& rng, int n) {
+  std::uniform_int_distribution<int> e(-8, 8);
+  std::vector<T> v(n);
+  for (T& x : v) x = std::ldexp(T(1), e(rng));
+  return v;
+}
+
+// The elementwise panel kernels: scalePanel, splitColumns and panelNorms are exact here (scales
+// are powers of two; one rounded multiply), diagonalSize within len roundings of its double sum.
+template <class T>
+void checkPanelOps() {
+  std::mt19937 rng(5);
+  const double eps = std::numeric_limits<T>::epsilon();
+  for (int len : {0, 1, 2, 3, 5, 8, 9, 14, 27}) {
+    const auto a = randomPanel<T>(rng, len, 1.0), b = randomPanel<T>(rng, len, 1.0);
+    const auto sr = randomScales<T>(rng, kB), sc = randomScales<T>(rng, len);
+    for (bool dispatch : {true, false}) {  // the kernel the solver calls, then the reference
+      std::vector<T> k(a.size());
+      if (dispatch)
+        tile::scalePanel(a.data(), sr.data(), sc.data(), len, k.data());
+      else
+        tile::portable::scalePanel(a.data(), sr.data(), sc.data(), len, k.data());
+      for (int c = 0; c < len; ++c)
+        for (int r = 0; r < kB; ++r)
+          ASSERT_EQ(k[c * kB + r], a[c * kB + r] * sc[c] * sr[r])
+              << "scalePanel " << dispatch << ", len " << len << ", column " << c << ", row " << r;
+
+      T size[kB];
+      if (dispatch)
+        tile::diagonalSize(a.data(), b.data(), len, size);
+      else
+        tile::portable::diagonalSize(a.data(), b.data(), len, size);
+      for (int r = 0; r < kB; ++r) {
+        double ref = 0.0;
+        for (int i = 0; i < len; ++i)
+          ref += std::abs(static_cast<double>(a[i * kB + r]) * static_cast<double>(b[i * kB + r]));
+        ASSERT_LE(std::abs(static_cast<double>(size[r]) - ref), (len + 1) * eps * ref)
+            << "diagonalSize " << dispatch << ", len " << len << ", row " << r;
+      }
+
+      using I = tile::Bits<T>;
+      std::vector<I> col(len);
+      for (int c = 0; c < len; ++c) col[c] = c % 3 == 0 ? std::bit_cast<I>(T(0.75)) : 0;
+      I row[kB];
+      if (dispatch)
+        tile::panelNorms(a.data(), sr.data(), sc.data(), len, row, col.data());
+      else
+        tile::portable::panelNorms(a.data(), sr.data(), sc.data(), len, row, col.data());
+      for (int r = 0; r < kB; ++r) {
+        T m = 0;
+        for (int c = 0; c < len; ++c) m = std::max(m, std::abs(a[c * kB + r]) * sr[r] * sc[c]);
+        ASSERT_EQ(std::bit_cast<T>(row[r]), m) << "panelNorms rows " << dispatch << ", row " << r;
+      }
+      for (int c = 0; c < len; ++c) {
+        T m = c % 3 == 0 ? T(0.75) : T(0);
+        for (int r = 0; r < kB; ++r) m = std::max(m, std::abs(a[c * kB + r]) * sr[r] * sc[c]);
+        ASSERT_EQ(std::bit_cast<T>(col[c]), m) << "panelNorms columns " << dispatch << ", " << c;
+      }
+    }
+  }
+  // splitColumns on the last `columns` columns of a tile, as the factorization calls it.
+  for (int columns = 0; columns <= kB; ++columns) {
+    const auto t = randomPanel<T>(rng, kB, 1.0), inv = randomPanel<T>(rng, 1, 4.0);
+    for (bool dispatch : {true, false}) {
+      std::vector<T> w(kB * kB, T(7)), l(kB * kB, T(7));
+      const int cs = kB - columns;
+      if (dispatch)
+        tile::splitColumns(t.data() + cs * kB, inv.data() + cs, columns, w.data() + cs * kB,
+                           l.data() + cs * kB);
+      else
+        tile::portable::splitColumns(t.data() + cs * kB, inv.data() + cs, columns,
+                                     w.data() + cs * kB, l.data() + cs * kB);
+      for (int i = 0; i < kB * kB; ++i) {
+        const bool in = i / kB >= cs;
+        ASSERT_EQ(w[i], in ? t[i] : T(7)) << "splitColumns w " << dispatch << ", " << i;
+        ASSERT_EQ(l[i], in ? t[i] * inv[i / kB] : T(7))
+            << "splitColumns l " << dispatch << ", " << i;
+      }
+    }
+  }
+}
+
+TEST(TileKernels, PanelOps) {
+  checkPanelOps<float>();
+  checkPanelOps<double>();
+}
+
+// The solves' panel products, against double sums: a - sum_k p[k] y[k] (columnsUpdate) and
+// y[k] - p[k] . x (transposedProduct).
+template <class T>
+void checkSolveProducts() {
+  std::mt19937 rng(3);
+  const double eps = std::numeric_limits<T>::epsilon();
+  for (int len : {0, 1, 2, 3, 4, 5, 7, 8, 13, 30}) {
+    const auto p = randomPanel<T>(rng, len, 1.0), a = randomPanel<T>(rng, 1, 1.0),
+               y = randomPanel<T>(rng, len, 1.0), x = randomPanel<T>(rng, 1, 1.0);
+    for (bool dispatch : {true, false}) {  // the kernel the solver calls, then the reference
+      std::vector<T> got(a.begin(), a.end());
+      if (dispatch)
+        tile::columnsUpdate(p.data(), y.data(), len, got.data());
+      else
+        tile::portable::columnsUpdate(p.data(), y.data(), len, got.data());
+      for (int r = 0; r < kB; ++r) {
+        double ref = static_cast<double>(a[r]), size = std::abs(ref);
+        for (int k = 0; k < len; ++k) {
+          const double t = static_cast<double>(p[k * kB + r]) * static_cast<double>(y[k]);
+          ref -= t;
+          size += std::abs(t);
+        }
+        ASSERT_LE(std::abs(static_cast<double>(got[r]) - ref), (len + 2) * eps * size)
+            << "columnsUpdate " << dispatch << ", len " << len << ", row " << r;
+      }
+
+      std::vector<T> yt(y.begin(), y.begin() + len);
+      if (dispatch)
+        tile::transposedProduct(p.data(), x.data(), len, yt.data());
+      else
+        tile::portable::transposedProduct(p.data(), x.data(), len, yt.data());
+      for (int k = 0; k < len; ++k) {
+        double ref = static_cast<double>(y[k]), size = std::abs(ref);
+        for (int r = 0; r < kB; ++r) {
+          const double t = static_cast<double>(p[k * kB + r]) * static_cast<double>(x[r]);
+          ref -= t;
+          size += std::abs(t);
+        }
+        ASSERT_LE(std::abs(static_cast<double>(yt[k]) - ref), (kB + 2) * eps * size)
+            << "transposedProduct " << dispatch << ", len " << len << ", column " << k;
+      }
+    }
+  }
+}
+
+TEST(TileKernels, SolveProducts) {
+  checkSolveProducts<float>();
+  checkSolveProducts<double>();
 }
 
 }  // namespace
