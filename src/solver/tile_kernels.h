@@ -1,24 +1,26 @@
 #pragma once
-// The dense 8x8 tile kernels of the blocked skyline LDL^T (skyline_ldlt.cpp): the tile product
-// (the Schur updates, about half of a solved step's instructions on ARM) and the triangle of a
-// column block. Tile layout: t[q * 8 + r] is row r, column q (the 8 rows of a column contiguous).
+// The dense kernels of the blocked skyline LDL^T (skyline_ldlt.cpp), on 8-row panels: the 8x8
+// tile product (the Schur updates, about half of a solved step's instructions on ARM), the
+// triangle of a column block, the panel scaling, the L = W D^-1 split, the pivots' term sizes,
+// the equilibration norms, and the two panel products of the solves. Layout: t[q * 8 + r] is
+// row r, column q (the 8 rows of a column contiguous).
 //
 // tile::portable is the reference and the fallback: plain loops that GCC vectorizes for SSE and
 // for aarch64's Advanced SIMD. GCC 12 does not vectorize float for ARMv7 NEON at all (its V4SF
 // arithmetic needs -funsafe-math-optimizations, because ARMv7 NEON flushes denormals to zero), so
 // with __ARM_NEON the float kernels are written with arm_neon.h intrinsics, on aarch64 too (one
-// NEON path; there it also keeps the accumulators in registers, where GCC's vectorized loop
-// spilled them every iteration).
+// NEON path; there the tile product also keeps its accumulators in registers, where GCC's
+// vectorized loop spilled them every iteration), except the norms on aarch64 (tile::panelNorms).
 //
 // Rounding: the NEON kernels do the same multiply-adds in the same order as the portable loops,
 // fused where the target has FMA (aarch64, ARMv7 with VFPv4: as GCC contracts the portable loop),
 // so they differ from them only by ARMv7 NEON's flush-to-zero, and on ARMv7 NEON without VFPv4
 // (-mfpu=neon, a Cortex-A9) by the rounding of VMLA's separate multiply. Flush-to-zero is harmless
-// here: the matrix is Ruiz-equilibrated (entries of order 1), a flushed product is below 1.2e-38,
-// ~1e31 times smaller than the rounding of the sums it enters, and the pivots are decided in
-// scalar VFP code (IEEE, denormals kept) against a tolerance of 64 float roundings of their
-// terms plus a regularization of at least 3.8e-6: no pivot sign or tiny-pivot decision can turn
-// on a denormal term.
+// here: the matrix is Ruiz-equilibrated (entries of order 1), a flushed value is below 1.2e-38,
+// ~5e30 times smaller than a rounding (6e-8) of the sums of order 1 it enters, and the pivots are
+// decided in scalar VFP code (IEEE, denormals kept) against a tolerance of 64 float roundings of
+// their terms plus a regularization of at least 3.8e-6: no pivot sign or tiny-pivot decision can
+// turn on a denormal term.
 #if defined(__ARM_NEON)
 #include <arm_neon.h>
 #endif
