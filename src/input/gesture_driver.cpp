@@ -136,9 +136,10 @@ void GestureDriver::follow() {
     Eigen::Vector3f next = f.goal;
     const float x = std::clamp(f.goal.x(), node_x - lead_, node_x + lead_);
     if (x != f.goal.x()) {
-      // Short of the goal, on the tent; along the binding in proportion, so both arrive at once.
+      // Short of the goal, on the tent; along the binding in proportion, so both arrive at once
+      // (and no farther along it: back toward a node that fell behind, Z stays where it is).
       const float span = f.goal.x() - f.hand.x();
-      const float s = std::abs(span) > 1e-6f ? (x - f.hand.x()) / span : 1.0f;
+      const float s = std::abs(span) > 1e-6f ? std::clamp((x - f.hand.x()) / span, 0.0f, 1.0f) : 1.0f;
       next = {x, tentHeight(tent, x), f.hand.z() + s * (f.goal.z() - f.hand.z())};
       next = clampToReach(next, sim_.pageNode(0, f.node % ny).cast<float>(), f.reach);
     }
