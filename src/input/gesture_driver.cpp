@@ -109,7 +109,7 @@ void GestureDriver::drag(int slot, float sx, float sy) {
   const BookFootprint book = footprint();
   // The page view shows one page: a swipe across it carries the page across both.
   const float gain = camera_.kind() == view::CameraView::Page ? kPageDragGain : 1.0f;
-  const Eigen::Vector3f binding = sim_.pageNode(0, f.node % (sim_.gridY() + 1)).cast<float>();
+  const Eigen::Vector3f binding = bindingNode(f);
   Eigen::Vector3f target =
       dragTarget(camera_.rayThrough(sx, sy), f.origin, camera_.forward(), book, defaultTent(book), gain);
   // Paper does not shear: a grabbed point moves little along the binding (Z) from where it was
@@ -120,6 +120,10 @@ void GestureDriver::drag(int slot, float sx, float sy) {
   if (lead_ > 0.0f) return;  // follow() carries the hand there
   f.hand = f.goal;
   sim_.setGrab(f.grab, f.node, f.hand.cast<double>());
+}
+
+Eigen::Vector3f GestureDriver::bindingNode(const Finger& f) const {
+  return sim_.pageNode(0, f.node % (sim_.gridY() + 1)).cast<float>();  // node (0, j) of its row
 }
 
 void GestureDriver::setLead(float metres) {
@@ -141,7 +145,7 @@ void GestureDriver::follow() {
       const float span = f.goal.x() - f.hand.x();
       const float s = std::abs(span) > 1e-6f ? std::clamp((x - f.hand.x()) / span, 0.0f, 1.0f) : 1.0f;
       next = {x, tentHeight(tent, x), f.hand.z() + s * (f.goal.z() - f.hand.z())};
-      next = clampToReach(next, sim_.pageNode(0, f.node % ny).cast<float>(), f.reach);
+      next = clampToReach(next, bindingNode(f), f.reach);
     }
     if (next == f.hand) continue;
     f.hand = next;

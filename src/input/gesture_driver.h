@@ -74,6 +74,7 @@ class GestureDriver {
     Eigen::Vector3f hand = Eigen::Vector3f::Zero();  // the target the simulation has
   };
   int freeGrabSlot() const;
+  Eigen::Vector3f bindingNode(const Finger& f) const;  // the binding node of the grabbed row
 
   sim::Simulation& sim_;
   view::Camera camera_;
