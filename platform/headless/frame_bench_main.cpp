@@ -236,6 +236,7 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
     ro.shadow_size = 0;
     ro.soft_cover = true;
     ro.count_fragments = true;
+    ro.camera_view = folio::view::defaultView(float(w) / float(h));  // as folio's textures
     display->beginFrame();
     folio::render::Renderer renderer(ro, mesh);
     folio::reader::ReaderOptions rdo;

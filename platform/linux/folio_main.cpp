@@ -258,6 +258,7 @@ int run(const Options& o) {
   ro.page_width = page_w;
   ro.page_height = page_h;
   ro.opacity = folder.scene.paper.opacity;
+  ro.camera_view = view;  // page textures big enough for it at rest
   for (const auto& p : folder.pages)
     ro.pages.push_back({p.path,
                         p.state == folio::book::PageImage::State::Missing ||

@@ -19,14 +19,25 @@ struct Scratch {
   ResizeScratch resize;
 };
 
-// Any 1-, 3- or 4-channel image as tightly packed RGB (alpha composited over white paper).
-void toRgb(const Image& img, std::uint8_t* rgb) {
+// Any 1-, 2-, 3- or 4-channel image as tightly packed RGB or gray (alpha composited over white
+// paper; colour to gray by Rec. 709 luma in 16-bit fixed point).
+void toPixels(const Image& img, int channels, std::uint8_t* out) {
+  const bool colour = img.channels >= 3, alpha = img.channels == 2 || img.channels == 4;
   for (std::size_t p = 0, n = std::size_t(img.width) * img.height; p < n; ++p) {
     const std::uint8_t* s = &img.pixels[p * img.channels];
+    int rgb[3];
     for (int c = 0; c < 3; ++c) {
-      int v = img.channels >= 3 ? s[c] : s[0];
-      if (img.channels == 4) v = (v * s[3] + 255 * (255 - s[3]) + 127) / 255;
-      rgb[p * 3 + c] = std::uint8_t(v);
+      int v = colour ? s[c] : s[0];
+      if (alpha) {
+        const int a = s[img.channels - 1];
+        v = (v * a + 255 * (255 - a) + 127) / 255;
+      }
+      rgb[c] = v;
+    }
+    if (channels == 1) {
+      out[p] = std::uint8_t((13933 * rgb[0] + 46871 * rgb[1] + 4732 * rgb[2] + 32768) >> 16);
+    } else {
+      for (int c = 0; c < 3; ++c) out[p * 3 + c] = std::uint8_t(rgb[c]);
     }
   }
 }
@@ -54,20 +65,21 @@ PageDecodeFn imageDecoder(int width, int height, int source_width, int source_he
     s->resize.rows.reserve(sh * w * sc);
     s->resize.acc.reserve(w * sc);
   }
-  return [s](const std::string& path, int w, int h, std::uint8_t* out) {
+  return [s](const std::string& path, int w, int h, int channels, std::uint8_t* out) {
     loadImageInto(path, s->file, s->decoded);
     resizeInto(s->decoded, w, h, s->resize, s->sized);
-    toRgb(s->sized, out);
+    toPixels(s->sized, channels, out);
   };
 }
 
 PageDecoder::PageDecoder(const PageDecoderOptions& options) : options_(options) {
   options_.buffers = std::max(1, options_.buffers);
   buffers_.resize(std::size_t(options_.buffers));
-  const std::size_t rgb = std::size_t(options_.width) * options_.height * 3;
+  options_.channels = options_.channels == 1 ? 1 : 3;
+  const std::size_t size = std::size_t(options_.width) * options_.height * std::size_t(options_.channels);
   for (Buffer& b : buffers_) {
-    b.rgb.assign(rgb, 255);
-    bytes_ += (long long)rgb;
+    b.pixels.assign(size, 255);
+    bytes_ += (long long)size;
   }
   if (!options_.decode)
     options_.decode = imageDecoder(options_.width, options_.height, options_.source_width,
@@ -116,7 +128,7 @@ bool PageDecoder::request(int page, const std::string* path) {
 
 void PageDecoder::decode(Buffer& b) {
   try {
-    options_.decode(*b.path, options_.width, options_.height, b.rgb.data());
+    options_.decode(*b.path, options_.width, options_.height, options_.channels, b.pixels.data());
     b.ok = true;
     b.error[0] = '\0';
   } catch (const std::exception& e) {

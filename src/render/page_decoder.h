@@ -1,6 +1,6 @@
 #pragma once
-// Page images decoded off the frame path: a fixed pool of output buffers (RGB at the page
-// texture's size, allocated at start-up) and one worker thread that fills them, so a frame only
+// Page images decoded off the frame path: a fixed pool of output buffers (RGB or gray at the
+// page texture's size, allocated at start-up) and one worker thread that fills them, so a frame only
 // ever uploads finished pixels and never waits for a file. Without the thread (threaded = false)
 // a request decodes at once in the caller's thread: the same pixels, deterministic timing
 // (replays, tests).
@@ -24,20 +24,22 @@
 
 namespace folio::render {
 
-// Fills rgb (width * height * 3 bytes, rows top-down) with the image at path resampled to
-// width x height; throws (std::exception::what() is the warning) when the file cannot be read.
-using PageDecodeFn =
-    std::function<void(const std::string& path, int width, int height, std::uint8_t* rgb)>;
+// Fills out (width * height * channels bytes, rows top-down; channels 3: RGB, 1: gray) with the
+// image at path resampled to width x height; throws (std::exception::what() is the warning) when
+// the file cannot be read.
+using PageDecodeFn = std::function<void(const std::string& path, int width, int height, int channels,
+                                        std::uint8_t* out)>;
 
-// The default decoder: loadImage, resize, RGB. Its scratch (owned by the function) is sized for
-// a source of up to source_* (0: unknown, it grows with the first pages decoded); one thread at
-// a time may call it.
+// The default decoder: loadImage, resize, RGB or gray (colour to gray by Rec. 709 luma, as
+// folio-pack's --gray). Its scratch (owned by the function) is sized for a source of up to
+// source_* (0: unknown, it grows with the first pages decoded); one thread at a time may call it.
 PageDecodeFn imageDecoder(int width, int height, int source_width, int source_height,
                           int source_channels);
 
 struct PageDecoderOptions {
   int buffers = 3;                  // decodes in flight or waiting to be uploaded, at most
   int width = 1024, height = 1024;  // the page texture's size
+  int channels = 3;                 // of the output: 3 RGB, 1 gray (the texture's format)
   bool threaded = false;            // a worker thread; false: decode in request()
   // The largest source image (0: unknown, the scratch grows with the first pages decoded).
   int source_width = 0, source_height = 0, source_channels = 0;
@@ -71,7 +73,7 @@ class PageDecoder {
   // Finished decodes (up to out.size()), oldest request first; their buffers stay taken until
   // release(). Returns how many.
   int finished(std::span<FinishedDecode> out) const;
-  const std::uint8_t* pixels(int buffer) const { return buffers_[std::size_t(buffer)].rgb.data(); }
+  const std::uint8_t* pixels(int buffer) const { return buffers_[std::size_t(buffer)].pixels.data(); }
   void release(int buffer);
   // Blocks until a decode has finished (returns at once if one has, unreleased), at most
   // timeout_ms; false when nothing was queued or decoding, or the time ran out. For a loop at
@@ -93,7 +95,7 @@ class PageDecoder {
     long long order = 0;
     bool ok = false;
     std::array<char, 256> error{};
-    std::vector<std::uint8_t> rgb;
+    std::vector<std::uint8_t> pixels;
   };
   void run();
   void decode(Buffer& b);

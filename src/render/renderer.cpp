@@ -82,17 +82,23 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_tex);
 
   // Page textures (pageTextureExtent): with OES_texture_npot, mipmaps of any size, at least the
-  // page on screen; else powers of two (ES 2.0 mipmaps).
+  // page on screen; else powers of two (ES 2.0 mipmaps). Gray when every page image is, then
+  // within the memory budget.
   const bool npot = !options_.force_pot_textures && hasGlExtension("GL_OES_texture_npot");
-  const TextureExtent ext = pageTextureExtent(options_.width, options_.height, options_.page_width,
-                                              options_.page_height, npot, options_.page_texture_size,
-                                              std::max(64, max_tex));
+  page_texel_bytes_ = options_.gray_pages ? pageImageTexelBytes(options_.pages) : 3;
+  const int slots = std::max(4, options_.cache_slots);
+  TextureExtent ext = pageTextureExtent(options_.width, options_.height, options_.page_width,
+                                        options_.page_height, npot, options_.page_texture_size,
+                                        std::max(64, max_tex), options_.camera_view);
+  if (options_.page_texture_size <= 0)
+    ext = fitTextureBudget(ext, slots, page_texel_bytes_, options_.texture_budget, npot);
   page_tex_w_ = ext.width;
   page_tex_h_ = ext.height;
   TextureCacheOptions co;
-  co.slots = std::max(4, options_.cache_slots);
+  co.slots = slots;
   co.width = page_tex_w_;
   co.height = page_tex_h_;
+  co.channels = page_texel_bytes_;
   co.decode_thread = options_.decode_thread;
   co.decode_buffers = options_.decode_buffers;
   co.decode = options_.decode;
@@ -593,7 +599,7 @@ FrameStats Renderer::draw(const mesh::BookMesh& mesh, const view::Camera& camera
   FrameCost& cost = stats.cost;
   cost.screen_pixels = screen.area();
   // Uploads between draws (prefetch at rest, upload()) count in the next drawn frame.
-  const long long page_bytes = (long long)page_tex_w_ * page_tex_h_ * 3;
+  const long long page_bytes = (long long)page_tex_w_ * page_tex_h_ * page_texel_bytes_;
   cost.texture_bytes_uploaded = (cache_->uploads() - uploads_seen_) * page_bytes;
   cost.vertex_bytes_uploaded = vertex_bytes_pending_;
   if (stats.region.empty()) {

@@ -54,6 +54,13 @@ struct RendererOptions {
   PageDecodeFn decode;                  // empty: the image decoder (tests slow it down)
   bool wait_for_opening = true;         // the constructor waits for the opening's pages
   int page_texture_size = 0;            // page textures' height; 0: from the display (pageTextureExtent)
+  std::optional<view::CameraView> camera_view;  // the camera the book is shown through: page
+                                        // textures are sized for it too, so it does not magnify
+                                        // a page at rest (pageTextureExtent)
+  long long texture_budget = 48ll << 20;  // bytes, most the page slots may take (mip levels
+                                        // included): larger textures are scaled down to fit
+  bool gray_pages = true;               // one-channel (GL_LUMINANCE) textures when every page
+                                        // image is one-channel: a third of the memory and upload
   bool force_pot_textures = false;      // powers of two even where the driver has OES_texture_npot
   float anisotropy = 0.0f;              // the page in hand's most samples along its tilt, where the
                                         // driver has EXT_texture_filter_anisotropic; 1: none; 0:
@@ -125,8 +132,9 @@ int pageTextureSize(int width, int height, double page_width, double page_height
 int shadowMapSize(int width, int height);
 
 // The page textures' size (texels). npot (the driver has OES_texture_npot: mipmaps of any size):
-// the page's largest size on screen at rest through the spread and the reading camera
-// (view::pageOnScreen), rounded up, so neither magnifies it; side > 0 sets the height instead.
+// the page's largest size on screen at rest through the spread and the reading camera and
+// on_screen (view::texturePageOnScreen), rounded up, so none magnifies it; side > 0 sets the
+// height instead.
 // Else powers of two: the height pageTextureSize (or the nearest power of two to side), the
 // width the nearest power of two to the page's aspect (ES 2.0 has mipmaps only for those).
 // Both at most max_side.
@@ -134,7 +142,14 @@ struct TextureExtent {
   int width = 0, height = 0;
 };
 TextureExtent pageTextureExtent(int width, int height, double page_width, double page_height, bool npot,
-                                int side, int max_side);
+                                int side, int max_side,
+                                std::optional<view::CameraView> on_screen = std::nullopt);
+// Bytes a page texel takes: 1 (GL_LUMINANCE) when every page with an image file is one-channel
+// (PageSource::channels; unknown counts as colour) and there is one, else 3 (GL_RGB).
+int pageImageTexelBytes(const std::vector<PageSource>& pages);
+// The extent scaled down (keeping its aspect; powers of two halved when !npot) until `slots`
+// textures of it, texel_bytes a texel with their mip levels, take at most budget bytes.
+TextureExtent fitTextureBudget(TextureExtent e, int slots, int texel_bytes, long long budget, bool npot);
 
 class Renderer {
  public:
@@ -185,6 +200,7 @@ class Renderer {
   long long textureBytes() const;
   int pageTextureWidth() const { return page_tex_w_; }   // every page texture's size (texels)
   int pageTextureHeight() const { return page_tex_h_; }
+  int pageTexelBytes() const { return page_texel_bytes_; }  // 1: gray (GL_LUMINANCE), 3: RGB
   float anisotropy() const { return anisotropy_; }      // 1: none (no extension or option)
   const RendererOptions& options() const { return options_; }
 
@@ -228,6 +244,7 @@ class Renderer {
   float shadow_bias_ = 0.002f;
   ShowThrough grip_{}, leaf_{}, block_{};  // the page in hand, the travelling leaf, a block's top
   int page_tex_w_ = 0, page_tex_h_ = 0;
+  int page_texel_bytes_ = 3;  // 3: GL_RGB page textures; 1: GL_LUMINANCE (a gray book)
   float anisotropy_ = 1.0f;
   int missing_[kVisiblePages] = {};  // pages in view the last draw lacked (decode_thread)
   int missing_count_ = 0;

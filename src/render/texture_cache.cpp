@@ -12,16 +12,6 @@ bool contains(std::span<const int> list, int page) {
   return std::find(list.begin(), list.end(), page) != list.end();
 }
 
-long long mippedBytes(int w, int h, int bpp) {
-  long long total = 0;
-  for (;;) {
-    total += (long long)w * h * bpp;
-    if (w == 1 && h == 1) return total;
-    w = std::max(1, w / 2);
-    h = std::max(1, h / 2);
-  }
-}
-
 GLuint makeTexture() {
   GLuint t = 0;
   glGenTextures(1, &t);
@@ -33,10 +23,14 @@ GLuint makeTexture() {
   return t;
 }
 
-void uploadRgb(GLuint t, int w, int h, const std::uint8_t* rgb) {
+GLenum formatOf(int channels) { return channels == 1 ? GL_LUMINANCE : GL_RGB; }
+
+// Storage (and pixels, if given) for a whole texture; mip levels made from level 0.
+void uploadWhole(GLuint t, int w, int h, int channels, const std::uint8_t* pixels) {
   glBindTexture(GL_TEXTURE_2D, t);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, w, h, 0, GL_RGB, GL_UNSIGNED_BYTE, rgb);
+  const GLenum f = formatOf(channels);
+  glTexImage2D(GL_TEXTURE_2D, 0, GLint(f), w, h, 0, f, GL_UNSIGNED_BYTE, pixels);
   glGenerateMipmap(GL_TEXTURE_2D);
 }
 
@@ -47,6 +41,7 @@ PageDecoderOptions decoderOptions(const std::vector<PageSource>& pages, const Te
   d.buffers = o.decode_thread ? std::max(1, o.decode_buffers) : 1;
   d.width = o.width;
   d.height = o.height;
+  d.channels = o.channels;
   d.decode = o.decode;
   for (const PageSource& p : pages) {
     d.source_width = std::max(d.source_width, p.width);
@@ -58,16 +53,27 @@ PageDecoderOptions decoderOptions(const std::vector<PageSource>& pages, const Te
 
 }  // namespace
 
+long long mippedTextureBytes(int w, int h, int texel_bytes) {
+  long long total = 0;
+  for (;;) {
+    total += (long long)w * h * texel_bytes;
+    if (w == 1 && h == 1) return total;
+    w = std::max(1, w / 2);
+    h = std::max(1, h / 2);
+  }
+}
+
 TextureCache::TextureCache(std::vector<PageSource> pages, const TextureCacheOptions& options,
                            WarningSink warn)
     : pages_(std::move(pages)), failed_(pages_.size(), 0), options_(options),
       warn_(std::move(warn)), decoder_(decoderOptions(pages_, options_)) {
   for (std::size_t i = 0; i < pages_.size(); ++i) failed_[i] = pages_[i].failed ? 1 : 0;
   options_.slots = std::max(1, options_.slots);
+  options_.channels = options_.channels == 1 ? 1 : 3;
   slots_.resize(std::size_t(options_.slots));
   for (Slot& s : slots_) {
     s.texture = makeTexture();
-    uploadRgb(s.texture, options_.width, options_.height, nullptr);  // storage now, not per frame
+    uploadWhole(s.texture, options_.width, options_.height, options_.channels, nullptr);  // storage now, not per frame
   }
   // Blank paper and the placeholder: 16x16, the placeholder with a faint diagonal cross.
   std::uint8_t white[16 * 16 * 3], gray[16 * 16 * 3];
@@ -78,9 +84,9 @@ TextureCache::TextureCache(std::vector<PageSource> pages, const TextureCacheOpti
         gray[(y * 16 + x) * 3 + c] = (x == y || x == 15 - y) ? 176 : 200;
       }
   blank_ = makeTexture();
-  uploadRgb(blank_, 16, 16, white);
+  uploadWhole(blank_, 16, 16, 3, white);
   placeholder_ = makeTexture();
-  uploadRgb(placeholder_, 16, 16, gray);
+  uploadWhole(placeholder_, 16, 16, 3, gray);
 }
 
 TextureCache::~TextureCache() {
@@ -108,11 +114,11 @@ int TextureCache::victim(std::span<const int> keep_a, std::span<const int> keep_
   return best;
 }
 
-void TextureCache::upload(Slot& slot, int page, const std::uint8_t* rgb) {
+void TextureCache::upload(Slot& slot, int page, const std::uint8_t* pixels) {
   glBindTexture(GL_TEXTURE_2D, slot.texture);  // storage was made at start-up: refill it
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, options_.width, options_.height, GL_RGB,
-                  GL_UNSIGNED_BYTE, rgb);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, options_.width, options_.height, formatOf(options_.channels),
+                  GL_UNSIGNED_BYTE, pixels);
   glGenerateMipmap(GL_TEXTURE_2D);
   slot.page = page;
   ++uploads_;
@@ -205,8 +211,8 @@ GLuint TextureCache::texture(int page) const {
 }
 
 long long TextureCache::bytes() const {
-  return (long long)slots_.size() * mippedBytes(options_.width, options_.height, 3) +
-         2 * mippedBytes(16, 16, 3);
+  return (long long)slots_.size() * mippedTextureBytes(options_.width, options_.height, options_.channels) +
+         2 * mippedTextureBytes(16, 16, 3);
 }
 
 }  // namespace folio::render

@@ -1,7 +1,7 @@
 #pragma once
 // Page images on the GPU: a fixed number of texture slots (allocated at start-up, each one page
 // texture of the display-derived size, RGB8, mipmapped) holding only the pages that can be seen
-// this frame and the ones a turn will show next. Pages are decoded before they are needed
+// this frame and the ones a turn will show next. (RGB8, or LUMINANCE8 for a gray book.) Pages are decoded before they are needed
 // (the "ahead" list, a few a frame) by a PageDecoder (page_decoder.h).
 //
 // Synchronous (TextureCacheOptions::decode_thread false: replays, tests): a visible page that is
@@ -41,11 +41,15 @@ struct TextureCacheOptions {
   int slots = 10;
   int width = 1024, height = 1024;  // texture size of every slot (powers of two for mipmaps,
                                     // unless the driver has OES_texture_npot)
+  int channels = 3;                 // 3: GL_RGB; 1: GL_LUMINANCE (pages decoded to gray)
   bool decode_thread = false;       // decode on a worker thread (see above)
   int decode_buffers = 3;           // the decoder's pool (decode_thread only; else 1)
   int uploads_per_call = 1;         // decode_thread: finished pages uploaded per prepare()
   PageDecodeFn decode;              // empty: the image decoder (tests slow it down)
 };
+
+// GPU bytes of a w x h texture, texel_bytes a texel, with its whole mip chain.
+long long mippedTextureBytes(int w, int h, int texel_bytes);
 
 class TextureCache {
  public:
@@ -93,7 +97,7 @@ class TextureCache {
     int page = -1;
     long long used = -1;  // frame it was last wanted in
   };
-  void upload(Slot& slot, int page, const std::uint8_t* rgb);
+  void upload(Slot& slot, int page, const std::uint8_t* pixels);
   // Uploads up to budget finished decodes still wanted (visible ones first); drops the rest
   // that are no longer wanted and records failures.
   int collect(std::span<const int> visible, std::span<const int> ahead, int budget);

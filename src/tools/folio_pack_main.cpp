@@ -286,9 +286,22 @@ struct PdfRenderer {
   }
 };
 
-// Flattens alpha onto white and optionally drops colour: page images are opaque paper.
+// No pixel's channels differ by more than 2 of 255 (alpha aside): a page without colour, as a
+// PDF's text pages render. Such pages are written gray: a third of the file, and a book of only
+// gray pages gets one-channel textures in folio (a third of the texture memory and uploads).
+bool colourless(const Image& in) {
+  if (in.channels < 3) return true;
+  for (std::size_t p = 0, n = std::size_t(in.width) * in.height; p < n; ++p) {
+    const std::uint8_t* s = &in.pixels[p * in.channels];
+    if (std::max({s[0], s[1], s[2]}) - std::min({s[0], s[1], s[2]}) > 2) return false;
+  }
+  return true;
+}
+
+// Flattens alpha onto white and drops colour where asked for (--gray) or there is none: page
+// images are opaque paper.
 Image paperColours(Image in, bool gray) {
-  const int out_c = (gray || in.channels == 1) ? 1 : 3;
+  const int out_c = (gray || colourless(in)) ? 1 : 3;
   if (in.channels == out_c) return in;  // moved, not copied
   Image out{in.width, in.height, out_c, std::vector<std::uint8_t>(std::size_t(in.width) * in.height * out_c)};
   for (std::size_t p = 0; p < std::size_t(in.width) * in.height; ++p) {
@@ -343,7 +356,7 @@ PageChoice choosePageSize(int display_w, int display_h, double aspect) {
   // Metres only for the camera fits (which scale with the book): an A-series height.
   const float h = 0.210f, hw = float(h * aspect);
   c.on_screen = view::pageOnScreen(c.camera, hw, h, display_w, display_h);
-  c.texture = view::texturePageOnScreen(hw, h, display_w, display_h);
+  c.texture = view::texturePageOnScreen(hw, h, display_w, display_h, c.camera);
   const double need_w = std::max(c.on_screen.width, c.texture.width);
   const double need_h = std::max(c.on_screen.height, c.texture.height);
   c.width = std::max(1, int(std::ceil(std::max(need_w, need_h * aspect) - 1e-3)));
@@ -431,8 +444,10 @@ int run(int argc, char** argv) {
   // Each worker holds one page image at a time (a PDF's worker also up to `per` rendered pages
   // on disk); "wrote page" counts finished pages, so the lines are the same with any --jobs.
   const std::string pattern = n > 999 ? "pages/%04d.png" : "pages/%03d.png";
+  std::atomic<int> gray_pages{0};
   auto writePage = [&](Image source, int i) {
     const Image page = fitPage(paperColours(std::move(source), o.gray), page_w, page_h);
+    if (page.channels == 1) ++gray_pages;
     writePng(partial.path() + "/" + book::formatPagePath(pattern, i + 1), page);
     progress.step("wrote page", n);
   };
@@ -488,7 +503,7 @@ int run(int argc, char** argv) {
   char timing[96];
   std::snprintf(timing, sizeof timing, "%.1f s (%.2f s a page, %d job%s)", seconds, seconds / n, workers,
                 workers == 1 ? "" : "s");
-  std::cout << "folio-pack: " << o.out << ": pages " << n << ", leaves " << leaves << ", " << page_w << "x" << page_h
+  std::cout << "folio-pack: " << o.out << ": pages " << n << " (" << gray_pages.load() << " gray), leaves " << leaves << ", " << page_w << "x" << page_h
             << " px, " << fixed(width_mm) << " x " << fixed(height_mm) << " mm, packed in " << timing << "\n";
   return 0;
 }

@@ -20,13 +20,16 @@ PagePixels pageOnScreen(CameraView view, float hw, float h, int screen_w, int sc
   return pageOnScreen(Camera::forBook(view, hw, h, aspect), hw, h, screen_w, screen_h);
 }
 
-PagePixels texturePageOnScreen(float hw, float h, int screen_w, int screen_h) {
+PagePixels texturePageOnScreen(float hw, float h, int screen_w, int screen_h,
+                               std::optional<CameraView> on_screen) {
   PagePixels out;
-  for (const CameraView v : kTextureViews) {
+  auto widen = [&](CameraView v) {
     const PagePixels p = pageOnScreen(v, hw, h, screen_w, screen_h);
     out.width = std::max(out.width, p.width);
     out.height = std::max(out.height, p.height);
-  }
+  };
+  for (const CameraView v : kTextureViews) widen(v);
+  if (on_screen) widen(*on_screen);
   return out;
 }
 

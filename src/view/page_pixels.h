@@ -2,6 +2,8 @@
 // How many screen pixels a page covers at rest through a book camera: what page images
 // (folio-pack) and page textures (the renderer's cache) are sized by, so that neither is
 // magnified on screen at rest.
+#include <optional>
+
 #include "view/camera.h"
 
 namespace folio::view {
@@ -24,8 +26,10 @@ inline constexpr CameraView kTextureViews[] = {CameraView::Spread, CameraView::R
 PagePixels pageOnScreen(CameraView view, float book_half_width, float page_height, int screen_w,
                         int screen_h);
 
-// The largest page on screen (each side on its own) through kTextureViews: the size of the
-// renderer's page textures where the driver takes any size.
-PagePixels texturePageOnScreen(float book_half_width, float page_height, int screen_w, int screen_h);
+// The largest page on screen (each side on its own) through kTextureViews and, if given, the
+// camera on screen: the size of the renderer's page textures where the driver takes any size
+// (before its memory budget, render/renderer.h).
+PagePixels texturePageOnScreen(float book_half_width, float page_height, int screen_w, int screen_h,
+                               std::optional<CameraView> on_screen = std::nullopt);
 
 }  // namespace folio::view

@@ -19,12 +19,13 @@ bin() {
 }
 
 # A valid PDF 1.4 with three 200 x 300 pt pages, a byte-exact xref table. Page 1 has a black
-# rectangle at x 50..150, y 50..200 (PDF units, y up); page 3 one at x 120..180, y 20..60.
+# rectangle at x 50..150, y 50..200 (PDF units, y up); page 3 a blue one at x 120..180, y 20..60
+# (the only colour: dark in channel 0 and as gray).
 make_pdf() {  # make_pdf FILE
   local objs=() out=$1
   objs+=("<< /Type /Catalog /Pages 2 0 R >>")
   objs+=("<< /Type /Pages /Kids [3 0 R 5 0 R 7 0 R] /Count 3 >>")
-  local contents=("0 0 0 rg 50 50 100 150 re f" "" "0 0 0 rg 120 20 60 40 re f")
+  local contents=("0 0 0 rg 50 50 100 150 re f" "" "0 0 1 rg 120 20 60 40 re f")
   local p
   for p in 0 1 2; do
     local c=${contents[$p]}
@@ -106,6 +107,8 @@ light() {
 }
 # sc V S: V scaled by S, an integer pixel coordinate.
 sc() { awk -v v="$1" -v s="$2" 'BEGIN { printf "%d", v * s }'; }
+# pngtype FILE: the IHDR's colour type (0 gray, 2 RGB).
+pngtype() { od -An -tu1 -j25 -N1 "$1" | tr -d ' '; }
 # pngsize FILE: WxH from the IHDR.
 pngsize() { od -An -tu1 -j16 -N8 "$1" | awk '{print $3*256+$4 "x" $7*256+$8}'; }
 # choice OUT CAMERA DISPLAY: checks folio-pack's "pages rendered at WxH px (CAMERA camera at
@@ -138,6 +141,7 @@ check "pdf: leaves = $(ini pdfbook/book.ini leaves)" "$(ini pdfbook/book.ini lea
 check "pdf: count = 3 with fill = blank" "$(ini pdfbook/book.ini count) == 3 && \"$(ini pdfbook/book.ini fill)\" == \"blank\""
 check "pdf: width_mm $(ini pdfbook/book.ini width_mm) = 200 pt" "$(ini pdfbook/book.ini width_mm) > 70.4 && $(ini pdfbook/book.ini width_mm) < 70.8"
 check "pdf: three page images" "$(ls pdfbook/pages | wc -l) == 3"
+check "pdf: --gray writes every page gray" "$(pngtype pdfbook/pages/003.png) == 0 && $(echo "$out" | tail -n 1 | grep -c ': pages 3 (3 gray), ') == 1"
 check "pdf: no temporary files left" "$(ls -a | grep -c partial) == 0 && $(ls pdfbook | wc -l) == 2"
 choice "$out" spread 800x600 pdfbook/pages/001.png pdf
 check "pdf: ${W}x${H} is 2:3" "$(( (3 * W - 2 * H) * (3 * W - 2 * H) )) <= 9"
@@ -157,6 +161,10 @@ echo "$out" | grep "pages rendered"
 check "portrait: exit $rc ($(cat pack.err))" "$rc == 0"
 choice "$out" page 300x400 portrait/pages/001.png portrait
 check "portrait: the page ${W:-0} px wide, more than half of 300" "${W:-0} > 150"
+# Pages without colour are written gray (one channel), the blue rectangle's page in colour.
+check "portrait: pages 1-2 gray, page 3 in colour (types $(pngtype portrait/pages/001.png) $(pngtype portrait/pages/002.png) $(pngtype portrait/pages/003.png))" \
+  "$(pngtype portrait/pages/001.png) == 0 && $(pngtype portrait/pages/002.png) == 0 && $(pngtype portrait/pages/003.png) == 2"
+check "portrait: the summary counts 2 gray pages" "$(echo "$out" | tail -n 1 | grep -c ': pages 3 (2 gray), ') == 1"
 # --rtl: the same book marked right to left ([book] direction = rtl), pages in the PDF's order.
 out=$(pack --pdf doc.pdf --display 200x150 --dpi 30 --rtl --out rtlbook 2>pack.err); rc=$?
 check "rtl: exit $rc ($(cat pack.err))" "$rc == 0"

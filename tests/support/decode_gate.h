@@ -22,12 +22,12 @@ class DecodeGate {
   static constexpr std::chrono::seconds kPatience{120};
 
   render::PageDecodeFn fn() {
-    return [this](const std::string& path, int w, int h, std::uint8_t* rgb) {
+    return [this](const std::string& path, int w, int h, int channels, std::uint8_t* rgb) {
       {
         std::unique_lock<std::mutex> lock(m_);
         while (!open_ && Clock::now() < deadline_) cv_.wait_until(lock, deadline_);
       }
-      real_(path, w, h, rgb);
+      real_(path, w, h, channels, rgb);
       std::lock_guard<std::mutex> lock(m_);
       ++finished_;
     };

@@ -103,14 +103,32 @@ struct BookOnScreen {
                std::vector<render::PageSource> pages, bool reading_camera = false,
                render::RendererOptions base = {})
       : scene(s), display(&d) {
+    const float w = float(scene.book->width_mm * 1e-3), h = float(scene.book->height_mm * 1e-3);
+    const float aspect = float(d.width()) / float(d.height());
+    open(reading_camera ? view::Camera::readingForBook(w, h, aspect)
+                        : view::Camera::fitBook(w, h, aspect, view::Camera::kDefaultElevationDeg),
+         std::move(pages), std::move(base));
+  }
+  // Through one of the reader's cameras (view::Camera::forBook), its page textures sized for it
+  // as folio sizes them (RendererOptions::camera_view), unless base says otherwise.
+  BookOnScreen(platform::HeadlessDisplay& d, const book::SceneSpec& s,
+               std::vector<render::PageSource> pages, view::CameraView view,
+               render::RendererOptions base = {})
+      : scene(s), display(&d) {
+    const float w = float(scene.book->width_mm * 1e-3), h = float(scene.book->height_mm * 1e-3);
+    if (!base.camera_view) base.camera_view = view;
+    open(view::Camera::forBook(view, w, h, float(d.width()) / float(d.height())), std::move(pages),
+         std::move(base));
+  }
+
+  void open(const view::Camera& cam, std::vector<render::PageSource> pages, render::RendererOptions base) {
+    platform::HeadlessDisplay& d = *display;
     sim = sim::createSimulation(scene);
     for (int f = 0; f < 1200; ++f)
       if (sim->step().at_rest) break;
     mesh = std::make_unique<mesh::BookMesh>(*sim);
     const float w = float(scene.book->width_mm * 1e-3), h = float(scene.book->height_mm * 1e-3);
-    const float aspect = float(d.width()) / float(d.height());
-    camera = reading_camera ? view::Camera::readingForBook(w, h, aspect)
-                            : view::Camera::fitBook(w, h, aspect, view::Camera::kDefaultElevationDeg);
+    camera = cam;
     base.width = d.width();
     base.height = d.height();
     base.page_width = w;

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include "unit/headless/book_scene.h"
@@ -203,12 +204,15 @@ Score compare(const PageOnScreen& page, const Image& source, const std::vector<s
 
 Image flat(std::uint8_t v) { return Image{8, 8, 1, std::vector<std::uint8_t>(64, v)}; }
 
-// The lit page, drawn twice (every texture in view resident), and where it is.
+// The lit page, drawn twice (every texture in view resident), and where it is: through the
+// reading camera (test::BookOnScreen's), or through `view` with textures sized as folio sizes them.
 std::vector<std::uint8_t> restFrame(platform::HeadlessDisplay& d, const std::string& tag, const Image& recto,
-                                    int texture_size, PageOnScreen* where, int* texture_h = nullptr) {
-  render::RendererOptions base;
+                                    int texture_size, PageOnScreen* where, int* texture_h = nullptr,
+                                    std::optional<view::CameraView> view = std::nullopt,
+                                    render::RendererOptions base = {}) {
   base.page_texture_size = texture_size;
-  BookOnScreen b(d, test::bookScene(kLeaves, kOpen), pages(tag, recto), /*reading_camera=*/true, base);
+  BookOnScreen b = view ? BookOnScreen(d, test::bookScene(kLeaves, kOpen), pages(tag, recto), *view, base)
+                        : BookOnScreen(d, test::bookScene(kLeaves, kOpen), pages(tag, recto), true, base);
   b.draw();
   b.draw();
   if (where) *where = locatePage(b);
@@ -259,6 +263,40 @@ TEST(SharpText, ReadingCameraAtRestMatchesTheAreaAverage) {
   std::printf("  anisotropy %.0f for the page in hand: at rest PSNR %.2f dB, SSIM %.4f\n", double(aniso), a.psnr, a.ssim);
   EXPECT_GT(aniso, 1.0f) << "the driver has no EXT_texture_filter_anisotropic";
   EXPECT_GT(a.psnr, kBoundDb);
+}
+
+// The portrait reader's default view (the page camera: one page across the screen's width)
+// magnifies the page most: textures sized for it (RendererOptions::camera_view, as folio sets
+// it), gray here (the test page is one-channel, so GL_LUMINANCE), must keep the text as sharp.
+TEST(SharpText, PageCameraOnAPortraitScreenAtRestMatchesTheAreaAverage) {
+  constexpr int kW = 480, kH = 640;
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, kW, kH);
+  const view::CameraView kView = view::CameraView::Page;
+  const view::PagePixels on = view::pageOnScreen(kView, kPageW, kPageH, kW, kH);
+  const Image source = testPage(int(std::ceil(on.width)), int(std::ceil(on.height)));
+  PageOnScreen page;
+  int tex_h = 0;
+  const auto white = restFrame(*d, "pwhite", flat(255), 0, nullptr, nullptr, kView);
+  const auto black = restFrame(*d, "pblack", flat(0), 0, nullptr, nullptr, kView);
+  const auto text = restFrame(*d, "ptext", source, 0, &page, &tex_h, kView);
+  ASSERT_LT(page.residual, 0.5f) << "the page at rest is not flat on screen";
+  ASSERT_LT(std::abs(page.map(0, 1)) + std::abs(page.map(1, 0)), 0.5f) << "the page is not axis-aligned";
+  const Score s = compare(page, source, text, white, black, kW, kH);
+  std::printf("page camera %dx%d: page %.1fx%.1f px on screen, source %dx%d, texture %d tall: "
+              "PSNR %.2f dB, SSIM %.4f over %ld px\n",
+              kW, kH, on.width, on.height, source.width, source.height, tex_h, s.psnr, s.ssim, s.pixels);
+  EXPECT_GE(tex_h, int(std::ceil(on.height)));
+  EXPECT_GT(s.pixels, long(0.8 * on.width * on.height) - 4 * long(on.width + on.height));
+  EXPECT_GT(s.psnr, kBoundDb);
+  EXPECT_GT(s.ssim, 0.99);
+  // Textures sized only for the spread and reading views (before the camera on screen counted):
+  // magnified at rest, which the measure must tell apart.
+  render::RendererOptions old;
+  old.camera_view = view::CameraView::Reading;
+  const auto magnified = restFrame(*d, "pmag", source, 0, nullptr, nullptr, kView, old);
+  const Score m = compare(page, source, magnified, white, black, kW, kH);
+  std::printf("  textures for the spread and reading views only: PSNR %.2f dB, SSIM %.4f\n", m.psnr, m.ssim);
+  EXPECT_LT(m.psnr, kBoundDb - 10.0);
 }
 
 }  // namespace

@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
+#include "image/image.h"
 #include "render/page_decoder.h"
 
 namespace folio::render {
@@ -22,13 +25,13 @@ struct Gate {
   std::vector<std::string> order;  // paths in the order they were decoded
 
   PageDecodeFn fn() {
-    return [this](const std::string& path, int w, int h, std::uint8_t* rgb) {
+    return [this](const std::string& path, int w, int h, int channels, std::uint8_t* rgb) {
       std::unique_lock<std::mutex> lock(m);
       cv.wait(lock, [this] { return allowed > 0; });
       --allowed;
       order.push_back(path);
       if (path == "bad") throw std::runtime_error("bad: not an image");
-      for (int i = 0; i < w * h * 3; ++i) rgb[i] = std::uint8_t(path.size());
+      for (int i = 0; i < w * h * channels; ++i) rgb[i] = std::uint8_t(path.size());
     };
   }
   void allow(int n) {
@@ -102,6 +105,35 @@ TEST(PageDecoder, WithoutAThreadRequestDecodes) {
   EXPECT_EQ(done[0].page, 7);
   EXPECT_EQ(d.pixels(done[0].buffer)[0], 3);
   EXPECT_FALSE(d.working());
+}
+
+// The image decoder's gray output (GL_LUMINANCE pages): a gray image keeps its values, colour
+// becomes Rec. 709 luma (white stays 255), alpha is composited over white paper.
+TEST(ImageDecoder, GrayOutputIsLumaOverWhite) {
+  const auto dir = std::filesystem::temp_directory_path() / "folio_decoder_gray";
+  std::filesystem::create_directories(dir);
+  const std::string g = (dir / "g.png").string(), c = (dir / "c.png").string(), a = (dir / "a.png").string();
+  writePng(g, Image{2, 1, 1, {0, 200}});
+  writePng(c, Image{4, 1, 3, {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255}});
+  writePng(a, Image{2, 1, 4, {0, 0, 0, 255, 0, 0, 0, 0}});  // opaque black, clear black
+  const PageDecodeFn decode = imageDecoder(0, 0, 0, 0, 0);
+  std::uint8_t out[4] = {};
+  decode(g, 2, 1, 1, out);
+  EXPECT_EQ(out[0], 0);
+  EXPECT_EQ(out[1], 200);
+  decode(c, 4, 1, 1, out);
+  EXPECT_EQ(out[0], 54);   // 0.2126 * 255
+  EXPECT_EQ(out[1], 182);  // 0.7152 * 255
+  EXPECT_EQ(out[2], 18);   // 0.0722 * 255
+  EXPECT_EQ(out[3], 255);
+  decode(a, 2, 1, 1, out);
+  EXPECT_EQ(out[0], 0);
+  EXPECT_EQ(out[1], 255);
+  std::uint8_t rgb[6] = {};
+  decode(a, 2, 1, 3, rgb);
+  EXPECT_EQ(rgb[0], 0);
+  EXPECT_EQ(rgb[3], 255);
+  EXPECT_EQ(rgb[5], 255);
 }
 
 }  // namespace

@@ -115,5 +115,51 @@ TEST(PageTextureExtent, CoversThePageOnScreen) {
   EXPECT_EQ(capped.height, 512);
 }
 
+// The camera on screen counts too: the portrait page view's page (the largest) is covered.
+TEST(PageTextureExtent, CoversTheCameraOnScreen) {
+  const view::PagePixels page = view::pageOnScreen(view::CameraView::Page, 0.148f, 0.210f, 1404, 1872);
+  const TextureExtent plain = pageTextureExtent(1404, 1872, 0.148, 0.210, true, 0, 4096);
+  const TextureExtent e = pageTextureExtent(1404, 1872, 0.148, 0.210, true, 0, 4096, view::CameraView::Page);
+  EXPECT_LT(plain.height, page.height);  // else this test proves nothing
+  EXPECT_GE(e.width, page.width);
+  EXPECT_GE(e.height, page.height);
+  const TextureExtent pot = pageTextureExtent(1404, 1872, 0.148, 0.210, false, 0, 4096, view::CameraView::Page);
+  EXPECT_GE(pot.height, 1024);  // 1579 px tall: the nearer power of two
+}
+
+TEST(TextureBudget, ScalesDownToFitKeepingTheAspect) {
+  const TextureExtent e{1220, 1579};
+  const long long rgb = 10 * mippedTextureBytes(e.width, e.height, 3);
+  EXPECT_EQ(mippedTextureBytes(4, 2, 1), 8 + 2 + 1);
+  // Within the budget: unchanged.
+  const TextureExtent same = fitTextureBudget(e, 10, 3, rgb, true);
+  EXPECT_EQ(same.width, e.width);
+  EXPECT_EQ(same.height, e.height);
+  // A third of it: as large as fits, the aspect kept within a texel.
+  const TextureExtent f = fitTextureBudget(e, 10, 3, rgb / 3, true);
+  EXPECT_LE(10 * mippedTextureBytes(f.width, f.height, 3), rgb / 3);
+  EXPECT_GT(10 * mippedTextureBytes(f.width, f.height + 2, 3), rgb / 3);
+  EXPECT_NEAR(double(f.width) / f.height, double(e.width) / e.height, 1.0 / f.height);
+  // Gray texels take a third: the same budget keeps the whole size.
+  const TextureExtent g = fitTextureBudget(e, 10, 1, rgb / 3 + 1, true);
+  EXPECT_EQ(g.height, e.height);
+  // Powers of two stay powers of two.
+  const TextureExtent p = fitTextureBudget({1024, 2048}, 10, 3, 40ll << 20, false);
+  EXPECT_EQ(p.width & (p.width - 1), 0);
+  EXPECT_EQ(p.height & (p.height - 1), 0);
+  EXPECT_LE(10 * mippedTextureBytes(p.width, p.height, 3), 40ll << 20);
+  EXPECT_EQ(p.height, 1024);
+}
+
+TEST(PageTexels, GrayOnlyWhenEveryPageImageIsOneChannel) {
+  using P = PageSource;
+  EXPECT_EQ(pageImageTexelBytes({P{"a", false, 8, 8, 1}, P{"b", false, 8, 8, 1}}), 1);
+  EXPECT_EQ(pageImageTexelBytes({P{"a", false, 8, 8, 1}, P{"b", false, 8, 8, 3}}), 3);
+  EXPECT_EQ(pageImageTexelBytes({P{"a", false, 8, 8, 1}, P{"b", false, 0, 0, 0}}), 3);  // unknown
+  // Blank paper by design and failed files show fixed textures: they do not count.
+  EXPECT_EQ(pageImageTexelBytes({P{"a", false, 8, 8, 1}, P{"", false}, P{"c", true, 8, 8, 3}}), 1);
+  EXPECT_EQ(pageImageTexelBytes({P{"", false}}), 3);
+}
+
 }  // namespace
 }  // namespace folio::render
