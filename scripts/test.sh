@@ -50,7 +50,10 @@
 #                               llvmpipe: 31 CPU-s under qemu-aarch64; the filtering it checks is
 #                               llvmpipe's, the same code on every architecture, and the sizing it
 #                               relies on runs on ARM as test_view's PagePixels and test_render's
-#                               PageTextureExtent). armhf runs what aarch64 runs but ARMHF_EXCLUDE
+#                               PageTextureExtent), GrayPages (four settled books: 20 CPU-s under
+#                               qemu-aarch64; GL_LUMINANCE sampling is llvmpipe's, the same code on
+#                               every architecture, and the gray decode and texel choice run on ARM
+#                               as test_render's ImageDecoder and PageTexels). armhf runs what aarch64 runs but ARMHF_EXCLUDE
 #                               (below).
 #                               qemu-arm needs a /proc/cpuinfo for the
 #                               emulated core or llvmpipe computes floor(x) == x: the armhf toolchain
@@ -92,7 +95,7 @@ AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-1}
 ARMHF_NEON=${ARMHF_NEON:-1}
 ARMHF_NEON_EXCLUDE=${ARMHF_NEON_EXCLUDE:-'^ClampedSheet\.'}
-CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|SharpText|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$|Reader\.JumpAcrossTheBookTurnsALeaf$)'}
+CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|SharpText|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$|Reader\.JumpAcrossTheBookTurnsALeaf$|GrayPages)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
 ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$|^Screens/PageOnScreen\.|^RightToLeft\.'}

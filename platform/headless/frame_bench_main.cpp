@@ -389,6 +389,7 @@ int run(int argc, char** argv) {
     ro.shadow_size = 0;
     ro.soft_cover = true;
     ro.decode_thread = mode.thread;
+    ro.camera_view = folio::view::defaultView(float(w) / float(h));  // as folio's textures
     display->beginFrame();
     folio::render::Renderer renderer(ro, mesh);
     folio::reader::ReaderOptions rdo;

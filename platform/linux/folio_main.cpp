@@ -269,6 +269,7 @@ int run(const Options& o) {
   ro.decode_thread = replay == nullptr;
   ro.shadow_size = 0;  // from the display
   ro.eink = o.eink != "off";
+  if (ro.eink) ro.page_channels = 1;  // every frame is gray: gray textures even for colour pages
   ro.soft_cover = folder.scene.cover.type == folio::book::CoverType::Soft;
   ro.warn = [](const std::string& line) { std::cerr << "folio: " << line << "\n"; };
   display->beginFrame();

@@ -85,7 +85,8 @@ Renderer::Renderer(const RendererOptions& options, const mesh::BookMesh& mesh) :
   // page on screen; else powers of two (ES 2.0 mipmaps). Gray when every page image is, then
   // within the memory budget.
   const bool npot = !options_.force_pot_textures && hasGlExtension("GL_OES_texture_npot");
-  page_texel_bytes_ = options_.gray_pages ? pageImageTexelBytes(options_.pages) : 3;
+  page_texel_bytes_ = options_.page_channels == 1 || options_.page_channels == 3 ? options_.page_channels
+                                                                                 : pageImageTexelBytes(options_.pages);
   const int slots = std::max(4, options_.cache_slots);
   TextureExtent ext = pageTextureExtent(options_.width, options_.height, options_.page_width,
                                         options_.page_height, npot, options_.page_texture_size,

@@ -59,8 +59,9 @@ struct RendererOptions {
                                         // a page at rest (pageTextureExtent)
   long long texture_budget = 48ll << 20;  // bytes, most the page slots may take (mip levels
                                         // included): larger textures are scaled down to fit
-  bool gray_pages = true;               // one-channel (GL_LUMINANCE) textures when every page
-                                        // image is one-channel: a third of the memory and upload
+  int page_channels = 0;                // page textures: 1 gray (GL_LUMINANCE: a third of the
+                                        // memory and uploads; colour pages by luma), 3 RGB, 0 gray
+                                        // when every page image is one-channel (pageImageTexelBytes)
   bool force_pot_textures = false;      // powers of two even where the driver has OES_texture_npot
   float anisotropy = 0.0f;              // the page in hand's most samples along its tilt, where the
                                         // driver has EXT_texture_filter_anisotropic; 1: none; 0:

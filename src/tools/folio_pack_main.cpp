@@ -10,6 +10,8 @@
 // on a portrait screen, the spread on a landscape one; view::pageOnScreen), or the size of the
 // renderer's page textures for it if larger (view::texturePageOnScreen), whichever side needs
 // more, at the first page's aspect; the line "pages rendered at ..." says what was chosen and why.
+// Pages are written gray (one channel) with --gray, or when they have no colour (colourless());
+// the summary line counts them.
 // Pages of another shape are fitted inside it on white. The page size in millimetres is the
 // PDF's own, or for images --height-mm (default 210) at the first image's aspect. Images are
 // taken in natural name order (page2 before page10). An odd page count leaves the last verso

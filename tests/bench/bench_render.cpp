@@ -5,7 +5,8 @@
 // e-ink partial-update area per frame (eink::UpdatePolicy, gray16 at rest).
 // FOLIO_BENCH_NO_SHADOWS=1 turns the shadow map off (to see what it costs); FOLIO_BENCH_ANISOTROPY=N
 // sets the page in hand's anisotropic filtering (1: none), FOLIO_BENCH_POT_TEXTURES=1 the
-// power-of-two page textures of a driver without OES_texture_npot.
+// power-of-two page textures of a driver without OES_texture_npot, FOLIO_BENCH_RGB_TEXTURES=1 RGB
+// page textures for the (gray) sample book.
 //   cmake --build build/host --target bench_render && build/host/tests/unit/headless/bench_render
 #include <GLES2/gl2.h>
 
@@ -61,8 +62,11 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
   o.page_height = folder.scene.book->height_mm * 1e-3;
   o.opacity = folder.scene.paper.opacity;
   for (const auto& p : folder.pages)
-    o.pages.push_back({p.path, p.state != folio::book::PageImage::State::Ok &&
-                                   p.state != folio::book::PageImage::State::Blank});
+    o.pages.push_back({p.path,
+                       p.state != folio::book::PageImage::State::Ok && p.state != folio::book::PageImage::State::Blank,
+                       p.width, p.height, p.channels});
+  o.camera_view = folio::view::defaultView(aspect);  // textures sized as folio sizes them
+  if (std::getenv("FOLIO_BENCH_RGB_TEXTURES")) o.page_channels = 3;
   o.eink = eink;
   o.soft_cover = folder.scene.cover.type == folio::book::CoverType::Soft;
   o.shadows = !std::getenv("FOLIO_BENCH_NO_SHADOWS");

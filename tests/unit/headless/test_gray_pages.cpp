@@ -42,7 +42,7 @@ struct Frames {
 
 Frames drawBook(platform::HeadlessDisplay& d, bool gray_textures) {
   render::RendererOptions o;
-  o.gray_pages = gray_textures;
+  o.page_channels = gray_textures ? 0 : 3;  // 0: gray, from the page images
   BookOnScreen b(d, test::bookScene(kLeaves, kOpen), grayPages(), /*reading_camera=*/false, o);
   Frames f;
   f.texel_bytes = b.renderer->pageTexelBytes();
@@ -82,6 +82,22 @@ TEST(GrayPages, LuminanceTexturesShowTheSamePictureInAThirdOfTheMemory) {
   EXPECT_LE(in_hand, 1);
   // The page in hand changed the picture (else the second comparison proves nothing).
   EXPECT_GT(largestDifference(gray.rest, gray.lifted), 20);
+}
+
+// Colour page images: RGB textures unless asked for gray (folio asks on an e-ink display, whose
+// every frame is gray).
+TEST(GrayPages, ColourPagesAreRgbUnlessGrayIsAskedFor) {
+  FOLIO_OPEN_DISPLAY_OR_SKIP(d, kW, kH);
+  auto texelBytes = [&](int channels) {
+    render::RendererOptions o;
+    o.page_channels = channels;
+    std::vector<render::PageSource> pages = test::makePages("gray_colour", kImages);
+    for (render::PageSource& p : pages) p.width = 37, p.height = 52, p.channels = 3;
+    BookOnScreen b(*d, test::bookScene(kLeaves, kOpen), std::move(pages), false, o);
+    return b.renderer->pageTexelBytes();
+  };
+  EXPECT_EQ(texelBytes(0), 3);
+  EXPECT_EQ(texelBytes(1), 1);
 }
 
 }  // namespace
