@@ -228,7 +228,9 @@ float Renderer::pageOffset(const view::Camera& camera) const {
   const float dist = std::max(camera.zNear() * 1.01f, camera.depth({0.0f, 0.0f, 0.5f * float(options_.page_height)}));
   const float n = camera.zNear(), f = camera.zFar();
   const float depth_per_m = n * f / ((f - n) * dist * dist);
-  return 0.4e-3f * depth_per_m * float(1 << std::clamp(depth_bits_, 8, 24));
+  // 20 um (the page lies on the block to within the collisions' micrometres), at least one
+  // depth unit (a 16-bit buffer resolves ~0.4 mm here: there the page wins ties by one unit).
+  return std::max(1.0f, 0.02e-3f * depth_per_m * float(1 << std::clamp(depth_bits_, 8, 24)));
 }
 
 // llvmpipe builds a shader variant (LLVM: seconds on a slow ARM core) at the first draw that uses
@@ -507,10 +509,11 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
   bindMeshAttributes(false);
 
-  // The page in the hand wins depth ties with a block top within 0.4 mm: right after it is
-  // lifted it lies on the block, and the two meshes can cross by a fraction of a millimetre
-  // near the binding (the block top and the page are offset from different node sets). The
-  // offset is that distance in window-depth units at the book's distance.
+  // The page in the hand wins depth ties with the block top it lies on (its underside is that
+  // surface: the collisions and the mesh use the same one, BlockSurface). The offset is 20 um in
+  // window-depth units at the book's distance (pageOffset); it once was 0.4 mm, which hid a
+  // block top that rose above the page near the binding (GrayPages' sibling test,
+  // PageInHand.LyingOnItsBlockShowsOnlyItself, checks nothing of the block shows through).
   const float page_offset = pageOffset(camera);
   bool set[shaders::kSceneMaterials] = {};
   int current = -1;
