@@ -512,7 +512,7 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
   // The page in the hand wins depth ties with the block top it lies on (its underside is that
   // surface: the collisions and the mesh use the same one, BlockSurface). The offset is 20 um in
   // window-depth units at the book's distance (pageOffset); it once was 0.4 mm, which hid a
-  // block top that rose above the page near the binding (GrayPages' sibling test,
+  // block top that rose above the page near the binding (tests/unit/headless/test_page_on_block.cpp,
   // PageInHand.LyingOnItsBlockShowsOnlyItself, checks nothing of the block shows through).
   const float page_offset = pageOffset(camera);
   bool set[shaders::kSceneMaterials] = {};
