@@ -252,7 +252,8 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
         tex{"texture bytes uploaded", {}}, vbytes{"vertex bytes uploaded", {}},
         shadow{"fragments, shadow pass", {}}, scene{"fragments, book pass", {}},
         post{"fragments, full-screen pass", {}}, total{"fragments, all passes", {}},
-        over{"overdraw (book + full-screen / screen px)", {}}, region{"region redrawn, px", {}};
+        over{"overdraw (book + full-screen / screen px)", {}}, region{"region redrawn, px", {}},
+        sampled{"texture bytes sampled (page images)", {}};
     long frames = 0;
     for (long f = 0; f < 4000; ++f, ++frames) {
       const double now = double(f) * fo.step_ms;
@@ -272,6 +273,7 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
         post.v.push_back(c.post.fragments);
         total.v.push_back(c.fragments());
         over.v.push_back(c.overdraw());
+        sampled.v.push_back(c.textureBytesSampled());
         region.v.push_back(double(c.scene.pixels));
       }
       if (source.finished() && now >= last && !loop.busy()) break;
@@ -298,7 +300,7 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
 
     std::printf("## %dx%d (%s): %ld frames, %zu drawn\n\n| per drawn frame | median | p99 | max |\n|---|---|---|---|\n",
                 w, h, display->rendererName().c_str(), frames, calls.v.size());
-    for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over})
+    for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over, &sampled})
       std::printf("| %s | %.6g | %.6g | %.6g |\n", s->name, median(s->v), percentile(s->v, 0.99),
                   *std::max_element(s->v.begin(), s->v.end()));
     // Each pass at the rate of the workload closest to its shader: the shadow pass writes depth
@@ -321,7 +323,7 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
                 scene_rate * 1e-6, kA53Factor, median(a53_ms), percentile(a53_ms, 0.99), a53_max);
     if (json) {
       std::printf("{\"size\": \"%dx%d\", \"frames\": %ld, \"drawn\": %zu", w, h, frames, calls.v.size());
-      for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over})
+      for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over, &sampled})
         std::printf(", \"%s\": [%.6g, %.6g, %.6g]", s->name, median(s->v), percentile(s->v, 0.99),
                     *std::max_element(s->v.begin(), s->v.end()));
       std::printf(", \"rest_view_fragments\": [%.6g, %.6g, %.6g]", full_frags, gl_raster, gl_passed);

@@ -54,7 +54,7 @@ double trianglePixels(const Eigen::Vector4f corners[3], int vw, int vh, const Re
 }
 
 void Renderer::count(const mesh::BookMesh& mesh, int first, int n, const Eigen::Matrix4f& vp, int vw,
-                     int vh, const Rect& clip, PassCost& cost) const {
+                     int vh, const Rect& clip, PassCost& cost, int page_texels) const {
   ++cost.draw_calls;
   cost.vertices += n;
   cost.triangles += n / 3;
@@ -72,6 +72,7 @@ void Renderer::count(const mesh::BookMesh& mesh, int first, int n, const Eigen::
     px += trianglePixels(c, vw, vh, clip);
   }
   cost.fragments += px;
+  cost.texture_bytes_sampled += px * page_texels * page_texel_bytes_;
 }
 
 }  // namespace folio::render

@@ -559,7 +559,7 @@ void Renderer::drawScene(const mesh::BookMesh& mesh, const view::Camera& camera,
     glDrawElements(GL_TRIANGLES, r.index_count, GL_UNSIGNED_SHORT, indexOffset(r.first_index));
     if (in_hand) glDisable(GL_POLYGON_OFFSET_FILL);
     count(mesh, r.first_index, r.index_count, camera.viewProjection(), options_.width,
-          options_.height, region, cost);
+          options_.height, region, cost, shaders::kPageImageFetches[m] * shaders::kTrilinearTexels);
   }
 }
 

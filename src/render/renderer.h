@@ -85,6 +85,11 @@ struct PassCost {
   double fragments = 0.0;    // pixels the pass's triangles cover (trianglePixels), depth-test
                              // rejects included: an upper bound on fragments shaded
   long long pixels = 0;      // of the pass's target inside its viewport and scissor
+  // Page-image bytes the fragments read (count_fragments only): fragments of the page
+  // materials x their texel fetches (shaders.h: kPageImageFetches, trilinear) x bytes per page
+  // texel. Like fragments, an upper bound (depth rejects included); anisotropic filtering (a
+  // GPU's page in hand) reads more, the shadow map, environment and e-ink copy are not counted.
+  double texture_bytes_sampled = 0.0;
 };
 
 struct FrameCost {
@@ -95,6 +100,9 @@ struct FrameCost {
   long long vertex_bytes_uploaded = 0;  // glBufferSubData since the last draw
   long long screen_pixels = 0;
   double fragments() const { return shadow.fragments + scene.fragments + post.fragments; }
+  double textureBytesSampled() const {
+    return shadow.texture_bytes_sampled + scene.texture_bytes_sampled + post.texture_bytes_sampled;
+  }
   // Fragments in screen-sized passes per screen pixel (the shadow pass has its own target).
   double overdraw() const {
     return screen_pixels > 0 ? (scene.fragments + post.fragments) / double(screen_pixels) : 0.0;
@@ -201,9 +209,10 @@ class Renderer {
   void drawShadowPass(const mesh::BookMesh& mesh, PassCost& cost);
   void drawScene(const mesh::BookMesh& mesh, const view::Camera& camera, const Rect& region,
                  PassCost& cost);
-  // One glDrawElements' share of the pass's cost (fragments through vp into the pass's target).
+  // One glDrawElements' share of the pass's cost (fragments through vp into the pass's target;
+  // page_texels: page-image texels each fragment reads).
   void count(const mesh::BookMesh& mesh, int first, int count, const Eigen::Matrix4f& vp, int vw,
-             int vh, const Rect& clip, PassCost& cost) const;
+             int vh, const Rect& clip, PassCost& cost, int page_texels = 0) const;
   void setFrameUniforms(int material, const view::Camera& camera);
   // Images shown this frame: the page's two sides, the blocks' tops, the travelling leaf's two,
   // then the blocks' top leaves' other sides (seen through them, show_through.h).
@@ -228,6 +237,7 @@ class Renderer {
   float shadow_bias_ = 0.002f;
   ShowThrough grip_{}, leaf_{}, block_{};  // the page in hand, the travelling leaf, a block's top
   int page_tex_w_ = 0, page_tex_h_ = 0;
+  int page_texel_bytes_ = 3;  // of a page texture's texel (RGB)
   float anisotropy_ = 1.0f;
   int missing_[kVisiblePages] = {};  // pages in view the last draw lacked (decode_thread)
   int missing_count_ = 0;

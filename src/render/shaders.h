@@ -10,6 +10,11 @@ extern const char* const kSceneVertex;    // world -> clip, light clip, normal, 
 // "#version 100" and "#define MATERIAL k" in front, k one of:
 enum SceneMaterial { kMaterialTranslucentPage = 0, kMaterialPage = 1, kMaterialStripes = 2, kMaterialPlain = 3 };
 inline constexpr int kSceneMaterials = 4;
+// Page images a fragment of each material reads (kSceneFragment, MATERIAL <= 1: this side's
+// albedo and the other side's print for show-through), and the texels one read filters: the page
+// textures are trilinear (texture_cache.cpp: GL_LINEAR_MIPMAP_LINEAR, 2x2 on two mip levels).
+inline constexpr int kPageImageFetches[kSceneMaterials] = {2, 2, 0, 0};
+inline constexpr int kTrilinearTexels = 8;
 extern const char* const kSceneFragment;
 extern const char* const kShadowVertex;
 extern const char* const kShadowFragment;  // FOLIO_PACKED_DEPTH: RGBA-packed depth, else nothing

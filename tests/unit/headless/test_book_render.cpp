@@ -466,9 +466,10 @@ TEST(RenderCost, CountsWhatTheMeshHandsTheRenderer) {
 
   // Pixel centres inside each triangle, summed (overdraw counted), through the camera's own
   // projection: the estimate is the covered area, so within ~1 % on triangles this size.
-  double centres = 0.0;
+  double centres = 0.0, page_centres = 0.0;  // page_centres: of the parts showing a page image
   const std::uint16_t* idx = b.mesh->indices();
-  for (const mesh::DrawRange& r : b.mesh->ranges())
+  for (const mesh::DrawRange& r : b.mesh->ranges()) {
+    const double before = centres;
     for (int t = r.first_index; t + 2 < r.first_index + r.index_count; t += 3) {
       Eigen::Vector2f s[3];
       for (int k = 0; k < 3; ++k) {
@@ -490,7 +491,16 @@ TEST(RenderCost, CountsWhatTheMeshHandsTheRenderer) {
           centres += (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
         }
     }
+    if (r.page >= 0) page_centres += centres - before;
+  }
   ASSERT_GT(centres, 0.05 * w * h);
+  // Texture bytes sampled: each page fragment reads this side's image and the other side's,
+  // trilinear (8 texels each), 3 bytes a texel; no other part reads a page image.
+  ASSERT_GT(page_centres, 0.02 * w * h);
+  ASSERT_LT(page_centres, 0.9 * centres);
+  EXPECT_NEAR(c.scene.texture_bytes_sampled, page_centres * 2 * 8 * 3, 0.02 * page_centres * 2 * 8 * 3);
+  EXPECT_EQ(c.shadow.texture_bytes_sampled, 0.0);
+  EXPECT_EQ(c.textureBytesSampled(), c.scene.texture_bytes_sampled);
   EXPECT_NEAR(c.scene.fragments, centres, 0.02 * centres);
   // And against the GL's own rasterization of the same triangles (read back, test build only).
   const double rasterized = test::glFragments(*d, *b.mesh, b.camera.viewProjection(), false);
@@ -540,6 +550,7 @@ TEST(RenderCost, CountsWhatTheMeshHandsTheRenderer) {
   const render::FrameStats p = plain.draw();
   EXPECT_GT(p.cost.scene.vertices, 0);
   EXPECT_EQ(p.cost.scene.fragments, 0.0);
+  EXPECT_EQ(p.cost.scene.texture_bytes_sampled, 0.0);
 }
 
 }  // namespace
