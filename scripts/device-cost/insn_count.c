@@ -6,7 +6,10 @@
  *
  *   qemu-aarch64 -L /usr/aarch64-linux-gnu -plugin ./insn_count.so,out=FILE PROGRAM ARGS
  *     FILE gets "insns N"; with ...,hot=1 also one line per block start address:
- *     "tb VADDR INSNS EXECUTIONS" (blocks retranslated at one address are summed).
+ *     "tb VADDR INSNS EXECUTIONS" (blocks retranslated at one address are summed);
+ *     with ...,mark=NUM the guest's system calls number NUM (none on Linux: they fail with
+ *     ENOSYS) are markers: each adds "mark A1 A2 INSNS", its first two arguments and the count
+ *     so far (the calling block counted whole: through the svc), in the order they ran.
  * Single-threaded guests only (the counters are not atomic). */
 #include <stdint.h>
 #include <stdio.h>
@@ -25,6 +28,10 @@ uint64_t qemu_plugin_tb_vaddr(const struct qemu_plugin_tb* tb);
 void qemu_plugin_register_vcpu_tb_exec_inline(struct qemu_plugin_tb* tb, enum qemu_plugin_op op, void* ptr,
                                               uint64_t imm);
 void qemu_plugin_register_atexit_cb(qemu_plugin_id_t id, qemu_plugin_udata_cb_t cb, void* userdata);
+typedef void (*qemu_plugin_vcpu_syscall_cb_t)(qemu_plugin_id_t id, unsigned int vcpu_index, int64_t num,
+                                              uint64_t a1, uint64_t a2, uint64_t a3, uint64_t a4, uint64_t a5,
+                                              uint64_t a6, uint64_t a7, uint64_t a8);
+void qemu_plugin_register_vcpu_syscall_cb(qemu_plugin_id_t id, qemu_plugin_vcpu_syscall_cb_t cb);
 
 __attribute__((visibility("default"))) int qemu_plugin_version = 1;
 
@@ -35,6 +42,11 @@ static int hot;
 struct block { uint64_t vaddr, n, count; };
 static struct block** blocks;
 static size_t nblocks, cap;
+/* mark=NUM: the markers seen, kept until exit (the output is written once) */
+static int64_t mark_num = -1;
+struct mark { uint64_t a1, a2, insns; };
+static struct mark* marks;
+static size_t nmarks, mark_cap;
 
 static void on_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
   (void)id;
@@ -54,6 +66,18 @@ static void on_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
   qemu_plugin_register_vcpu_tb_exec_inline(tb, QEMU_PLUGIN_INLINE_ADD_U64, &b->count, 1);
 }
 
+static void on_syscall(qemu_plugin_id_t id, unsigned int vcpu, int64_t num, uint64_t a1, uint64_t a2,
+                       uint64_t a3, uint64_t a4, uint64_t a5, uint64_t a6, uint64_t a7, uint64_t a8) {
+  (void)id, (void)vcpu, (void)a3, (void)a4, (void)a5, (void)a6, (void)a7, (void)a8;
+  if (num != mark_num) return;
+  if (nmarks == mark_cap) {
+    mark_cap = mark_cap ? mark_cap * 2 : 4096;
+    marks = realloc(marks, mark_cap * sizeof *marks);
+    if (!marks) abort();
+  }
+  marks[nmarks++] = (struct mark){a1, a2, total};
+}
+
 static void at_exit(qemu_plugin_id_t id, void* p) {
   (void)id;
   (void)p;
@@ -64,6 +88,9 @@ static void at_exit(qemu_plugin_id_t id, void* p) {
     if (blocks[i]->count)
       fprintf(f, "tb %llx %llu %llu\n", (unsigned long long)blocks[i]->vaddr, (unsigned long long)blocks[i]->n,
               (unsigned long long)blocks[i]->count);
+  for (size_t i = 0; i < nmarks; ++i)
+    fprintf(f, "mark %llu %llu %llu\n", (unsigned long long)marks[i].a1, (unsigned long long)marks[i].a2,
+            (unsigned long long)marks[i].insns);
   if (f != stderr) fclose(f);
 }
 
@@ -73,7 +100,9 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
   for (int i = 0; i < argc; ++i) {
     if (strncmp(argv[i], "out=", 4) == 0) out_path = argv[i] + 4;
     else if (strcmp(argv[i], "hot=1") == 0) hot = 1;
+    else if (strncmp(argv[i], "mark=", 5) == 0) mark_num = strtoll(argv[i] + 5, NULL, 0);
   }
+  if (mark_num >= 0) qemu_plugin_register_vcpu_syscall_cb(id, on_syscall);
   qemu_plugin_register_vcpu_tb_trans_cb(id, on_trans);
   qemu_plugin_register_atexit_cb(id, at_exit, NULL);
   return 0;
