@@ -14,6 +14,9 @@
 // once in --dir. Not a test: it prints figures.
 //   cmake --build build/host --target folio-frame-bench && build/host/folio-frame-bench
 //
+// --cpu-marks: the CPU work of each tour frame bracketed by markers, for
+// scripts/device-cost/render_cpu.sh (under qemu-user with the instruction-count plugin).
+//
 // --cost: the render cost of the tour instead (renderer's counting pass, FrameStats::cost) at
 // 1404x1872 and 1872x1404 (or --size), single-threaded llvmpipe (LP_NUM_THREADS=1), with the
 // fragment rate of llvmpipe on this machine and an estimate for a Cortex-A53 from it (--json: one
@@ -27,6 +30,9 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include "book/book_folder.h"
 #include "image/image.h"
@@ -215,6 +221,30 @@ FillRate measureFill(int w, int h) {
   return r;
 }
 
+// The renderer and reader of the --cost and --cpu-marks runs (counting pass on).
+folio::render::RendererOptions costRendererOptions(const folio::book::BookFolder& folder, int w, int h) {
+  const auto& book = *folder.scene.book;
+  folio::render::RendererOptions ro;
+  ro.width = w;
+  ro.height = h;
+  ro.page_width = float(book.width_mm * 1e-3);
+  ro.page_height = float(book.height_mm * 1e-3);
+  ro.opacity = folder.scene.paper.opacity;
+  for (const auto& p : folder.pages) ro.pages.push_back({p.path, false, p.width, p.height, p.channels});
+  ro.shadow_size = 0;
+  ro.soft_cover = true;
+  ro.count_fragments = true;
+  return ro;
+}
+
+folio::reader::ReaderOptions costReaderOptions(int w, int h) {
+  folio::reader::ReaderOptions rdo;
+  rdo.gestures.screen_width_px = w;
+  rdo.gestures.screen_height_px = h;
+  rdo.gestures.dpi = 300.0f * float(std::max(w, h)) / 1872.0f;
+  return rdo;
+}
+
 int runCost(const folio::book::BookFolder& folder, const std::vector<folio::input::TouchEvent>& script,
             const std::vector<std::pair<int, int>>& sizes, bool json) {
   std::printf("folio-frame-bench --cost: the tour on a %zu-page book, LP_NUM_THREADS=%s; per drawn frame\n"
@@ -223,26 +253,11 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
   for (const auto& [w, h] : sizes) {
     auto display = folio::platform::HeadlessDisplay::open(w, h);
     auto sim = folio::sim::createSimulation(folder.scene);
-    const auto& book = *folder.scene.book;
     const auto camera = folio::input::GestureDriver::defaultCamera(*sim, float(w) / float(h));
     folio::mesh::BookMesh mesh(*sim);
-    folio::render::RendererOptions ro;
-    ro.width = w;
-    ro.height = h;
-    ro.page_width = float(book.width_mm * 1e-3);
-    ro.page_height = float(book.height_mm * 1e-3);
-    ro.opacity = folder.scene.paper.opacity;
-    for (const auto& p : folder.pages) ro.pages.push_back({p.path, false, p.width, p.height, p.channels});
-    ro.shadow_size = 0;
-    ro.soft_cover = true;
-    ro.count_fragments = true;
     display->beginFrame();
-    folio::render::Renderer renderer(ro, mesh);
-    folio::reader::ReaderOptions rdo;
-    rdo.gestures.screen_width_px = w;
-    rdo.gestures.screen_height_px = h;
-    rdo.gestures.dpi = 300.0f * float(std::max(w, h)) / 1872.0f;
-    folio::reader::Reader reader(*sim, camera, rdo);
+    folio::render::Renderer renderer(costRendererOptions(folder, w, h), mesh);
+    folio::reader::Reader reader(*sim, camera, costReaderOptions(w, h));
     folio::reader::FrameLoopOptions fo;
     fo.step_ms = folder.scene.sim.dt * 1e3;
     folio::reader::FrameLoop loop(reader, *sim, mesh, renderer, *display, camera, fo);
@@ -337,15 +352,132 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
   return 0;
 }
 
+// --- --cpu-marks ---------------------------------------------------------------------------
+
+// Brackets work for scripts/device-cost/render_cpu.sh, which runs this under qemu-user with
+// insn_count.so,mark=0x4f00 (the number its plugin test uses): a system call no Linux has
+// (ENOSYS, nothing else) whose two arguments the plugin logs with the instruction count.
+constexpr long kMarkSyscall = 0x4f00;
+void mark(long code, long value = 0) { syscall(kMarkSyscall, code, value); }
+// Codes: 10 p begins phase p (value: the frame), 10 p + 1 ends it (kPrefetch: value = pages
+// uploaded); kFrameEnd closes a tour frame (value: 1 if it would be drawn).
+enum Phase { kCalibrate = 0, kMeshUpdate = 1, kUpload = 2, kDamage = 3, kPrefetch = 4,
+             kDrawShadowTiny = 5, kDrawTiny = 6, kDrawFull = 7, kShadowWarmUp = 8 };
+constexpr long kFrameEnd = 1000;
+
+// The tour as reader::FrameLoop::frame() runs it (one step a frame, colour, pages decoded in
+// the frame), each frame's mesh update, vertex upload, damage and (in frames with nothing to
+// draw) page prefetch between markers, but no draw: what a frame costs the CPU before the GPU
+// (or llvmpipe) gets it. llvmpipe's own work, each draw glFinish'd inside its markers (run with
+// LP_NUM_THREADS=0: rasterized on this thread): an 8x8-pixel region with the shadow pass in the
+// first four moving frames, and at rest the same region without it and the whole view, twice.
+// Prints the frames and those draws' counted fragments as one JSON line.
+int runMarks(const folio::book::BookFolder& folder, const std::vector<folio::input::TouchEvent>& script,
+             int w, int h) {
+  auto display = folio::platform::HeadlessDisplay::open(w, h);
+  auto sim = folio::sim::createSimulation(folder.scene);
+  const auto camera = folio::input::GestureDriver::defaultCamera(*sim, float(w) / float(h));
+  folio::mesh::BookMesh mesh(*sim);
+  display->beginFrame();
+  folio::render::Renderer renderer(costRendererOptions(folder, w, h), mesh);
+  folio::reader::Reader reader(*sim, camera, costReaderOptions(w, h));
+  // The first draw builds llvmpipe's shader variants (the shadow pass's too): not measured.
+  renderer.draw(mesh, camera, nullptr);
+  glFinish();
+  folio::input::ReplayTouchSource source(script);
+  const double last = source.lastEventMs(), step_ms = folder.scene.sim.dt * 1e3;
+  const int left_before = sim->leftLeaves();
+  std::vector<folio::input::TouchEvent> events(64);
+  mark(10 * kCalibrate);
+  mark(10 * kCalibrate + 1);
+  long frames = 0, drawn = 0;
+  const folio::Rect tiny{w / 2 - 4, h / 2 - 4, 8, 8};
+  int shadow_draws = 0;
+  double shadow_fragments = 0.0;
+  bool first = true, moved = false;
+  for (long f = 0; f < 4000; ++f) {
+    frames = f + 1;
+    const double now = double(f) * step_ms;
+    for (;;) {
+      const int n = source.read(now, events.data(), int(events.size()));
+      reader.input(events.data(), n);
+      if (n < int(events.size())) break;
+    }
+    reader.frame(now);
+    mesh.setTransit(reader.transitLeaf());
+    mark(10 * kMeshUpdate, f);
+    const bool changed = mesh.update(*sim);
+    mark(10 * kMeshUpdate + 1, f);
+    if (changed) {
+      display->beginFrame();
+      mark(10 * kUpload, f);
+      renderer.upload(mesh);
+      mark(10 * kUpload + 1, f);
+    }
+    mark(10 * kDamage, f);
+    const folio::Rect damage = first ? folio::Rect{0, 0, w, h} : renderer.damage(mesh, camera);
+    mark(10 * kDamage + 1, f);
+    const bool draw = first || !damage.empty();
+    // The shadow pass as the tour's moving frames redraw it: the first draws build variants
+    // (llvmpipe keys them on more than the program: here the first two did), the fourth is
+    // measured (phase kDrawShadowTiny; the others kShadowWarmUp).
+    if (draw && changed && shadow_draws < 4) {
+      const Phase p = shadow_draws == 3 ? kDrawShadowTiny : kShadowWarmUp;
+      mark(10 * p, f);
+      const folio::render::FrameStats st = renderer.draw(mesh, camera, &tiny);
+      glFinish();
+      mark(10 * p + 1, f);
+      shadow_fragments = st.cost.shadow.fragments;
+      shadow_draws += st.shadow_pass;
+    }
+    if (!draw) {
+      mark(10 * kPrefetch, f);
+      const int uploaded = renderer.prefetch(mesh, 1);
+      mark(10 * kPrefetch + 1, uploaded);
+    }
+    mark(kFrameEnd, draw);
+    drawn += draw;
+    first = false;
+    moved = changed;
+    if (source.finished() && now >= last && !moved && !reader.busy()) break;  // FrameLoop::busy()
+  }
+  display->beginFrame();
+  auto measured = [&](Phase p, const folio::Rect* region) {
+    mark(10 * p);
+    const folio::render::FrameStats st = renderer.draw(mesh, camera, region);
+    glFinish();
+    mark(10 * p + 1);
+    return st;
+  };
+  renderer.draw(mesh, camera, &tiny);  // the shadow pass the last move left stale: not measured
+  const folio::render::FrameStats b = measured(kDrawTiny, &tiny);
+  const folio::render::FrameStats c = measured(kDrawFull, nullptr);
+  // Again: a variant or a buffer made on first use would show as a difference.
+  const folio::render::FrameStats b2 = measured(kDrawTiny, &tiny);
+  const folio::render::FrameStats c2 = measured(kDrawFull, nullptr);
+  std::printf("{\"size\": \"%dx%d\", \"renderer\": \"%s\", \"frames\": %ld, \"drawn\": %ld, "
+              "\"left_leaves\": [%d, %d], \"page_uploads\": %lld, \"shadow_draws\": %d, "
+              "\"shadow_fragments\": %.6g, \"tiny_fragments\": [%.6g, %.6g], "
+              "\"full_fragments\": [%.6g, %.6g]}\n",
+              w, h, display->rendererName().c_str(), frames, drawn, left_before, sim->leftLeaves(),
+              renderer.cache().uploads(),
+              shadow_draws, shadow_fragments,
+              b.cost.scene.fragments, b2.cost.scene.fragments,
+              c.cost.scene.fragments, c2.cost.scene.fragments);
+  return shadow_draws == 4 && !b.shadow_pass && !c.shadow_pass && !c2.shadow_pass ? 0 : 1;
+}
+
 int run(int argc, char** argv) {
   std::string dir = "/tmp/folio-frame-bench-book", gesture = std::string(FOLIO_SOURCE_DIR) + "/assets/sample/tour.gesture";
   int w = 936, h = 702;
   std::string only;  // "frame" or "worker": one mode (each in a fresh process is the fair cold)
-  bool cost = false, json = false, sized = false;
+  bool cost = false, json = false, sized = false, marks = false, book_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--dir" && i + 1 < argc) dir = argv[++i];
     else if (a == "--cost") cost = true;
+    else if (a == "--cpu-marks") marks = true;
+    else if (a == "--book-only") book_only = true;
     else if (a == "--json") json = true;
     else if (a == "--gesture" && i + 1 < argc) gesture = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
@@ -353,13 +485,19 @@ int run(int argc, char** argv) {
       sized = true;
     } else {
       std::fprintf(stderr, "usage: folio-frame-bench [--dir DIR] [--gesture FILE] [--size WxH] "
-                           "[--only frame|worker | --cost [--json]]\n");
+                           "[--only frame|worker | --cost [--json] | --cpu-marks | --book-only]\n");
       return 2;
     }
   }
   ensureBook(dir);
+  if (book_only) return 0;  // (writing 400 PNGs under qemu-user takes long: make it natively)
   const folio::book::BookFolder folder = folio::book::loadBookFolder(dir);
   const auto script = folio::input::loadGestureFile(gesture);
+  if (marks) {
+    // One thread, rasterizing in this one: the plugin's counter is per process and not atomic.
+    setenv("LP_NUM_THREADS", "0", 0);
+    return runMarks(folder, script, sized ? w : 1404, sized ? h : 1872);
+  }
   if (cost) {
     // One llvmpipe thread: the rate per core that the A53 estimate scales (set before EGL starts).
     setenv("LP_NUM_THREADS", "1", 0);
