@@ -13,7 +13,9 @@
 # forward turn) for N and for 2N frames, every frame solved, and the difference of the two
 # counts divided by N is one solved step (start-up, scene set-up and exit cancel out).
 # Scenes: tests/data/bench_book.ini (11x8, the report's default) and the same book at 22x16.
-# Knobs: REPORT_DIR (default report), DEVICE_COST_N (default 40), DEVICE_COST_SKIP_X86=1.
+# Knobs: REPORT_DIR (default report), DEVICE_COST_N (default 40), DEVICE_COST_SKIP_X86=1,
+# DEVICE_COST_SKIP_RENDER=1 (not the render side: scripts/device-cost/render_cpu.sh, ~1.5 min,
+# whose table also goes into the README's Render cost section between its render-cpu markers).
 # The plugin's own test (a loop of known length): tests/device_cost/ (ctest -R insn_count, host build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -61,6 +63,13 @@ for arch in aarch64 armhf armhf-thumb; do
     || die "the plugin does not count exactly on $arch: $(cat $work/selfcheck-$arch.log)"
 done
 say "plugin self-check: exact on aarch64, armhf (ARM) and armhf (Thumb-2): $(grep -m1 iterations $work/selfcheck-aarch64.log)"
+
+# ---- the render side (issue 12 part 5): the tour's mesh update, upload, damage; llvmpipe ----------
+if [ "${DEVICE_COST_SKIP_RENDER:-0}" != 1 ]; then
+  say "render CPU: folio-frame-bench --cpu-marks under qemu-aarch64 (about 1.5 min)"
+  bash scripts/device-cost/render_cpu.sh $work > $work/render-cpu.log 2>&1 \
+    || die "scripts/device-cost/render_cpu.sh failed: see $work/render-cpu.log"
+fi
 
 # ---- scenes --------------------------------------------------------------------------------------
 scene_default=tests/data/bench_book.ini
@@ -216,6 +225,12 @@ md=$work/device-cost.md
   echo "- 22x16, armhf-neon on the A9 model: $(functions $work/armhf-neon-22x16.cpi.json)."
   echo
   echo "Limits: the instruction counts are exact for these builds and this window; the times are estimates. llvm-mca models issue, latencies and pipeline resources of an idealised core: no cache or TLB misses, no branch mispredictions, no fetch or decode stalls, no memory-system contention; each block is timed as if it ran back to back with itself, so dependencies across blocks are not seen; PC-relative instructions (branches, adr/adrp, literal loads) are replaced by a nop (one issue slot; \`mov r0, r0\` on the A9, whose LLVM model cannot schedule a nop), and a few instructions the A9 model cannot schedule (VFP load/store-multiple with writeback, push/vpop) by their single-register form or one ALU op; armhf's Thumb-2 code is timed as the same instructions in ARM state; the 5 % of instructions outside the modelled blocks (and in libc/libm) are assumed to run at the same CPI. So a real core is slower than these estimates by whatever its caches and branch predictor cost; the counts, not the times, are what to compare between builds."
+  if [ -f $work/render-cpu.md ] && [ "${DEVICE_COST_SKIP_RENDER:-0}" != 1 ]; then
+    echo
+    echo "Render side (issue 12 part 5; \`scripts/device-cost/render_cpu.sh\`): \`folio-frame-bench --cpu-marks\` of the release aarch64 build replays the page-turn tour (\`assets/sample/tour.gesture\`, 400-page book) at 1404x1872 under qemu-aarch64 -cpu cortex-a53 as the frame loop does, without drawing; each frame's mesh update, vertex upload and damage run between marker system calls (the plugin's \`mark=\`: the count at each, exact to the instruction, \`tests/device_cost/\`), the markers' own instructions taken off. llvmpipe (LP_NUM_THREADS=0, optimised JIT code): the whole view at rest minus an 8x8-pixel region, per fragment counted by the renderer; the shadow pass of a moving frame minus that region. A53 times: llvm-mca's CPI (\`scripts/device-cost/jit_cpi.py\`: the blocks run between each phase's markers, disassembled from the bytes the plugin saw, 95 % of their instructions) at 1.2 GHz."
+    echo
+    cat $work/render-cpu.md
+  fi
   echo "<!-- device-cost:end -->"
 } > $md
 
@@ -231,6 +246,15 @@ readme_md=$work/device-cost-readme.md
 } > $readme_md
 if [ "$out" = report ] && grep -q '<!-- device-cost-summary:begin -->' README.md; then
   awk -v f="$readme_md" '/<!-- device-cost-summary:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- device-cost-summary:end -->/ { skip = 0; next } !skip' \
+    README.md > README.md.new
+  mv README.md.new README.md
+fi
+
+# The render side's table into the README's Render cost section (between its own markers).
+if [ "$out" = report ] && [ -f $work/render-cpu.md ] && [ "${DEVICE_COST_SKIP_RENDER:-0}" != 1 ] \
+   && grep -q '<!-- render-cpu:begin -->' README.md; then
+  { echo "<!-- render-cpu:begin -->"; cat $work/render-cpu.md; echo "<!-- render-cpu:end -->"; } > $work/render-cpu-readme.md
+  awk -v f="$work/render-cpu-readme.md" '/<!-- render-cpu:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- render-cpu:end -->/ { skip = 0; next } !skip' \
     README.md > README.md.new
   mv README.md.new README.md
 fi

@@ -19,8 +19,8 @@
 //
 // --cost: the render cost of the tour instead (renderer's counting pass, FrameStats::cost) at
 // 1404x1872 and 1872x1404 (or --size), single-threaded llvmpipe (LP_NUM_THREADS=1), with the
-// fragment rate of llvmpipe on this machine and an estimate for a Cortex-A53 from it (--json: one
-// JSON object a size on stdout as well).
+// fragment rate of llvmpipe on this machine and an estimate for a Cortex-A53 from counts made
+// under qemu-aarch64 (A53Rates; --json: one JSON object a size on stdout as well).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -144,11 +144,18 @@ void print(const char* mode, const char* run, const Run& r) {
 
 // --- --cost ---------------------------------------------------------------------------------
 
-// This machine's llvmpipe -> a Cortex-A53 at 1.2 GHz, per core: an estimate, not a measurement.
-// 19x is what report/report.md gives for the same instructions of the simulation step (A53:
-// 4.46 M aarch64 instructions x CPI 2.05 (llvm-mca) / 1.2 GHz = 7.6 ms; this machine measured
-// 0.398 ms); llvmpipe's shaders run 8 floats wide here (AVX2) and 4 on NEON: x2.
-constexpr double kA53Factor = 19.1 * 2.0;
+// llvmpipe on a Cortex-A53 at 1.2 GHz, one core: nanoseconds per rasterized fragment of each
+// pass, from counts (scripts/device-cost/render_cpu.sh, 2026-12-18: aarch64 instructions per
+// fragment under qemu-aarch64 -cpu cortex-a53, the whole view at rest minus an 8x8 region, x
+// llvm-mca's A53 CPI of the blocks that ran, llvmpipe's JIT code included, / 1.2 GHz): shadow
+// pass 44.9 x 1.43, book pass 167.3 x 1.88. --a53-ns SHADOW,BOOK sets others.
+struct A53Rates {
+  double shadow_ns = 53.5, book_ns = 262.3;
+};
+// The full-screen pass (e-ink dither or copy; none in this bench's colour frames) is not counted
+// there: this machine's textured fill rate divided by 38.2 (the step's A53/x86 time ratio, 19.1,
+// x 2 for llvmpipe's 8-wide AVX2 against 4-wide NEON), the estimate the counts replaced.
+constexpr double kA53PostFactor = 19.1 * 2.0;
 
 struct Series {
   const char* name;
@@ -246,7 +253,7 @@ folio::reader::ReaderOptions costReaderOptions(int w, int h) {
 }
 
 int runCost(const folio::book::BookFolder& folder, const std::vector<folio::input::TouchEvent>& script,
-            const std::vector<std::pair<int, int>>& sizes, bool json) {
+            const std::vector<std::pair<int, int>>& sizes, bool json, const A53Rates& a53) {
   std::printf("folio-frame-bench --cost: the tour on a %zu-page book, LP_NUM_THREADS=%s; per drawn frame\n"
               "(fragments: projected area of every triangle drawn, the renderer's count_fragments)\n\n",
               folder.pages.size(), std::getenv("LP_NUM_THREADS"));
@@ -322,8 +329,8 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
     // only (the flat fill), the book pass its own measured rate, the full-screen pass one fetch.
     std::vector<double> a53_ms;
     for (std::size_t i = 0; i < total.v.size(); ++i)
-      a53_ms.push_back(kA53Factor * 1e3 *
-                       (shadow.v[i] / fill.flat + scene.v[i] / scene_rate + post.v[i] / fill.textured));
+      a53_ms.push_back(1e-6 * (shadow.v[i] * a53.shadow_ns + scene.v[i] * a53.book_ns) +
+                       kA53PostFactor * 1e3 * post.v[i] / fill.textured);
     const double a53_max = *std::max_element(a53_ms.begin(), a53_ms.end());
     std::printf("\nthe whole view at rest, book pass: estimate %.4g fragments, GL rasterized %.4g (read back), %.4g\n"
                 "(%.0f %%) of them pass the depth test in draw order.\n",
@@ -331,11 +338,12 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
     std::printf("page uploads during the tour: %lld (the renderer's texture cache, all frames)\n"
                 "llvmpipe here, 1 thread: full-screen triangle %.1f Mfragments/s flat, %.1f textured; the book's\n"
                 "whole view (no shadow pass) %.2f ms for %.3g fragments: %.1f Mfragments/s with its shaders.\n"
-                "Cortex-A53 @ 1.2 GHz, llvmpipe, estimate (these rates / %.1f, see kA53Factor; shadow pass at the\n"
-                "flat rate, book pass at its own, full-screen pass at the textured): a drawn tour frame's\n"
-                "fragments median %.1f ms, p99 %.1f ms, max %.1f ms on one core (at best /4 on four).\n\n",
+                "Cortex-A53 @ 1.2 GHz, llvmpipe, estimate from counts (shadow pass %.1f ns, book pass %.1f ns a\n"
+                "fragment: scripts/device-cost/render_cpu.sh; full-screen pass at the textured rate / %.1f): a drawn\n"
+                "tour frame's fragments median %.1f ms, p99 %.1f ms, max %.1f ms on one core (at best /4 on four).\n\n",
                 renderer.cache().uploads(), fill.flat * 1e-6, fill.textured * 1e-6, full_ms, full_frags,
-                scene_rate * 1e-6, kA53Factor, median(a53_ms), percentile(a53_ms, 0.99), a53_max);
+                scene_rate * 1e-6, a53.shadow_ns, a53.book_ns, kA53PostFactor, median(a53_ms),
+                percentile(a53_ms, 0.99), a53_max);
     if (json) {
       std::printf("{\"size\": \"%dx%d\", \"frames\": %ld, \"drawn\": %zu", w, h, frames, calls.v.size());
       for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over, &sampled})
@@ -343,9 +351,9 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
                     *std::max_element(s->v.begin(), s->v.end()));
       std::printf(", \"rest_view_fragments\": [%.6g, %.6g, %.6g]", full_frags, gl_raster, gl_passed);
       std::printf(", \"fill_flat_per_s\": %.4g, \"fill_textured_per_s\": %.4g, \"scene_fragments_per_s\": %.4g, "
-                  "\"a53_factor\": %.3g, \"a53_frame_ms\": [%.4g, %.4g, %.4g]}\n\n",
-                  fill.flat, fill.textured, scene_rate, kA53Factor, median(a53_ms), percentile(a53_ms, 0.99),
-                  a53_max);
+                  "\"a53_ns_per_fragment\": [%.4g, %.4g], \"a53_frame_ms\": [%.4g, %.4g, %.4g]}\n\n",
+                  fill.flat, fill.textured, scene_rate, a53.shadow_ns, a53.book_ns, median(a53_ms),
+                  percentile(a53_ms, 0.99), a53_max);
     }
     std::fflush(stdout);
   }
@@ -472,12 +480,16 @@ int run(int argc, char** argv) {
   int w = 936, h = 702;
   std::string only;  // "frame" or "worker": one mode (each in a fresh process is the fair cold)
   bool cost = false, json = false, sized = false, marks = false, book_only = false;
+  A53Rates a53;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--dir" && i + 1 < argc) dir = argv[++i];
     else if (a == "--cost") cost = true;
     else if (a == "--cpu-marks") marks = true;
     else if (a == "--book-only") book_only = true;
+    else if (a == "--a53-ns" && i + 1 < argc &&
+             std::sscanf(argv[++i], "%lf,%lf", &a53.shadow_ns, &a53.book_ns) == 2) {
+    }
     else if (a == "--json") json = true;
     else if (a == "--gesture" && i + 1 < argc) gesture = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
@@ -485,7 +497,7 @@ int run(int argc, char** argv) {
       sized = true;
     } else {
       std::fprintf(stderr, "usage: folio-frame-bench [--dir DIR] [--gesture FILE] [--size WxH] "
-                           "[--only frame|worker | --cost [--json] | --cpu-marks | --book-only]\n");
+                           "[--only frame|worker | --cost [--json] [--a53-ns SHADOW,BOOK] | --cpu-marks | --book-only]\n");
       return 2;
     }
   }
@@ -503,7 +515,7 @@ int run(int argc, char** argv) {
     setenv("LP_NUM_THREADS", "1", 0);
     const std::vector<std::pair<int, int>> sizes =
         sized ? std::vector<std::pair<int, int>>{{w, h}} : std::vector<std::pair<int, int>>{{1404, 1872}, {1872, 1404}};
-    return runCost(folder, script, sizes, json);
+    return runCost(folder, script, sizes, json, a53);
   }
   auto display = folio::platform::HeadlessDisplay::open(w, h);
   std::printf("folio-frame-bench: the tour (%s) on a %zu-page book (%dx%d px pages), %dx%d, %s\n\n",
