@@ -29,7 +29,7 @@ die() { echo "device-cost: ERROR: $*" >&2; exit 1; }
 
 # ---- packages (by Debian name) and commands ------------------------------------------------------
 scripts/install-deps.sh device >/dev/null || die "scripts/install-deps.sh device failed (llvm valgrind gcc python3 qemu-user ...)"
-for c in qemu-aarch64 qemu-arm llvm-mca llvm-objdump llvm-nm valgrind gcc python3 cmake; do
+for c in qemu-aarch64 qemu-arm llvm-mca llvm-mc llvm-objdump llvm-nm valgrind gcc python3 cmake; do
   command -v "$c" >/dev/null || die "missing command $c (scripts/install-deps.sh device)"
 done
 qemu_version=$(qemu-aarch64 --version | head -n 1)
