@@ -367,14 +367,15 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
 // (ENOSYS, nothing else) whose two arguments the plugin logs with the instruction count.
 constexpr long kMarkSyscall = 0x4f00;
 void mark(long code, long value = 0) { syscall(kMarkSyscall, code, value); }
-// Codes: 10 p begins phase p (value: the frame), 10 p + 1 ends it (kPrefetch: value = pages
-// uploaded); kFrameEnd closes a tour frame (value: 1 if it would be drawn).
+// Codes: 10 p begins phase p (value: the frame), 10 p + 1 ends it (kPrefetch, kPageUpload:
+// value = pages uploaded); kFrameEnd closes a tour frame (value: 1 if it would be drawn).
 enum Phase { kCalibrate = 0, kMeshUpdate = 1, kUpload = 2, kDamage = 3, kPrefetch = 4,
-             kDrawShadowTiny = 5, kDrawTiny = 6, kDrawFull = 7, kShadowWarmUp = 8 };
+             kDrawShadowTiny = 5, kDrawTiny = 6, kDrawFull = 7, kShadowWarmUp = 8, kPageUpload = 9 };
 constexpr long kFrameEnd = 1000;
 
-// The tour as reader::FrameLoop::frame() runs it (one step a frame, colour, pages decoded in
-// the frame), each frame's mesh update, vertex upload, damage and (in frames with nothing to
+// Before the tour, page uploads (renderers made with and without pages). Then the tour
+// as reader::FrameLoop::frame() runs it (one step a frame, colour, pages decoded in the frame),
+// each frame's mesh update, vertex upload, damage and (in frames with nothing to
 // draw) page prefetch between markers, but no draw: what a frame costs the CPU before the GPU
 // (or llvmpipe) gets it. llvmpipe's own work, each draw glFinish'd inside its markers (run with
 // LP_NUM_THREADS=0: rasterized on this thread): an 8x8-pixel region with the shadow pass in the
@@ -387,6 +388,19 @@ int runMarks(const folio::book::BookFolder& folder, const std::vector<folio::inp
   const auto camera = folio::input::GestureDriver::defaultCamera(*sim, float(w) / float(h));
   folio::mesh::BookMesh mesh(*sim);
   display->beginFrame();
+  mark(10 * kCalibrate);
+  mark(10 * kCalibrate + 1);
+  // Page uploads: a renderer's construction with the book's pages (it decodes and uploads those
+  // in view and ahead) and without any, each between markers (value: pages uploaded); the
+  // difference per page is one page's decode (PNG) + glTexImage2D + mipmaps. With pages twice:
+  // the first builds what llvmpipe makes on first use (mipmap generation's shaders).
+  for (const bool pages : {true, true, false}) {
+    folio::render::RendererOptions ro = costRendererOptions(folder, w, h);
+    if (!pages) ro.pages.clear();
+    mark(10 * kPageUpload);
+    const folio::render::Renderer r(ro, mesh);
+    mark(10 * kPageUpload + 1, r.cache().uploads());
+  }
   folio::render::Renderer renderer(costRendererOptions(folder, w, h), mesh);
   folio::reader::Reader reader(*sim, camera, costReaderOptions(w, h));
   // The first draw builds llvmpipe's shader variants (the shadow pass's too): not measured.
@@ -396,8 +410,6 @@ int runMarks(const folio::book::BookFolder& folder, const std::vector<folio::inp
   const double last = source.lastEventMs(), step_ms = folder.scene.sim.dt * 1e3;
   const int left_before = sim->leftLeaves();
   std::vector<folio::input::TouchEvent> events(64);
-  mark(10 * kCalibrate);
-  mark(10 * kCalibrate + 1);
   long frames = 0, drawn = 0;
   const folio::Rect tiny{w / 2 - 4, h / 2 - 4, 8, 8};
   int shadow_draws = 0;

@@ -8,7 +8,8 @@ frame_bench_main.cpp, runMarks): 10 p begins phase p, 10 p + 1 ends it; 1000 end
 every phase), 1 mesh update, 2 vertex upload, 3 damage, 4 prefetch in a frame with nothing to
 draw (end value: pages uploaded), 5 draw of an 8x8 region with the shadow pass (the fourth
 moving frame; 8: the same in the first three, which build llvmpipe variants), 6 the same at rest
-without it, 7 the whole view (6 and 7 twice).
+without it, 7 the whole view (6 and 7 twice); 9, before the tour: a renderer made with the
+book's pages (twice: the second is taken) and one without (end value: pages uploaded).
 
   render_cpu.py MARKS.txt RUN.json [--cpi CPI.jsonl] [--hz HZ] [--markdown]  ->  JSON on stdout
   (CPI.jsonl: jit_cpi.py's line per window, 10 mesh update, 20 upload, 30 damage, 50 shadow
@@ -54,7 +55,9 @@ def main():
         elif code % 10 == 1:
             p = code // 10
             n = insns - begin.pop(p) - overhead
-            if p <= 4:
+            if p == 9:
+                draws.setdefault(9, []).append((n, value))
+            elif p <= 4:
                 cur[p] = cur.get(p, 0) + n
                 if p == 4:
                     cur["pages"] = value
@@ -76,8 +79,13 @@ def main():
     out["total"] = stats([sum(f.get(p, 0) for p in names) for f in drawn])
     uploads = [f[4] for f in frames if f.get("pages", 0) > 0]
     idle = [f[4] for f in frames if 4 in f and f.get("pages", 0) == 0]
-    out["page_uploads"] = len(uploads)
+    out["page_uploads"] = len(uploads)  # in the tour's frames
     out["page_upload_insns"] = stats(uploads) if uploads else None  # decode + glTexImage2D + mipmaps
+    # One page's decode + upload: (renderer with N pages - renderer without) / N.
+    (first_p, _), (with_p, n_p), (without_p, _) = draws.pop(9)  # the first: llvmpipe's first use
+    out["page_upload_first_renderer_insns"] = first_p
+    out["page_upload_insns_each"] = (with_p - without_p) / n_p
+    out["page_uploads_measured"] = n_p
     out["prefetch_idle_insns"] = stats(idle) if idle else None
     # llvmpipe: the shadow pass = (tiny with it) - (tiny without, at rest); the book pass per fragment =
     # (whole view - tiny) / (their fragment difference), from the second (warm) pair.
@@ -131,6 +139,12 @@ def main():
         if "a53_ms" in out:
             tot += " (A53: %.2f ms, the medians' sum)" % sum(out["a53_ms"][k][0] for k in ("mesh_update", "upload", "damage"))
         print("| all three | %s |" % tot)
+        t = "%.1f M" % (out["page_upload_insns_each"] / 1e6)
+        if "90" in out.get("cpi", {}):
+            t += " (A53: %.0f ms, CPI %.2f)" % (out["page_upload_insns_each"] * out["cpi"]["90"] / a.hz * 1e3,
+                                                out["cpi"]["90"])
+        print("| one page texture: PNG decode + glTexImage2D + mipmaps (none in the tour's drawn frames; "
+              "%d at start-up: renderers made with them (twice) and without; CPI over all three) | %s |" % (out["page_uploads_measured"], t))
         lp = out["llvmpipe"]
         ns = lp.get("a53_ns_per_fragment", {})
         print("| llvmpipe, shadow pass: instructions per fragment | %.0f%s |" % (

@@ -26,10 +26,11 @@ build/host/folio-frame-bench --dir "$book" --book-only  # 400 PNGs: natively, on
 # -L /: the multiarch loader and libc, as the aarch64 toolchain's emulator (toolchains/aarch64.cmake).
 timeout -s KILL 3600 env LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true \
   qemu-aarch64 -cpu cortex-a53 -L / \
-  -plugin "$work/insn_count.so,out=$work/render-marks.txt,mark=0x4f00,hot=1,window=10:20:30:50:70" \
+  -plugin "$work/insn_count.so,out=$work/render-marks.txt,mark=0x4f00,hot=1,window=10:20:30:50:70:90" \
   build/aarch64/folio-frame-bench --dir "$book" --cpu-marks > "$work/render-marks.json"
-# CPI windows (render_cpu.py's phase codes x 10): mesh update, upload, damage, shadow pass, whole view.
-for w in 10 20 30 50 70; do
+# CPI windows (render_cpu.py's phase codes x 10): mesh update, upload, damage, shadow pass, whole
+# view, page uploads before the tour.
+for w in 10 20 30 50 70 90; do
   python3 scripts/device-cost/jit_cpi.py "$work/render-marks.txt" --window $w
 done > "$work/render-cpi.jsonl"
 args=("$work/render-marks.txt" "$work/render-marks.json" --cpi "$work/render-cpi.jsonl")
