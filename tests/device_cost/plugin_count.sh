@@ -6,7 +6,9 @@
 # scripts/device-cost.sh divides into one step, so it must be exact.
 # Markers (the plugin's mark=NUM): the N-iteration loop again between two system calls number
 # MARK (ENOSYS), arguments 1 and 2; the plugin's two "mark" lines must differ by exactly the
-# loop and the second marker's two instructions: 3 N + 3 (the counter is loaded after the first).
+# loop and the second marker's two instructions: 3 N + 3 (the counter is loaded after the first);
+# and with hot=1,window=1 the blocks it lists for that window (instructions x executions) must add
+# up to the same.
 set -euo pipefail
 plugin=$1 arch=$2 as=$3 ld=$4 qemu=$5
 N=${INSN_COUNT_N:-100000}
@@ -87,7 +89,7 @@ ASM
 }
 count() {  # count PROGRAM -> the plugin's total
   rm -f $1.txt
-  timeout -s KILL 60 "$qemu" -plugin "$plugin",out=$1.txt,mark=$MARK ./$1 || { echo "FAIL: $qemu -plugin ... $1 failed" >&2; exit 1; }
+  timeout -s KILL 60 "$qemu" -plugin "$plugin",out=$1.txt,mark=$MARK${2:-} ./$1 || { echo "FAIL: $qemu -plugin ... $1 failed" >&2; exit 1; }
   awk '/^insns / {print $2}' $1.txt
 }
 prog $N loop1
@@ -98,11 +100,13 @@ echo "$arch: $N iterations: $c1 instructions (expected $((3 * N + 4))); $((2 * N
 echo "$arch: difference $((c2 - c1)) (expected $((3 * N)))"
 [ "$c1" = $((3 * N + 4)) ] && [ "$c2" = $((6 * N + 4)) ] || { echo "FAIL: the plugin's count is not exact" >&2; exit 1; }
 prog $N marked marked
-count marked >/dev/null
+count marked ,hot=1,window=1 >/dev/null
 m=$(awk '$1 == "mark" {printf "%s:%s:%s ", $2, $3, $4}' marked.txt)
+w=$(awk '$1 == "wtb" && $2 == 1 {s += $4 * $5} END {print s + 0}' marked.txt)
 m1=$(awk '$1 == "mark" && $2 == 1 {print $4}' marked.txt)
 m2=$(awk '$1 == "mark" && $2 == 2 {print $4}' marked.txt)
-echo "$arch: markers $m(between them $((m2 - m1)), expected $((3 * N + 3)))"
+echo "$arch: markers $m(between them $((m2 - m1)), expected $((3 * N + 3))); window's blocks: $w"
 [ "$(grep -c '^mark ' marked.txt)" = 2 ] && [ $((m2 - m1)) = $((3 * N + 3)) ] \
   || { echo "FAIL: the markers do not bracket the loop exactly" >&2; exit 1; }
+[ "$w" = $((3 * N + 3)) ] || { echo "FAIL: the window's blocks do not add up to the markers' difference" >&2; exit 1; }
 echo PASS
