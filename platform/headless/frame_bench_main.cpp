@@ -14,10 +14,13 @@
 // once in --dir. Not a test: it prints figures.
 //   cmake --build build/host --target folio-frame-bench && build/host/folio-frame-bench
 //
+// --cpu-marks: the CPU work of each tour frame bracketed by markers, for
+// scripts/device-cost/render_cpu.sh (under qemu-user with the instruction-count plugin).
+//
 // --cost: the render cost of the tour instead (renderer's counting pass, FrameStats::cost) at
 // 1404x1872 and 1872x1404 (or --size), single-threaded llvmpipe (LP_NUM_THREADS=1), with the
-// fragment rate of llvmpipe on this machine and an estimate for a Cortex-A53 from it (--json: one
-// JSON object a size on stdout as well).
+// fragment rate of llvmpipe on this machine and an estimate for a Cortex-A53 from counts made
+// under qemu-aarch64 (A53Rates; --json: one JSON object a size on stdout as well).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,6 +30,9 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include "book/book_folder.h"
 #include "image/image.h"
@@ -138,11 +144,18 @@ void print(const char* mode, const char* run, const Run& r) {
 
 // --- --cost ---------------------------------------------------------------------------------
 
-// This machine's llvmpipe -> a Cortex-A53 at 1.2 GHz, per core: an estimate, not a measurement.
-// 19x is what report/report.md gives for the same instructions of the simulation step (A53:
-// 4.46 M aarch64 instructions x CPI 2.05 (llvm-mca) / 1.2 GHz = 7.6 ms; this machine measured
-// 0.398 ms); llvmpipe's shaders run 8 floats wide here (AVX2) and 4 on NEON: x2.
-constexpr double kA53Factor = 19.1 * 2.0;
+// llvmpipe on a Cortex-A53 at 1.2 GHz, one core: nanoseconds per rasterized fragment of each
+// pass, from counts (scripts/device-cost/render_cpu.sh, 2026-12-18: aarch64 instructions per
+// fragment under qemu-aarch64 -cpu cortex-a53, the whole view at rest minus an 8x8 region, x
+// llvm-mca's A53 CPI of the blocks that ran, llvmpipe's JIT code included, / 1.2 GHz): shadow
+// pass 44.9 x 1.43, book pass 167.3 x 1.88. --a53-ns SHADOW,BOOK sets others.
+struct A53Rates {
+  double shadow_ns = 53.5, book_ns = 262.3;
+};
+// The full-screen pass (e-ink dither or copy; none in this bench's colour frames) is not counted
+// there: this machine's textured fill rate divided by 38.2 (the step's A53/x86 time ratio, 19.1,
+// x 2 for llvmpipe's 8-wide AVX2 against 4-wide NEON), the estimate the counts replaced.
+constexpr double kA53PostFactor = 19.1 * 2.0;
 
 struct Series {
   const char* name;
@@ -215,35 +228,44 @@ FillRate measureFill(int w, int h) {
   return r;
 }
 
+// The renderer and reader of the --cost and --cpu-marks runs (counting pass on).
+folio::render::RendererOptions costRendererOptions(const folio::book::BookFolder& folder, int w, int h) {
+  const auto& book = *folder.scene.book;
+  folio::render::RendererOptions ro;
+  ro.width = w;
+  ro.height = h;
+  ro.page_width = float(book.width_mm * 1e-3);
+  ro.page_height = float(book.height_mm * 1e-3);
+  ro.opacity = folder.scene.paper.opacity;
+  for (const auto& p : folder.pages) ro.pages.push_back({p.path, false, p.width, p.height, p.channels});
+  ro.shadow_size = 0;
+  ro.soft_cover = true;
+  ro.count_fragments = true;
+  ro.camera_view = folio::view::defaultView(float(w) / float(h));  // as folio's textures
+  return ro;
+}
+
+folio::reader::ReaderOptions costReaderOptions(int w, int h) {
+  folio::reader::ReaderOptions rdo;
+  rdo.gestures.screen_width_px = w;
+  rdo.gestures.screen_height_px = h;
+  rdo.gestures.dpi = 300.0f * float(std::max(w, h)) / 1872.0f;
+  return rdo;
+}
+
 int runCost(const folio::book::BookFolder& folder, const std::vector<folio::input::TouchEvent>& script,
-            const std::vector<std::pair<int, int>>& sizes, bool json) {
+            const std::vector<std::pair<int, int>>& sizes, bool json, const A53Rates& a53) {
   std::printf("folio-frame-bench --cost: the tour on a %zu-page book, LP_NUM_THREADS=%s; per drawn frame\n"
               "(fragments: projected area of every triangle drawn, the renderer's count_fragments)\n\n",
               folder.pages.size(), std::getenv("LP_NUM_THREADS"));
   for (const auto& [w, h] : sizes) {
     auto display = folio::platform::HeadlessDisplay::open(w, h);
     auto sim = folio::sim::createSimulation(folder.scene);
-    const auto& book = *folder.scene.book;
     const auto camera = folio::input::GestureDriver::defaultCamera(*sim, float(w) / float(h));
     folio::mesh::BookMesh mesh(*sim);
-    folio::render::RendererOptions ro;
-    ro.width = w;
-    ro.height = h;
-    ro.page_width = float(book.width_mm * 1e-3);
-    ro.page_height = float(book.height_mm * 1e-3);
-    ro.opacity = folder.scene.paper.opacity;
-    for (const auto& p : folder.pages) ro.pages.push_back({p.path, false, p.width, p.height, p.channels});
-    ro.shadow_size = 0;
-    ro.soft_cover = true;
-    ro.count_fragments = true;
-    ro.camera_view = folio::view::defaultView(float(w) / float(h));  // as folio's textures
     display->beginFrame();
-    folio::render::Renderer renderer(ro, mesh);
-    folio::reader::ReaderOptions rdo;
-    rdo.gestures.screen_width_px = w;
-    rdo.gestures.screen_height_px = h;
-    rdo.gestures.dpi = 300.0f * float(std::max(w, h)) / 1872.0f;
-    folio::reader::Reader reader(*sim, camera, rdo);
+    folio::render::Renderer renderer(costRendererOptions(folder, w, h), mesh);
+    folio::reader::Reader reader(*sim, camera, costReaderOptions(w, h));
     folio::reader::FrameLoopOptions fo;
     fo.step_ms = folder.scene.sim.dt * 1e3;
     folio::reader::FrameLoop loop(reader, *sim, mesh, renderer, *display, camera, fo);
@@ -253,7 +275,8 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
         tex{"texture bytes uploaded", {}}, vbytes{"vertex bytes uploaded", {}},
         shadow{"fragments, shadow pass", {}}, scene{"fragments, book pass", {}},
         post{"fragments, full-screen pass", {}}, total{"fragments, all passes", {}},
-        over{"overdraw (book + full-screen / screen px)", {}}, region{"region redrawn, px", {}};
+        over{"overdraw (book + full-screen / screen px)", {}}, region{"region redrawn, px", {}},
+        sampled{"texture bytes sampled (page images)", {}};
     long frames = 0;
     for (long f = 0; f < 4000; ++f, ++frames) {
       const double now = double(f) * fo.step_ms;
@@ -273,6 +296,7 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
         post.v.push_back(c.post.fragments);
         total.v.push_back(c.fragments());
         over.v.push_back(c.overdraw());
+        sampled.v.push_back(c.textureBytesSampled());
         region.v.push_back(double(c.scene.pixels));
       }
       if (source.finished() && now >= last && !loop.busy()) break;
@@ -299,15 +323,15 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
 
     std::printf("## %dx%d (%s): %ld frames, %zu drawn\n\n| per drawn frame | median | p99 | max |\n|---|---|---|---|\n",
                 w, h, display->rendererName().c_str(), frames, calls.v.size());
-    for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over})
+    for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over, &sampled})
       std::printf("| %s | %.6g | %.6g | %.6g |\n", s->name, median(s->v), percentile(s->v, 0.99),
                   *std::max_element(s->v.begin(), s->v.end()));
     // Each pass at the rate of the workload closest to its shader: the shadow pass writes depth
     // only (the flat fill), the book pass its own measured rate, the full-screen pass one fetch.
     std::vector<double> a53_ms;
     for (std::size_t i = 0; i < total.v.size(); ++i)
-      a53_ms.push_back(kA53Factor * 1e3 *
-                       (shadow.v[i] / fill.flat + scene.v[i] / scene_rate + post.v[i] / fill.textured));
+      a53_ms.push_back(1e-6 * (shadow.v[i] * a53.shadow_ns + scene.v[i] * a53.book_ns) +
+                       kA53PostFactor * 1e3 * post.v[i] / fill.textured);
     const double a53_max = *std::max_element(a53_ms.begin(), a53_ms.end());
     std::printf("\nthe whole view at rest, book pass: estimate %.4g fragments, GL rasterized %.4g (read back), %.4g\n"
                 "(%.0f %%) of them pass the depth test in draw order.\n",
@@ -315,36 +339,170 @@ int runCost(const folio::book::BookFolder& folder, const std::vector<folio::inpu
     std::printf("page uploads during the tour: %lld (the renderer's texture cache, all frames)\n"
                 "llvmpipe here, 1 thread: full-screen triangle %.1f Mfragments/s flat, %.1f textured; the book's\n"
                 "whole view (no shadow pass) %.2f ms for %.3g fragments: %.1f Mfragments/s with its shaders.\n"
-                "Cortex-A53 @ 1.2 GHz, llvmpipe, estimate (these rates / %.1f, see kA53Factor; shadow pass at the\n"
-                "flat rate, book pass at its own, full-screen pass at the textured): a drawn tour frame's\n"
-                "fragments median %.1f ms, p99 %.1f ms, max %.1f ms on one core (at best /4 on four).\n\n",
+                "Cortex-A53 @ 1.2 GHz, llvmpipe, estimate from counts (shadow pass %.1f ns, book pass %.1f ns a\n"
+                "fragment: scripts/device-cost/render_cpu.sh; full-screen pass at the textured rate / %.1f): a drawn\n"
+                "tour frame's fragments median %.1f ms, p99 %.1f ms, max %.1f ms on one core (at best /4 on four).\n\n",
                 renderer.cache().uploads(), fill.flat * 1e-6, fill.textured * 1e-6, full_ms, full_frags,
-                scene_rate * 1e-6, kA53Factor, median(a53_ms), percentile(a53_ms, 0.99), a53_max);
+                scene_rate * 1e-6, a53.shadow_ns, a53.book_ns, kA53PostFactor, median(a53_ms),
+                percentile(a53_ms, 0.99), a53_max);
     if (json) {
       std::printf("{\"size\": \"%dx%d\", \"frames\": %ld, \"drawn\": %zu", w, h, frames, calls.v.size());
-      for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over})
+      for (const Series* s : {&calls, &verts, &tris, &tex, &vbytes, &region, &shadow, &scene, &post, &total, &over, &sampled})
         std::printf(", \"%s\": [%.6g, %.6g, %.6g]", s->name, median(s->v), percentile(s->v, 0.99),
                     *std::max_element(s->v.begin(), s->v.end()));
       std::printf(", \"rest_view_fragments\": [%.6g, %.6g, %.6g]", full_frags, gl_raster, gl_passed);
       std::printf(", \"fill_flat_per_s\": %.4g, \"fill_textured_per_s\": %.4g, \"scene_fragments_per_s\": %.4g, "
-                  "\"a53_factor\": %.3g, \"a53_frame_ms\": [%.4g, %.4g, %.4g]}\n\n",
-                  fill.flat, fill.textured, scene_rate, kA53Factor, median(a53_ms), percentile(a53_ms, 0.99),
-                  a53_max);
+                  "\"a53_ns_per_fragment\": [%.4g, %.4g], \"a53_frame_ms\": [%.4g, %.4g, %.4g]}\n\n",
+                  fill.flat, fill.textured, scene_rate, a53.shadow_ns, a53.book_ns, median(a53_ms),
+                  percentile(a53_ms, 0.99), a53_max);
     }
     std::fflush(stdout);
   }
   return 0;
 }
 
+// --- --cpu-marks ---------------------------------------------------------------------------
+
+// Brackets work for scripts/device-cost/render_cpu.sh, which runs this under qemu-user with
+// insn_count.so,mark=0x4f00 (the number its plugin test uses): a system call no Linux has
+// (ENOSYS, nothing else) whose two arguments the plugin logs with the instruction count.
+constexpr long kMarkSyscall = 0x4f00;
+void mark(long code, long value = 0) { syscall(kMarkSyscall, code, value); }
+// Codes: 10 p begins phase p (value: the frame), 10 p + 1 ends it (kPrefetch, kPageUpload:
+// value = pages uploaded); kFrameEnd closes a tour frame (value: 1 if it would be drawn).
+enum Phase { kCalibrate = 0, kMeshUpdate = 1, kUpload = 2, kDamage = 3, kPrefetch = 4,
+             kDrawShadowTiny = 5, kDrawTiny = 6, kDrawFull = 7, kShadowWarmUp = 8, kPageUpload = 9 };
+constexpr long kFrameEnd = 1000;
+
+// Before the tour, page uploads (renderers made with and without pages). Then the tour
+// as reader::FrameLoop::frame() runs it (one step a frame, colour, pages decoded in the frame),
+// each frame's mesh update, vertex upload, damage and (in frames with nothing to
+// draw) page prefetch between markers, but no draw: what a frame costs the CPU before the GPU
+// (or llvmpipe) gets it. llvmpipe's own work, each draw glFinish'd inside its markers (run with
+// LP_NUM_THREADS=0: rasterized on this thread): an 8x8-pixel region with the shadow pass in the
+// first four moving frames, and at rest the same region without it and the whole view, twice.
+// Prints the frames and those draws' counted fragments as one JSON line.
+int runMarks(const folio::book::BookFolder& folder, const std::vector<folio::input::TouchEvent>& script,
+             int w, int h) {
+  auto display = folio::platform::HeadlessDisplay::open(w, h);
+  auto sim = folio::sim::createSimulation(folder.scene);
+  const auto camera = folio::input::GestureDriver::defaultCamera(*sim, float(w) / float(h));
+  folio::mesh::BookMesh mesh(*sim);
+  display->beginFrame();
+  mark(10 * kCalibrate);
+  mark(10 * kCalibrate + 1);
+  // Page uploads: a renderer's construction with the book's pages (it decodes and uploads those
+  // in view and ahead) and without any, each between markers (value: pages uploaded); the
+  // difference per page is one page's decode (PNG) + glTexImage2D + mipmaps. With pages twice:
+  // the first builds what llvmpipe makes on first use (mipmap generation's shaders).
+  for (const bool pages : {true, true, false}) {
+    folio::render::RendererOptions ro = costRendererOptions(folder, w, h);
+    if (!pages) ro.pages.clear();
+    mark(10 * kPageUpload);
+    const folio::render::Renderer r(ro, mesh);
+    mark(10 * kPageUpload + 1, r.cache().uploads());
+  }
+  folio::render::Renderer renderer(costRendererOptions(folder, w, h), mesh);
+  folio::reader::Reader reader(*sim, camera, costReaderOptions(w, h));
+  // The first draw builds llvmpipe's shader variants (the shadow pass's too): not measured.
+  renderer.draw(mesh, camera, nullptr);
+  glFinish();
+  folio::input::ReplayTouchSource source(script);
+  const double last = source.lastEventMs(), step_ms = folder.scene.sim.dt * 1e3;
+  const int left_before = sim->leftLeaves();
+  std::vector<folio::input::TouchEvent> events(64);
+  long frames = 0, drawn = 0;
+  const folio::Rect tiny{w / 2 - 4, h / 2 - 4, 8, 8};
+  int shadow_draws = 0;
+  double shadow_fragments = 0.0;
+  bool first = true, moved = false;
+  for (long f = 0; f < 4000; ++f) {
+    frames = f + 1;
+    const double now = double(f) * step_ms;
+    for (;;) {
+      const int n = source.read(now, events.data(), int(events.size()));
+      reader.input(events.data(), n);
+      if (n < int(events.size())) break;
+    }
+    reader.frame(now);
+    mesh.setTransit(reader.transitLeaf());
+    mark(10 * kMeshUpdate, f);
+    const bool changed = mesh.update(*sim);
+    mark(10 * kMeshUpdate + 1, f);
+    if (changed) {
+      display->beginFrame();
+      mark(10 * kUpload, f);
+      renderer.upload(mesh);
+      mark(10 * kUpload + 1, f);
+    }
+    mark(10 * kDamage, f);
+    const folio::Rect damage = first ? folio::Rect{0, 0, w, h} : renderer.damage(mesh, camera);
+    mark(10 * kDamage + 1, f);
+    const bool draw = first || !damage.empty();
+    // The shadow pass as the tour's moving frames redraw it: the first draws build variants
+    // (llvmpipe keys them on more than the program: here the first two did), the fourth is
+    // measured (phase kDrawShadowTiny; the others kShadowWarmUp).
+    if (draw && changed && shadow_draws < 4) {
+      const Phase p = shadow_draws == 3 ? kDrawShadowTiny : kShadowWarmUp;
+      mark(10 * p, f);
+      const folio::render::FrameStats st = renderer.draw(mesh, camera, &tiny);
+      glFinish();
+      mark(10 * p + 1, f);
+      shadow_fragments = st.cost.shadow.fragments;
+      shadow_draws += st.shadow_pass;
+    }
+    if (!draw) {
+      mark(10 * kPrefetch, f);
+      const int uploaded = renderer.prefetch(mesh, 1);
+      mark(10 * kPrefetch + 1, uploaded);
+    }
+    mark(kFrameEnd, draw);
+    drawn += draw;
+    first = false;
+    moved = changed;
+    if (source.finished() && now >= last && !moved && !reader.busy()) break;  // FrameLoop::busy()
+  }
+  display->beginFrame();
+  auto measured = [&](Phase p, const folio::Rect* region) {
+    mark(10 * p);
+    const folio::render::FrameStats st = renderer.draw(mesh, camera, region);
+    glFinish();
+    mark(10 * p + 1);
+    return st;
+  };
+  renderer.draw(mesh, camera, &tiny);  // the shadow pass the last move left stale: not measured
+  const folio::render::FrameStats b = measured(kDrawTiny, &tiny);
+  const folio::render::FrameStats c = measured(kDrawFull, nullptr);
+  // Again: a variant or a buffer made on first use would show as a difference.
+  const folio::render::FrameStats b2 = measured(kDrawTiny, &tiny);
+  const folio::render::FrameStats c2 = measured(kDrawFull, nullptr);
+  std::printf("{\"size\": \"%dx%d\", \"renderer\": \"%s\", \"frames\": %ld, \"drawn\": %ld, "
+              "\"left_leaves\": [%d, %d], \"page_uploads\": %lld, \"shadow_draws\": %d, "
+              "\"shadow_fragments\": %.6g, \"tiny_fragments\": [%.6g, %.6g], "
+              "\"full_fragments\": [%.6g, %.6g]}\n",
+              w, h, display->rendererName().c_str(), frames, drawn, left_before, sim->leftLeaves(),
+              renderer.cache().uploads(),
+              shadow_draws, shadow_fragments,
+              b.cost.scene.fragments, b2.cost.scene.fragments,
+              c.cost.scene.fragments, c2.cost.scene.fragments);
+  return shadow_draws == 4 && !b.shadow_pass && !c.shadow_pass && !c2.shadow_pass ? 0 : 1;
+}
+
 int run(int argc, char** argv) {
   std::string dir = "/tmp/folio-frame-bench-book", gesture = std::string(FOLIO_SOURCE_DIR) + "/assets/sample/tour.gesture";
   int w = 936, h = 702;
   std::string only;  // "frame" or "worker": one mode (each in a fresh process is the fair cold)
-  bool cost = false, json = false, sized = false;
+  bool cost = false, json = false, sized = false, marks = false, book_only = false;
+  A53Rates a53;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--dir" && i + 1 < argc) dir = argv[++i];
     else if (a == "--cost") cost = true;
+    else if (a == "--cpu-marks") marks = true;
+    else if (a == "--book-only") book_only = true;
+    else if (a == "--a53-ns" && i + 1 < argc &&
+             std::sscanf(argv[++i], "%lf,%lf", &a53.shadow_ns, &a53.book_ns) == 2) {
+    }
     else if (a == "--json") json = true;
     else if (a == "--gesture" && i + 1 < argc) gesture = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
@@ -352,19 +510,25 @@ int run(int argc, char** argv) {
       sized = true;
     } else {
       std::fprintf(stderr, "usage: folio-frame-bench [--dir DIR] [--gesture FILE] [--size WxH] "
-                           "[--only frame|worker | --cost [--json]]\n");
+                           "[--only frame|worker | --cost [--json] [--a53-ns SHADOW,BOOK] | --cpu-marks | --book-only]\n");
       return 2;
     }
   }
   ensureBook(dir);
+  if (book_only) return 0;  // (writing 400 PNGs under qemu-user takes long: make it natively)
   const folio::book::BookFolder folder = folio::book::loadBookFolder(dir);
   const auto script = folio::input::loadGestureFile(gesture);
+  if (marks) {
+    // One thread, rasterizing in this one: the plugin's counter is per process and not atomic.
+    setenv("LP_NUM_THREADS", "0", 0);
+    return runMarks(folder, script, sized ? w : 1404, sized ? h : 1872);
+  }
   if (cost) {
     // One llvmpipe thread: the rate per core that the A53 estimate scales (set before EGL starts).
     setenv("LP_NUM_THREADS", "1", 0);
     const std::vector<std::pair<int, int>> sizes =
         sized ? std::vector<std::pair<int, int>>{{w, h}} : std::vector<std::pair<int, int>>{{1404, 1872}, {1872, 1404}};
-    return runCost(folder, script, sizes, json);
+    return runCost(folder, script, sizes, json, a53);
   }
   auto display = folio::platform::HeadlessDisplay::open(w, h);
   std::printf("folio-frame-bench: the tour (%s) on a %zu-page book (%dx%d px pages), %dx%d, %s\n\n",
