@@ -1,8 +1,9 @@
 #pragma once
 // Page images on the GPU: a fixed number of texture slots (allocated at start-up, each one page
-// texture of the display-derived size, RGB8, mipmapped) holding only the pages that can be seen
-// this frame and the ones a turn will show next. (RGB8, or LUMINANCE8 for a gray book.) Pages are decoded before they are needed
-// (the "ahead" list, a few a frame) by a PageDecoder (page_decoder.h).
+// texture of the display-derived size, RGB8 or, for a gray book, LUMINANCE8, mipmapped) holding
+// only the pages that can be seen this frame and the ones a turn will show next. Pages are
+// decoded before they are needed (the "ahead" list, a few a frame) by a PageDecoder
+// (page_decoder.h).
 //
 // Synchronous (TextureCacheOptions::decode_thread false: replays, tests): a visible page that is
 // not resident is decoded and uploaded at once, in prepare(). With the decode thread (a live
