@@ -221,22 +221,40 @@ std::vector<std::uint8_t> restFrame(platform::HeadlessDisplay& d, const std::str
   return d.frame();
 }
 
+// The test page at rest, lit, and the all-white and all-black books it is normalised by; where
+// the page is (it must lie flat and axis-aligned on screen) and its score against the area
+// average. view: as restFrame (none: the reading camera). Tags are prefixed with `tag`.
+struct AtRest {
+  PageOnScreen page;
+  int texture_h = 0;
+  std::vector<std::uint8_t> white, black;
+  Score score;
+};
+void measureAtRest(platform::HeadlessDisplay& d, const std::string& tag, std::optional<view::CameraView> view,
+                   const view::PagePixels& on, const Image& source, AtRest& out) {
+  out.white = restFrame(d, tag + "white", flat(255), 0, nullptr, nullptr, view);
+  out.black = restFrame(d, tag + "black", flat(0), 0, nullptr, nullptr, view);
+  const auto text = restFrame(d, tag + "text", source, 0, &out.page, &out.texture_h, view);
+  ASSERT_LT(out.page.residual, 0.5f) << "the page at rest is not flat on screen";
+  ASSERT_LT(std::abs(out.page.map(0, 1)) + std::abs(out.page.map(1, 0)), 0.5f) << "the page is not axis-aligned";
+  out.score = compare(out.page, source, text, out.white, out.black, d.width(), d.height());
+  std::printf("%s camera %dx%d: page %.1fx%.1f px on screen, source %dx%d, texture %d tall: "
+              "PSNR %.2f dB, SSIM %.4f over %ld px\n",
+              view ? view::viewName(*view) : "reading", d.width(), d.height(), on.width, on.height, source.width,
+              source.height, out.texture_h, out.score.psnr, out.score.ssim, out.score.pixels);
+}
+
 TEST(SharpText, ReadingCameraAtRestMatchesTheAreaAverage) {
   constexpr int kW = 640, kH = 480;
   FOLIO_OPEN_DISPLAY_OR_SKIP(d, kW, kH);
   const view::PagePixels on = view::pageOnScreen(view::CameraView::Reading, kPageW, kPageH, kW, kH);
   const Image source = testPage(int(std::ceil(on.width)), int(std::ceil(on.height)));
-  PageOnScreen page;
-  int tex_h = 0;
-  const auto white = restFrame(*d, "white", flat(255), 0, nullptr);
-  const auto black = restFrame(*d, "black", flat(0), 0, nullptr);
-  const auto text = restFrame(*d, "text", source, 0, &page, &tex_h);
-  ASSERT_LT(page.residual, 0.5f) << "the page at rest is not flat on screen";
-  ASSERT_LT(std::abs(page.map(0, 1)) + std::abs(page.map(1, 0)), 0.5f) << "the page is not axis-aligned";
-  const Score s = compare(page, source, text, white, black, kW, kH);
-  std::printf("reading camera %dx%d: page %.1fx%.1f px on screen, source %dx%d, texture %d tall: "
-              "PSNR %.2f dB, SSIM %.4f over %ld px\n",
-              kW, kH, on.width, on.height, source.width, source.height, tex_h, s.psnr, s.ssim, s.pixels);
+  AtRest r;
+  ASSERT_NO_FATAL_FAILURE(measureAtRest(*d, "", std::nullopt, on, source, r));
+  const PageOnScreen& page = r.page;
+  const auto &white = r.white, &black = r.black;
+  const Score& s = r.score;
+  const int tex_h = r.texture_h;
   EXPECT_GT(s.pixels, long(0.8 * on.width * on.height) - 4 * long(on.width + on.height));
   // The same page through textures half as large: the measure must tell them apart.
   const auto half = restFrame(*d, "half", source, tex_h / 2, nullptr);
@@ -274,17 +292,12 @@ TEST(SharpText, PageCameraOnAPortraitScreenAtRestMatchesTheAreaAverage) {
   const view::CameraView kView = view::CameraView::Page;
   const view::PagePixels on = view::pageOnScreen(kView, kPageW, kPageH, kW, kH);
   const Image source = testPage(int(std::ceil(on.width)), int(std::ceil(on.height)));
-  PageOnScreen page;
-  int tex_h = 0;
-  const auto white = restFrame(*d, "pwhite", flat(255), 0, nullptr, nullptr, kView);
-  const auto black = restFrame(*d, "pblack", flat(0), 0, nullptr, nullptr, kView);
-  const auto text = restFrame(*d, "ptext", source, 0, &page, &tex_h, kView);
-  ASSERT_LT(page.residual, 0.5f) << "the page at rest is not flat on screen";
-  ASSERT_LT(std::abs(page.map(0, 1)) + std::abs(page.map(1, 0)), 0.5f) << "the page is not axis-aligned";
-  const Score s = compare(page, source, text, white, black, kW, kH);
-  std::printf("page camera %dx%d: page %.1fx%.1f px on screen, source %dx%d, texture %d tall: "
-              "PSNR %.2f dB, SSIM %.4f over %ld px\n",
-              kW, kH, on.width, on.height, source.width, source.height, tex_h, s.psnr, s.ssim, s.pixels);
+  AtRest r;
+  ASSERT_NO_FATAL_FAILURE(measureAtRest(*d, "p", kView, on, source, r));
+  const PageOnScreen& page = r.page;
+  const auto &white = r.white, &black = r.black;
+  const Score& s = r.score;
+  const int tex_h = r.texture_h;
   EXPECT_GE(tex_h, int(std::ceil(on.height)));
   EXPECT_GT(s.pixels, long(0.8 * on.width * on.height) - 4 * long(on.width + on.height));
   EXPECT_GT(s.psnr, kBoundDb);
