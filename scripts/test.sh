@@ -55,7 +55,12 @@
 #                               every architecture, and the gray decode and texel choice run on ARM
 #                               as test_render's ImageDecoder and PageTexels), PageInHand (eleven
 #                               320x240 frames and 40 steps; depth testing and polygon offset are
-#                               llvmpipe's, the same code on every architecture). armhf runs what aarch64 runs but ARMHF_EXCLUDE
+#                               llvmpipe's, the same code on every architecture), ContactInTheStep
+#                               and BenchGestures.PageDroppedOnItsBlockRestsWithTheContactsInTheStep
+#                               (turns and a drop with 3-30 Newton iterations a step: each is a few
+#                               host CPU-s' worth of emulation; the contact terms they rely on run
+#                               on ARM as SimDerivatives.PagePressedIntoItsBlockWithContactsInTheStep).
+#                               armhf runs what aarch64 runs but ARMHF_EXCLUDE
 #                               (below).
 #                               qemu-arm needs a /proc/cpuinfo for the
 #                               emulated core or llvmpipe computes floor(x) == x: the armhf toolchain
@@ -97,7 +102,7 @@ AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-1}
 ARMHF_NEON=${ARMHF_NEON:-1}
 ARMHF_NEON_EXCLUDE=${ARMHF_NEON_EXCLUDE:-'^ClampedSheet\.'}
-CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|SharpText|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$|Reader\.JumpAcrossTheBookTurnsALeaf$|GrayPages|PageInHand)'}
+CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|SharpText|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$|Reader\.JumpAcrossTheBookTurnsALeaf$|GrayPages|PageInHand|ContactInTheStep|BenchGestures\.PageDroppedOnItsBlockRestsWithTheContactsInTheStep)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
 ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$|^Screens/PageOnScreen\.|^RightToLeft\.'}

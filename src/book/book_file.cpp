@@ -22,6 +22,7 @@ constexpr std::string_view kSections[] = {"book", "sheet",   "paper", "cover",
 constexpr std::string_view kPapers[] = {"copy", "book", "art", "seed"};
 constexpr std::string_view kCoverTypes[] = {"none", "soft", "hard"};
 constexpr std::string_view kPrecisions[] = {"float", "double"};
+constexpr std::string_view kContacts[] = {"auto", "project", "step"};
 constexpr std::string_view kClamps[] = {"none", "x0"};
 constexpr std::string_view kFills[] = {"error", "blank"};
 constexpr std::string_view kDirections[] = {"ltr", "rtl"};
@@ -265,7 +266,8 @@ class SceneReader {
                   {"dt", number(sim.dt, kDt)},
                   {"newton_iterations", integer(sim.newton_iterations, 1, 50)},
                   {"precision", choice(sim.precision, kPrecisions)},
-                  {"constraint_hessian", flag(sim.constraint_hessian)}}});
+                  {"constraint_hessian", flag(sim.constraint_hessian)},
+                  {"contact", choice(sim.contact, kContacts)}}});
     if (spec_.pages) {
       PagesSpec& pg = *spec_.pages;
       t.push_back({"pages",

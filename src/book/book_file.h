@@ -17,7 +17,8 @@
 //             0.05..10, grammage_gsm 20..2000, bending_stiffness_mNm 0.001..100000 (soft/hard only)
 //   [binding] glue 0..1000 (multiplier of the preset's glue)
 //   [sim]     grid (one of kBuiltInGrids, e.g. 11x8), midline_nodes 5..63, dt 0.0005..0.2,
-//             newton_iterations 1..50, precision = float|double, constraint_hessian = true|false
+//             newton_iterations 1..50, precision = float|double, constraint_hessian = true|false,
+//             contact = auto|project|step (book_spec.h: the contacts after or inside the step)
 //   [weights] bend3d, bend2d, glue, iso3d, pos: 0..1e7 (override the seed's weights)
 //   [pages]   (books only: the page images of a book folder, see book_folder.h)
 //             pattern = pages/%03d.png (default; relative to the folder, no '..', one %d or

@@ -12,6 +12,11 @@ enum class CoverType { None, Soft, Hard };
 // (view/camera.h: setMirrored), the leaf counts and the saved position in reading order.
 enum class Direction { Ltr, Rtl };
 enum class Precision { Float, Double };
+// Where the page meets the table and the blocks: pushed out after the step (the seed's cheap 2D
+// collisions, right for one Newton iteration), or as a stiff one-sided potential inside the step
+// (needed when Newton runs to convergence: there the projection after it compresses the page
+// 15 %); auto is the projection at one iteration and the step's contacts at more.
+enum class Contact { Auto, Project, Step };
 enum class Clamp { None, X0 };
 
 struct PaperSpec {
@@ -54,6 +59,7 @@ struct SimSpec {
   int newton_iterations = 1;   // 1..50
   bool constraint_hessian = false;
   Precision precision = Precision::Float;
+  Contact contact = Contact::Auto;
 };
 
 struct BookPart {

@@ -85,7 +85,8 @@ class BookSim final : public SimulationProbe {
   void denseBlocks(Eigen::MatrixXd& h, Eigen::MatrixXd& j, const double* lambda);
   // The last KKT matrix as assembled into the solver (dense double), with its rhs.
   solver::SkylineLdlt<S>& solverInUse() { return cur().ldlt; }
-  // Makes the current nodes the start of a step (x_prev = x, v = 0) for probing.
+  // Makes the current nodes the start of a step (x_prev = x, v = 0, the contacts found there) for
+  // probing.
   void freezeVelocities();
   // How the KKT values reach the solver: through the slot lists recorded at start-up (the step),
   // or through SkylineLdlt::add's lookups (the reference the tests compare the lists with).
@@ -123,8 +124,8 @@ class BookSim final : public SimulationProbe {
     std::vector<S> rhs, grad, cval, mu;
     std::vector<std::int16_t> free_nodes;  // nodes with at least one free coordinate
     // Where each add of the potentials pass / the constraints pass (Jacobian, constraint
-    // Hessian) writes in ldlt, in the order of the pass: recorded once by recordSlots.
-    std::vector<std::int32_t> hessian_slots, constraint_slots;
+    // Hessian) / the contacts pass writes in ldlt, in the order of the pass: recorded once by recordSlots.
+    std::vector<std::int32_t> hessian_slots, constraint_slots, contact_slots;
   };
   static constexpr int kBlocksOnly = 0, kWithPage = 1;
 
@@ -154,6 +155,9 @@ class BookSim final : public SimulationProbe {
   S assembleNewtonSystem(System& sys, Assembly how);
   template <class Sink>
   S evalPotentials(const V3* x, System* sys, S* grad, Sink* hess) const;
+  // The contacts inside the step (findContacts); 0 and no adds without a page.
+  template <class Sink>
+  S evalContacts(const V3* x, const System& sys, S* grad, Sink* hess) const;
   S energy(const V3* x) const;
   template <class Sink>
   void evalConstraints(const V3* x, const System& sys, S* cval, Sink* jac, bool with_hessian,
@@ -162,6 +166,11 @@ class BookSim final : public SimulationProbe {
   void constraintValuesAt(const V3* x, const System& sys, S* cval) const;
   S meritPenalty(const V3* x, const System& sys);  // uses scratch_
   void collide();
+  void findContacts();  // contact_ from the nodes at the start of a step
+  bool contactsInStep() const {  // SimParams::contact, resolved for the iterations in use
+    return p_.contact == book::Contact::Step ||
+           (p_.contact == book::Contact::Auto && p_.newton_iterations > 1);
+  }
   bool solveOutside(System& sys, StepInfo& info);
   void keepGrabTargetsOutOfBlocks();
   S blockT(Side side) const { return S(side == Side::Left ? left_ : right_) * thick_; }
@@ -203,6 +212,26 @@ class BookSim final : public SimulationProbe {
   std::array<Grab, kMaxGrabs> grabs_{};
   std::array<V3, kMaxGrabs> grab_target_{};
   S pos_w_ = 0;
+  // A page node's contact with the surface under it (the table or a block's top), found at the
+  // start of each step and frozen for it: the plane through `point` with unit normal `normal`
+  // (X-Y). The step's energy pushes the node back above it (evalPotentials).
+  struct Contact {
+    V2 point = V2::Zero();
+    V2 normal = V2(0, 1);
+    bool active = false;
+  };
+  std::array<Contact, kPage> contact_{};
+  // A convex corner of a block's top under a page edge across the page (nodes (i, j) and
+  // (i + 1, j), i in [1, QX - 1]), frozen for the step as for the nodes: the edge's point at
+  // `lambda` is kept above the plane through `point` with normal `normal` (seed Sec. 3.4's
+  // reverse test, inside the step).
+  struct EdgeContact {
+    V2 point = V2::Zero();
+    V2 normal = V2(0, 1);
+    S lambda = 0;
+    bool active = false;
+  };
+  std::array<std::array<EdgeContact, kNy>, QX> edge_contact_{};
   System sys_[2];
   std::vector<S> scratch_;            // row values of a trial point (sized once)
   std::vector<S> lambda_;             // multipliers of the last solve (warm start)
@@ -213,11 +242,11 @@ class BookSim final : public SimulationProbe {
 
 }  // namespace folio::sim
 
-// The definitions, one concern a file.
+// The definitions, one concern a file (the contact's constants first: the assembly uses them).
+#include "sim/book_sim_contact.h"
 #include "sim/book_sim_assembly.h"
 #include "sim/book_sim_setup.h"
 #include "sim/book_sim_step.h"
-#include "sim/book_sim_contact.h"
 #include "sim/book_sim_page.h"
 #include "sim/book_sim_state.h"
 #include "sim/book_sim_probes.h"

@@ -183,7 +183,9 @@ S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* he
 
 template <class S, int QX, int QY>
 S BookSim<S, QX, QY>::energy(const V3* x) const {
-  return evalPotentials<detail::NullSink<S>>(x, const_cast<System*>(&cur()), nullptr, nullptr);
+  S e = evalPotentials<detail::NullSink<S>>(x, const_cast<System*>(&cur()), nullptr, nullptr);
+  if (contactsInStep()) e += evalContacts<detail::NullSink<S>>(x, cur(), nullptr, nullptr);
+  return e;
 }
 
 template <class S, int QX, int QY>
@@ -278,8 +280,11 @@ void BookSim<S, QX, QY>::recordSlots(System& sys) {
   std::vector<S> grad(sys.nprimal), cval(sys.rows.size()), lambda(sys.rows.size(), S(0));
   sys.hessian_slots.clear();
   sys.constraint_slots.clear();
+  sys.contact_slots.clear();
   detail::SlotRecorder<S> potentials{&sys.ldlt, &sys.hessian_slots};
   evalPotentials(x_.data(), &sys, grad.data(), &potentials);
+  detail::SlotRecorder<S> contacts{&sys.ldlt, &sys.contact_slots};
+  evalContacts(x_.data(), sys, grad.data(), &contacts);
   detail::SlotRecorder<S> constraints{&sys.ldlt, &sys.constraint_slots};
   evalConstraints(x_.data(), sys, cval.data(), &constraints, p_.constraint_hessian, lambda.data(),
                   &constraints);
@@ -292,14 +297,21 @@ S BookSim<S, QX, QY>::assembleNewtonSystem(System& sys, Assembly how) {
   const bool ch = p_.constraint_hessian;
   if (how == Assembly::Lookups) {
     detail::SolverSink<S> sink{&sys.ldlt};
-    const S e = evalPotentials(x_.data(), &sys, sys.grad.data(), &sink);
+    S e = evalPotentials(x_.data(), &sys, sys.grad.data(), &sink);
+    if (contactsInStep()) e += evalContacts(x_.data(), sys, sys.grad.data(), &sink);
     evalConstraints(x_.data(), sys, sys.cval.data(), &sink, ch, lambda_.data(), &sink);
     return e;
   }
   const auto& hs = sys.hessian_slots;
   detail::SlotSink<S> potentials{&sys.ldlt, hs.data(), hs.data() + hs.size()};
-  const S e = evalPotentials(x_.data(), &sys, sys.grad.data(), &potentials);
+  S e = evalPotentials(x_.data(), &sys, sys.grad.data(), &potentials);
   assert(potentials.next == potentials.end && "SlotSink: fewer adds than recorded");
+  if (contactsInStep()) {
+    const auto& ks = sys.contact_slots;
+    detail::SlotSink<S> contacts{&sys.ldlt, ks.data(), ks.data() + ks.size()};
+    e += evalContacts(x_.data(), sys, sys.grad.data(), &contacts);
+    assert(contacts.next == contacts.end && "SlotSink: fewer adds than recorded");
+  }
   const auto& cs = sys.constraint_slots;
   detail::SlotSink<S> constraints{&sys.ldlt, cs.data(), cs.data() + cs.size()};
   evalConstraints(x_.data(), sys, sys.cval.data(), &constraints, ch, lambda_.data(), &constraints);

@@ -12,6 +12,16 @@ namespace detail {
 // (projection parameter in [0, 1]) limits which segment acts.
 constexpr double kSlabMargin = 0.03;
 constexpr double kLyingGap = 0.003;   // m: a fore-edge this close to a surface lies on it
+// The contacts inside the step (findContacts, evalPotentials). A node's plane lies kContactSkin
+// above the clearance the collisions keep, and its stiffness per unit of the node's mass
+// (1/s^2) lets gravity press it only kContactSag into that skin: at rest a page lies
+// kContactSkin - kContactSag above the surface and the collisions after the step have nothing
+// to do. A node takes part when it is within kContactReach of a surface, plus twice what its
+// velocity and gravity can move it in the step.
+constexpr double kContactSkin = 5e-5;  // m
+constexpr double kContactSag = 2.5e-5;  // m
+constexpr double kContactStiffness = 9.81 / kContactSag;
+constexpr double kContactReach = 2e-3;  // m
 
 }  // namespace detail
 
@@ -115,6 +125,160 @@ bool BookSim<S, QX, QY>::pushOutOfBlocks(V2& p, const Surface* tops, const int* 
     }
   }
   return moved;
+}
+
+template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::findContacts() {
+  // Each page node's nearest surface below it, as surfaceGap finds it: the table, or the top
+  // segment of a block whose span holds the node, down to kSlabMargin below the block.
+  for (Contact& c : contact_) c.active = false;
+  for (auto& row : edge_contact_)
+    for (EdgeContact& c : row) c.active = false;
+  if (!page_active_ || p_.sheet || !contactsInStep()) return;
+  Surface tops[2];
+  const int counts[2] = {topSurface(Side::Left, tops[0]), topSurface(Side::Right, tops[1])};
+  const S half_page = S(0.5) * S(held_) * thick_;
+  const S lift = half_page + S(detail::kContactSkin);
+  const S fall = S(p_.gravity) * h_ * h_;
+  for (int i = 1; i < kNx; ++i)
+    for (int j = 0; j < kNy; ++j) {
+      const int node = pageIndex(i, j);
+      const V2 p = x_[node].template head<2>();
+      Contact c;
+      c.point = V2(0, base_ + lift);
+      S gap = p[1] - (base_ + half_page);
+      for (int s = 0; s < 2; ++s) {
+        const Side side = s == 0 ? Side::Left : Side::Right;
+        const S depth = blockT(side) + S(detail::kSlabMargin);
+        for (int k = 0; k + 1 < counts[s]; ++k) {
+          const V2 a = tops[s][k], b = tops[s][k + 1];
+          const S len2 = (b - a).squaredNorm();
+          if (len2 <= S(0)) continue;
+          const S t = (p - a).dot(b - a) / len2;
+          const V2 n = sideNormal(side, (b - a) / std::sqrt(len2));
+          V2 q = a, normal = n;
+          S h;
+          if (t >= 0 && t <= 1) {  // over the segment: its plane
+            h = (p - a).dot(n);
+            if (h < -depth) continue;
+          } else {  // past its end: the end point, seen from p (a rounded corner)
+            q = t < 0 ? a : b;
+            const V2 v = p - q;
+            h = v.norm();
+            if (!(v.dot(n) > 0) || !(h > 0)) continue;
+            normal = v / h;
+          }
+          if (h - half_page >= gap) continue;
+          gap = h - half_page;
+          c.point = q + lift * normal;
+          c.normal = normal;
+        }
+      }
+      const S reach = S(detail::kContactReach) + 2 * (h_ * vel_[node].template head<2>().norm() + fall);
+      c.active = gap < reach;
+      contact_[node] = c;
+    }
+  // The edges over a convex corner of a block's top (as collide's reverse test finds them),
+  // measured along the block's normal at the corner; the nearest corner under each edge.
+  for (int s = 0; s < 2; ++s) {
+    const Side side = s == 0 ? Side::Left : Side::Right;
+    const S depth = blockT(side) + S(detail::kSlabMargin);
+    for (int k = 1; k + 1 < counts[s]; ++k) {
+      const V2 q = tops[s][k];
+      const V2 d0 = (tops[s][k] - tops[s][k - 1]).normalized(), d1 = (tops[s][k + 1] - tops[s][k]).normalized();
+      V2 n = sideNormal(side, d0 + d1);
+      if (n.squaredNorm() <= S(0)) continue;
+      n.normalize();
+      for (int i = 1; i < QX; ++i)
+        for (int j = 0; j < kNy; ++j) {
+          const int na = pageIndex(i, j), nb = pageIndex(i + 1, j);
+          const V2 a = x_[na].template head<2>(), e = x_[nb].template head<2>() - a;
+          // q + mu n = a + lambda e
+          const S det = e[0] * n[1] - e[1] * n[0];
+          if (std::abs(det) < S(1e-12)) continue;
+          const V2 r = q - a;
+          const S lambda = (r[0] * n[1] - r[1] * n[0]) / det;
+          const S mu = (r[0] * e[1] - r[1] * e[0]) / det;
+          if (lambda <= 0 || lambda >= 1 || mu < -depth) continue;
+          const S v = std::max(vel_[na].template head<2>().norm(), vel_[nb].template head<2>().norm());
+          const S reach = S(detail::kContactReach) + 2 * (h_ * v + fall);
+          EdgeContact& c = edge_contact_[i][j];
+          const S gap = mu - half_page;
+          if (gap >= reach || (c.active && gap >= c.normal.dot(a + c.lambda * e - c.point) + lift - half_page))
+            continue;
+          c.point = q + lift * n;
+          c.normal = n;
+          c.lambda = lambda;
+          c.active = true;
+        }
+    }
+  }
+}
+
+template <class S, int QX, int QY>
+template <class Sink>
+S BookSim<S, QX, QY>::evalContacts(const V3* x, const System& sys, S* grad, Sink* hess) const {
+  // A pass of its own (its own slot list): a scene whose contacts are not in the step skips it.
+  if (!sys.with_page) return 0;
+  const auto& dof = sys.dof;
+  auto addG = [&](int n, int c, S v) {
+    const int d = dof[n][c];
+    if (grad && d >= 0) grad[d] += v;
+  };
+  auto addH = [&](int a, int b, const Mat<S, 2>& block) {
+    if (!hess) return;
+    for (int r = 0; r < 2; ++r)
+      for (int c = (a == b ? r : 0); c < 2; ++c) {
+        const int i = dof[a][r], j = dof[b][c];
+        if (i >= 0 && j >= 0) hess->add(i, j, block(r, c));
+      }
+  };
+  S energy = 0;
+  // Contact with the surface under each page node (findContacts): a one-sided quadratic
+  // penalty whose stiffness per unit mass lets gravity press a node only kContactSag into its
+  // skin. Every page node's block is added, zero when apart, so the slot lists stay fixed.
+  const S k_unit = S(detail::kContactStiffness);
+  for (int i = 1; i < kNx; ++i)
+    for (int j = 0; j < kNy; ++j) {
+      const int n = pageIndex(i, j);
+      const Contact& ct = contact_[n];
+      const S gap = ct.active ? ct.normal.dot(x[n].template head<2>() - ct.point) : S(1);
+      Mat<S, 2> hh = Mat<S, 2>::Zero();
+      if (gap < 0) {
+        const S k = k_unit * mass_[n];
+        energy += S(0.5) * k * gap * gap;
+        addG(n, 0, k * gap * ct.normal[0]);
+        addG(n, 1, k * gap * ct.normal[1]);
+        hh = k * ct.normal * ct.normal.transpose();
+      }
+      addH(n, n, hh);
+    }
+  // The same for the edges over a block's convex corner: the edge's point over it is
+  // (1 - lambda) x_a + lambda x_b.
+  for (int i = 1; i < QX; ++i)
+    for (int j = 0; j < kNy; ++j) {
+      const int a = pageIndex(i, j), b = pageIndex(i + 1, j);
+      const EdgeContact& ct = edge_contact_[i][j];
+      const S l = ct.lambda;
+      const S gap = ct.active
+                        ? ct.normal.dot((1 - l) * x[a].template head<2>() + l * x[b].template head<2>() - ct.point)
+                        : S(1);
+      Mat<S, 2> nn = Mat<S, 2>::Zero();
+      if (gap < 0) {
+        const S k = k_unit * ((1 - l) * mass_[a] + l * mass_[b]);
+        energy += S(0.5) * k * gap * gap;
+        for (int c = 0; c < 2; ++c) {
+          addG(a, c, k * gap * (1 - l) * ct.normal[c]);
+          addG(b, c, k * gap * l * ct.normal[c]);
+        }
+        nn = k * ct.normal * ct.normal.transpose();
+      }
+      const Mat<S, 2> haa = (1 - l) * (1 - l) * nn, hbb = l * l * nn, hab = l * (1 - l) * nn;
+      addH(a, a, haa);
+      addH(b, b, hbb);
+      addH(a, b, hab);
+    }
+  return energy;
 }
 
 template <class S, int QX, int QY>

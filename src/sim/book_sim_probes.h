@@ -54,7 +54,8 @@ std::size_t BookSim<S, QX, QY>::stateBytes() const {
     bytes += s.rows.capacity() * sizeof(Row) + s.free_nodes.capacity() * sizeof(std::int16_t);
     bytes += (s.rhs.capacity() + s.grad.capacity() + s.cval.capacity() + s.mu.capacity()) * sizeof(S);
     bytes += std::size_t(s.ldlt.envelopeSize()) * 2 * sizeof(S) + std::size_t(s.ldlt.size()) * 48;
-    bytes += (s.hessian_slots.capacity() + s.constraint_slots.capacity()) * sizeof(std::int32_t);
+    bytes += (s.hessian_slots.capacity() + s.constraint_slots.capacity() + s.contact_slots.capacity()) *
+             sizeof(std::int32_t);
   }
   return bytes;
 }
@@ -80,6 +81,7 @@ void BookSim<S, QX, QY>::energyGradient(double* g) {
   System& sys = cur();
   std::vector<S> grad(sys.nprimal, S(0));
   evalPotentials<detail::NullSink<S>>(x_.data(), &sys, grad.data(), nullptr);
+  if (contactsInStep()) evalContacts<detail::NullSink<S>>(x_.data(), sys, grad.data(), nullptr);
   for (int i = 0; i < sys.nprimal; ++i) g[i] = double(grad[i]);
 }
 
@@ -101,6 +103,7 @@ void BookSim<S, QX, QY>::denseBlocks(Eigen::MatrixXd& h, Eigen::MatrixXd& j, con
   if (lambda)
     for (int r = 0; r < nr; ++r) lam[r] = S(lambda[r]);
   evalPotentials(x_.data(), &sys, grad.data(), &sink);
+  if (contactsInStep()) evalContacts(x_.data(), sys, grad.data(), &sink);
   evalConstraints(x_.data(), sys, cv.data(), &sink, lambda != nullptr, lam.data(), &sink);
   h = full.topLeftCorner(np, np);
   j = full.bottomLeftCorner(nr, np);
@@ -114,6 +117,7 @@ void BookSim<S, QX, QY>::assembleStepSystem(std::vector<double>& rhs, Assembly h
     xprev_[n] = x_[n];
     xpred_[n] = x_[n] + h_ * vel_[n];
   }
+  findContacts();
   assembleNewtonSystem(sys, how);
   const int np = sys.nprimal, nr = int(sys.rows.size());
   rhs.assign(np + nr, 0.0);
@@ -130,6 +134,7 @@ void BookSim<S, QX, QY>::freezeVelocities() {
     xpred_[n] = x_[n];
     vel_[n].setZero();
   }
+  findContacts();
 }
 
 }  // namespace folio::sim

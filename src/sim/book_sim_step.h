@@ -23,10 +23,9 @@ constexpr int kMaxHalvings = 10;
 constexpr double kCorrectDog = 0.05;
 constexpr int kMaxCorrections = 3;
 // A released page whose fore-edge lies on a block is also iterated on (the same corrections)
-// until no node moves more than this in an iteration: one Newton step does not converge on a
-// page resting on a block, and each step starting where the last one stopped makes it jitter in
-// place (0.5-1 mm a frame, nodes in a bulge near the binding, period two frames); two steps bring
-// it to rest.
+// until no node moves more than this in an iteration: one Newton step a frame against the
+// contacts can fall into a small limit cycle near the binding (0.05-0.15 mm a frame, period two
+// or three, for the 15 frames until the merge); a few more iterations bring it to rest.
 constexpr double kSettleStep = 1e-5;  // m
 
 }  // namespace detail
@@ -50,6 +49,7 @@ StepInfo BookSim<S, QX, QY>::step() {
   }
   xtrial_ = x_;  // fixed nodes (a clamp) take part in the trial energies as they are
   keepGrabTargetsOutOfBlocks();
+  findContacts();
   const bool settling = page_active_ && !p_.sheet && !grabbed() && foreEdgeLying();
   S step_max = 0;  // largest node move of the last iteration
   for (int it = 0; it < p_.newton_iterations + detail::kMaxCorrections; ++it) {

@@ -44,6 +44,7 @@ SimParams deriveParams(const book::SceneSpec& spec) {
   p.dt = spec.sim.dt;
   p.newton_iterations = spec.sim.newton_iterations;
   p.constraint_hessian = spec.sim.constraint_hessian;
+  p.contact = spec.sim.contact;
   p.precision = spec.sim.precision;
 
   const double m = p.leaf_mass();

@@ -47,6 +47,7 @@ struct SimParams {
   double dt = 1.0 / 60.0;
   int newton_iterations = 1;
   bool constraint_hessian = false;
+  book::Contact contact = book::Contact::Auto;
   // Newton matrix with the indefinite parts of the isometry and glue Hessians dropped (positive
   // semi-definite Hessian block, so the inertia correction is rarely needed). Off: exact Hessian.
   bool project_hessian = true;

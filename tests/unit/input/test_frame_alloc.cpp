@@ -4,6 +4,8 @@
 // one leaf each.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "book/book_file.h"
 #include "input/gesture_driver.h"
 #include "reader/turn_lifecycle.h"
@@ -58,8 +60,10 @@ struct BenchGesture {
   std::vector<input::TouchEvent> events;
 
   BenchGesture(double t0_ms, double t1_ms)
-      : sim(sim::createSimulationProbe(
-            book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini"))),
+      : BenchGesture(t0_ms, t1_ms,
+                     book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini")) {}
+  BenchGesture(double t0_ms, double t1_ms, const book::SceneSpec& spec)
+      : sim(sim::createSimulationProbe(spec)),
         driver(*sim, input::GestureDriver::flatSpreadCamera(*sim, 1872.0f / 1404.0f)) {
     for (auto e : input::loadGestureFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench.gesture"))
       if (e.t_ms >= t0_ms && e.t_ms <= t1_ms) {
@@ -96,22 +100,28 @@ TEST(BenchGestures, FarCornerBackTurnTurnsOneLeaf) {
   EXPECT_EQ(leavesTurnedBy(2200, 3000), -1);
 }
 
-TEST(BenchGestures, PageDroppedOnItsBlockRestsWithoutJitter) {
-  // The benchmark's peek: lifted off the right block, let go, it falls back onto it. Once its
-  // fore-edge has lain there a few frames (the landing), no page node may move more than
-  // 0.05 mm a frame until it merges (one Newton step a frame left it jittering 0.5-1 mm).
-  BenchGesture g(4300, 5700);
+// The benchmark's peek: lifted off the right block, let go, it falls back onto it. Once its
+// fore-edge has lain there a few frames (the landing), the page may still settle, but no node may
+// turn back on its way by more than max_reversal (jitter: one Newton step falling through the
+// block and the collisions pushing it back left nodes going 0.5-1 mm up and down every other
+// frame: 1.19 mm back without the settling iterations), and the settling must die out: the last
+// frame before the merge moves less than kLastMove.
+void expectDroppedPageRests(int newton_iterations, book::Contact contact, double max_reversal) {
+  constexpr double kLastMove = 0.05e-3;  // m
+  book::SceneSpec spec = book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini");
+  spec.sim.newton_iterations = newton_iterations;
+  spec.sim.contact = contact;
+  BenchGesture g(4300, 5700, spec);
   auto& sim = g.sim;
-  const std::vector<input::TouchEvent>& events = g.events;
   const double dt_ms = sim->params().dt * 1e3;
-  const int nx = sim->gridX(), ny = sim->gridY();
-  std::vector<Eigen::Vector3d> before((nx + 1) * (ny + 1));
+  const int nx = sim->gridX(), ny = sim->gridY(), nodes = (nx + 1) * (ny + 1);
+  std::vector<Eigen::Vector3d> before(nodes), last_move(nodes, Eigen::Vector3d::Zero());
   reader::TurnLifecycle turns;
   std::size_t next = 0;
   int lying = 0, checked = 0;
-  double worst = 0;
+  double reversal = 0, move = 0;
   for (int f = 0; f * dt_ms < 6000; ++f) {
-    while (next < events.size() && events[next].t_ms <= f * dt_ms) g.driver.apply(events[next++]);
+    while (next < g.events.size() && g.events[next].t_ms <= f * dt_ms) g.driver.apply(g.events[next++]);
     if (!sim->hasActivePage()) continue;
     for (int i = 0; i <= nx; ++i)
       for (int j = 0; j <= ny; ++j) before[i * (ny + 1) + j] = sim->pageNode(i, j);
@@ -119,14 +129,37 @@ TEST(BenchGestures, PageDroppedOnItsBlockRestsWithoutJitter) {
     if (info.merged) break;
     lying = info.fore_edge_lying ? lying + 1 : 0;
     if (lying <= 5) continue;  // landing
-    ++checked;
+    move = 0;
     for (int i = 0; i <= nx; ++i)
-      for (int j = 0; j <= ny; ++j)
-        worst = std::max(worst, (sim->pageNode(i, j) - before[i * (ny + 1) + j]).norm());
+      for (int j = 0; j <= ny; ++j) {
+        const int k = i * (ny + 1) + j;
+        const Eigen::Vector3d d = sim->pageNode(i, j) - before[k];
+        move = std::max(move, d.norm());
+        // How far this frame's move goes back along the last frame's.
+        if (checked > 0 && last_move[k].norm() > 0)
+          reversal = std::max(reversal, -d.dot(last_move[k].normalized()));
+        last_move[k] = d;
+      }
+    ++checked;
   }
+  std::printf("dropped page, %d Newton iterations: %d frames lying, largest reversal %.4f mm, last "
+              "frame's move %.4f mm\n",
+              newton_iterations, checked, reversal * 1e3, move * 1e3);
   EXPECT_FALSE(sim->hasActivePage()) << "the page never merged";
   EXPECT_GE(checked, 5);
-  EXPECT_LT(worst * 1e3, 0.05) << "mm a frame";
+  EXPECT_LT(reversal, max_reversal) << "m back in a frame";
+  EXPECT_LT(move, kLastMove) << "m in the last frame";
+}
+
+TEST(BenchGestures, PageDroppedOnItsBlockRestsWithoutJitter) {
+  expectDroppedPageRests(1, book::Contact::Auto, 0.02e-3);
+}
+
+TEST(BenchGestures, PageDroppedOnItsBlockRestsWithTheContactsInTheStep) {
+  // Three Newton iterations a frame (auto: the contacts inside the step). The landing bounces:
+  // 0.07 mm back at 3 iterations, 0.09-0.12 mm at 5, 10 and 30 (the model's own rebound, not
+  // the solver's), and then settles.
+  expectDroppedPageRests(3, book::Contact::Auto, 0.25e-3);
 }
 
 }  // namespace

@@ -136,6 +136,28 @@ TEST(SimDerivatives, BookWithActivePageAndGrab) {
   }
 }
 
+TEST(SimDerivatives, PagePressedIntoItsBlockWithContactsInTheStep) {
+  // The page lies on the right block; the contacts are found there, then the nodes are moved up
+  // to 2 mm either way, so some press into their planes (node and corner contacts) and some not.
+  SimParams p = bookParams(book::CoverType::Soft, false);
+  p.contact = book::Contact::Step;
+  SimParams projected = p;
+  projected.contact = book::Contact::Project;
+  Sim sim(p), other(projected);
+  for (Sim* s : {&sim, &other}) {
+    ASSERT_TRUE(s->beginActivePage(Side::Right));
+    s->freezeVelocities();
+    perturb(*s, 0.002, 300);
+  }
+  expectMatches(check(sim));
+  // The contacts took part: the same state without them has another energy and Hessian.
+  Eigen::MatrixXd h_step, h_projected, j;
+  sim.denseBlocks(h_step, j, nullptr);
+  other.denseBlocks(h_projected, j, nullptr);
+  EXPECT_GT(sim.incrementalEnergy(), other.incrementalEnergy());
+  EXPECT_GT((h_step - h_projected).norm(), 1e-4 * h_projected.norm());
+}
+
 TEST(SimDerivatives, HardCoverBlocksOnly) {
   Sim sim(bookParams(book::CoverType::Hard, false));
   ASSERT_FALSE(sim.hasActivePage());
