@@ -24,14 +24,18 @@ using tile::Bits;
 
 using tile::portable::treeSum;
 
-// The two halves of a symmetric product with one panel, in double (as two loops: mixing the float
-// to double conversions of both in one loop keeps GCC from vectorizing it).
+// The two halves of a symmetric product with the columns cols[0 .. count) of one panel (column k
+// at p + 8 k), in double (as two loops: mixing the float to double conversions of both in one
+// loop keeps GCC from vectorizing it). The columns left out hold only structural zeros, whose
+// terms (+-0) would leave every sum bit for bit as it is: the same result as the whole envelope.
 // Rows: acc[r] += sum_k p[k][r] xk[k].
 template <class T>
-inline void panelRowsProduct(const T* __restrict p, const T* __restrict xk, int columns,
+inline void panelRowsProduct(const T* __restrict p, const T* __restrict xk,
+                             const std::int32_t* __restrict cols, int count,
                              double* __restrict acc) {
   double a[kB] = {};
-  for (int k = 0; k < columns; ++k) {
+  for (int i = 0; i < count; ++i) {
+    const int k = cols[i];
     const double x = static_cast<double>(xk[k]);
     for (int r = 0; r < kB; ++r) a[r] += static_cast<double>(p[k * kB + r]) * x;
   }
@@ -40,9 +44,11 @@ inline void panelRowsProduct(const T* __restrict p, const T* __restrict xk, int 
 
 // Columns: y[k] += sum_r p[k][r] xb[r].
 template <class T>
-inline void panelColumnsProduct(const T* __restrict p, const double* __restrict xb, int columns,
+inline void panelColumnsProduct(const T* __restrict p, const double* __restrict xb,
+                                const std::int32_t* __restrict cols, int count,
                                 double* __restrict y) {
-  for (int k = 0; k < columns; ++k) {
+  for (int i = 0; i < count; ++i) {
+    const int k = cols[i];
     double v[kB];
     for (int r = 0; r < kB; ++r) v[r] = static_cast<double>(p[k * kB + r]) * xb[r];
     y[k] += treeSum(v);
@@ -67,16 +73,19 @@ bool SkylineLdlt<Scalar>::equilibrate() {
   // S A S is exact. Returns false if A holds an inf or NaN (found by the first sweep). Zero rows (a
   // constraint that touches nothing) keep scale 1. Stops after a sweep that moved no scale by more
   // than a factor 4 (two sweeps on the KKT systems of folio; one more changes the residual of the
-  // unrefined float solve by < 5 %).
+  // unrefined float solve by < 5 %). Per block, the norms visit the diagonal block and the
+  // columns left of it with a structural nonzero (nz_cols_), not the envelope's zeros.
   std::fill(scale_.begin(), scale_.end(), Scalar(1));
   Bits<Scalar>* norm = norm_bits_.data();
   for (int sweep = 0; sweep < kRuizSweeps; ++sweep) {
     std::fill(norm_bits_.begin(), norm_bits_.end(), 0);
     for (int b = 0; b < num_blocks_; ++b) {
-      const int f = block_first_[b], i0 = b * kB, columns = i0 + kB - f;
-      Bits<Scalar> row_max[kB];
-      tile::panelNorms(values_.data() + panel_start_[b], scale_.data() + i0, scale_.data() + f,
-                       columns, row_max, norm + f);
+      const int f = block_first_[b], i0 = b * kB;
+      const Scalar* P = values_.data() + panel_start_[b];
+      Bits<Scalar> row_max[kB] = {};
+      const std::int32_t* cols = nz_cols_.data() + nz_start_[b];
+      tile::panelNormsAt(P, scale_.data() + i0, scale_.data() + f, cols,
+                         nz_start_[b + 1] - nz_start_[b], row_max, norm + f);
       for (int r = 0; r < kB; ++r) norm[i0 + r] = std::max(norm[i0 + r], row_max[r]);
     }
     if (sweep == 0) {  // scales are 1: the norms are the largest |A_rc|; inf and NaN order last
@@ -295,10 +304,12 @@ double SkylineLdlt<Scalar>::residual(const Scalar* x) {
   for (int b = 0; b < num_blocks_; ++b) {
     const int f = block_first_[b], i0 = b * kB, columns = i0 - f;
     const Scalar* P = values_.data() + panel_start_[b];
+    const std::int32_t* cols = nz_cols_.data() + nz_start_[b];
+    const int count = nz_start_[b + 1] - nz_start_[b] - kB;  // without the diagonal block
     double xb[kB], acc[kB] = {};
     for (int r = 0; r < kB; ++r) xb[r] = static_cast<double>(x[i0 + r]);
-    panelRowsProduct(P, x + f, columns, acc);
-    panelColumnsProduct(P, xb, columns, y + f);
+    panelRowsProduct(P, x + f, cols, count, acc);
+    panelColumnsProduct(P, xb, cols, count, y + f);
     const Scalar* D = P + columns * kB;
     for (int q = 0; q < kB; ++q) {
       acc[q] += static_cast<double>(D[q * kB + q]) * xb[q];

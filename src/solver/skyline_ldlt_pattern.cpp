@@ -97,6 +97,23 @@ void SkylineLdlt<Scalar>::analyze(const KktPattern& pattern, const std::vector<i
   for (const auto& [i, j] : pattern.entries)
     in_pattern_[offset(std::max(perm_[i], perm_[j]), std::min(perm_[i], perm_[j]))] = 1;
 
+  // Per block, the columns left of its diagonal block where one of its rows has a structural
+  // nonzero, then the 8 of the diagonal block: the equilibration norms visit only these, the
+  // residual these but the diagonal block's (a third of the envelope's columns on the page KKT;
+  // the factorization needs them all, for the fill).
+  nz_start_.assign(num_blocks_ + 1, 0);
+  nz_cols_.clear();
+  for (int b = 0; b < num_blocks_; ++b) {
+    const int f = block_first_[b], i0 = b * kB;
+    for (int c = f; c < i0; ++c) {
+      bool any = false;
+      for (int r = 0; r < kB && !any; ++r) any = in_pattern_[offset(i0 + r, c)] != 0;
+      if (any) nz_cols_.push_back(c - f);
+    }
+    for (int q = 0; q < kB; ++q) nz_cols_.push_back(i0 - f + q);
+    nz_start_[b + 1] = static_cast<std::int32_t>(nz_cols_.size());
+  }
+
   values_.assign(stored, Scalar(0));
   factor_.assign(stored, Scalar(0));
   inv_pivot_.assign(n_padded_, Scalar(0));

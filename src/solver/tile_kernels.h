@@ -192,6 +192,27 @@ inline void panelNorms(const T* __restrict panel, const T* __restrict sr, const 
   for (int r = 0; r < kB; ++r) row_max[r] = rm[r];
 }
 
+// panelNorms over the columns cols[0 .. count) of the panel only (column k: panel + 8 k, sc[k],
+// col_norm[k]): the ones that hold a structural nonzero (the maxima of the others are 0).
+template <class T>
+inline void panelNormsAt(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
+                         const std::int32_t* __restrict cols, int count,
+                         Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
+  using I = Bits<T>;
+  I rm[kB] = {};
+  for (int i = 0; i < count; ++i) {
+    const int k = cols[i];
+    I v[kB];
+    for (int r = 0; r < kB; ++r)
+      v[r] = std::bit_cast<I>(std::abs(panel[k * kB + r]) * sr[r] * sc[k]);
+    for (int r = 0; r < kB; ++r) rm[r] = std::max(rm[r], v[r]);
+    for (int r = 0; r < kB / 2; ++r) v[r] = std::max(v[r], v[r + kB / 2]);
+    for (int r = 0; r < kB / 4; ++r) v[r] = std::max(v[r], v[r + kB / 4]);
+    col_norm[k] = std::max(col_norm[k], std::max(v[0], v[1]));
+  }
+  for (int r = 0; r < kB; ++r) row_max[r] = std::max(row_max[r], rm[r]);
+}
+
 // The solves' panel products. columnsUpdate: a[r] -= sum_k p[k][r] y[k] (forward substitution;
 // two interleaved sums, even and odd k, added at the end: half the dependency chain).
 template <class T>
@@ -460,7 +481,37 @@ inline void panelNorms(const float* __restrict panel, const float* __restrict sr
   vst1q_s32(row_max, rm0);
   vst1q_s32(row_max + 4, rm1);
 }
+
 #endif
+
+// On aarch64 too: GCC does not vectorize the portable loop once the columns are gathered.
+inline void panelNormsAt(const float* __restrict panel, const float* __restrict sr,
+                         const float* __restrict sc, const std::int32_t* __restrict cols,
+                         int count, std::int32_t* __restrict row_max,
+                         std::int32_t* __restrict col_norm) {
+  const float32x4_t s0 = vld1q_f32(sr), s1 = vld1q_f32(sr + 4);
+  int32x4_t rm0 = vld1q_s32(row_max), rm1 = vld1q_s32(row_max + 4);
+  for (int i = 0; i < count; ++i) {
+    const int k = cols[i];
+    const float* pk = panel + k * kB;
+    const int32x4_t v0 =
+        vreinterpretq_s32_f32(vmulq_n_f32(vmulq_f32(vabsq_f32(vld1q_f32(pk)), s0), sc[k]));
+    const int32x4_t v1 =
+        vreinterpretq_s32_f32(vmulq_n_f32(vmulq_f32(vabsq_f32(vld1q_f32(pk + 4)), s1), sc[k]));
+    rm0 = vmaxq_s32(rm0, v0);
+    rm1 = vmaxq_s32(rm1, v1);
+    const int32x4_t v = vmaxq_s32(v0, v1);
+#if defined(__aarch64__)
+    col_norm[k] = std::max(col_norm[k], vmaxvq_s32(v));
+#else
+    int32x2_t h = vpmax_s32(vget_low_s32(v), vget_high_s32(v));
+    h = vpmax_s32(h, h);
+    col_norm[k] = std::max(col_norm[k], vget_lane_s32(h, 0));
+#endif
+  }
+  vst1q_s32(row_max, rm0);
+  vst1q_s32(row_max + 4, rm1);
+}
 
 inline void columnsUpdate(const float* __restrict p, const float* __restrict y, int columns,
                           float* __restrict a) {
@@ -556,6 +607,18 @@ inline void panelNorms(const T* __restrict panel, const T* __restrict sr, const 
     return neon::panelNorms(panel, sr, sc, columns, row_max, col_norm);
 #endif
   portable::panelNorms(panel, sr, sc, columns, row_max, col_norm);
+}
+
+// row_max: max-accumulated into (unlike panelNorms, which sets it).
+template <class T>
+inline void panelNormsAt(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
+                         const std::int32_t* __restrict cols, int count,
+                         Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>)
+    return neon::panelNormsAt(panel, sr, sc, cols, count, row_max, col_norm);
+#endif
+  portable::panelNormsAt(panel, sr, sc, cols, count, row_max, col_norm);
 }
 
 template <class T>
