@@ -55,6 +55,46 @@ inline void panelColumnsProduct(const T* __restrict p, const double* __restrict 
   }
 }
 
+#if defined(__aarch64__)
+// Both halves in one pass over the columns, for float on aarch64 (GCC does not vectorize the
+// gathered loops well: 53 instructions a column as two loops, 29 here). The same sums in the same
+// order: a float times a float is exact in double, so fusing the multiply-adds changes nothing.
+inline void panelProducts(const float* __restrict p, const float* __restrict xk,
+                          const double* __restrict xb, const std::int32_t* __restrict cols,
+                          int count, double* __restrict acc, double* __restrict y) {
+  float64x2_t a0 = vdupq_n_f64(0), a1 = a0, a2 = a0, a3 = a0;
+  const float64x2_t b0 = vld1q_f64(xb), b1 = vld1q_f64(xb + 2), b2 = vld1q_f64(xb + 4),
+                    b3 = vld1q_f64(xb + 6);
+  for (int i = 0; i < count; ++i) {
+    const int k = cols[i];
+    const float32x4_t lo = vld1q_f32(p + k * kB), hi = vld1q_f32(p + k * kB + 4);
+    const float64x2_t p0 = vcvt_f64_f32(vget_low_f32(lo)), p1 = vcvt_high_f64_f32(lo),
+                      p2 = vcvt_f64_f32(vget_low_f32(hi)), p3 = vcvt_high_f64_f32(hi);
+    const double x = static_cast<double>(xk[k]);
+    a0 = vfmaq_n_f64(a0, p0, x);
+    a1 = vfmaq_n_f64(a1, p1, x);
+    a2 = vfmaq_n_f64(a2, p2, x);
+    a3 = vfmaq_n_f64(a3, p3, x);
+    // treeSum: lanes r + 4, then r + 2, then the last pair.
+    const float64x2_t t = vaddq_f64(vaddq_f64(vmulq_f64(p0, b0), vmulq_f64(p2, b2)),
+                                    vaddq_f64(vmulq_f64(p1, b1), vmulq_f64(p3, b3)));
+    y[k] += vaddvq_f64(t);
+  }
+  vst1q_f64(acc, vaddq_f64(vld1q_f64(acc), a0));
+  vst1q_f64(acc + 2, vaddq_f64(vld1q_f64(acc + 2), a1));
+  vst1q_f64(acc + 4, vaddq_f64(vld1q_f64(acc + 4), a2));
+  vst1q_f64(acc + 6, vaddq_f64(vld1q_f64(acc + 6), a3));
+}
+#endif
+
+template <class T>
+inline void panelProducts(const T* __restrict p, const T* __restrict xk,
+                          const double* __restrict xb, const std::int32_t* __restrict cols,
+                          int count, double* __restrict acc, double* __restrict y) {
+  panelRowsProduct(p, xk, cols, count, acc);
+  panelColumnsProduct(p, xb, cols, count, y);
+}
+
 // Pivots whose size is below this many roundings of the size of their terms are "tiny".
 constexpr double kTinyPivot = 64.0;
 // A constraint pivot that comes out positive where it cannot be is flipped up to this fraction
@@ -308,8 +348,7 @@ double SkylineLdlt<Scalar>::residual(const Scalar* x) {
     const int count = nz_start_[b + 1] - nz_start_[b] - kB;  // without the diagonal block
     double xb[kB], acc[kB] = {};
     for (int r = 0; r < kB; ++r) xb[r] = static_cast<double>(x[i0 + r]);
-    panelRowsProduct(P, x + f, cols, count, acc);
-    panelColumnsProduct(P, xb, cols, count, y + f);
+    panelProducts(P, x + f, xb, cols, count, acc, y + f);
     const Scalar* D = P + columns * kB;
     for (int q = 0; q < kB; ++q) {
       acc[q] += static_cast<double>(D[q * kB + q]) * xb[q];

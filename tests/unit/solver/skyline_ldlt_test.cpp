@@ -166,6 +166,49 @@ TYPED_TEST(LdltTyped, GridKkt) {
   }
 }
 
+// The residual that refinement and stats().relative_residual use walks only the structural
+// nonzeros (SkylineLdlt: the columns of each block with a nonzero, not its envelope): it must be
+// the dense double residual of the matrix as stored (entries rounded to Scalar) at the returned x,
+// to the rounding of a double sum. Dropping one structural nonzero from the walk moves it by
+// that entry's term, orders of magnitude more than the 1e-6 relative (+ 1e-12) allowed here.
+TYPED_TEST(LdltTyped, ResidualIsTheDenseOneOfTheStoredMatrix) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
+  std::vector<KktSystem> systems;
+  for (double bend : {0.0, 3.0}) systems.push_back(test::gridKkt(12, 9, 15, bend).system);
+  for (unsigned seed = 1; seed <= 4; ++seed) systems.push_back(test::randomKkt(60, 20, seed, 5));
+  for (std::size_t k = 0; k < systems.size(); ++k) {
+    const KktSystem& s = systems[k];
+    // The values as the solver holds them: rounded to Scalar, duplicates summed in Scalar.
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> a_stored =
+        Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>::Zero(s.pattern.n, s.pattern.n);
+    for (const auto& e : s.entries) {
+      a_stored(e.i, e.j) += static_cast<Scalar>(e.v);
+      if (e.i != e.j) a_stored(e.j, e.i) += static_cast<Scalar>(e.v);
+    }
+    const Eigen::MatrixXd a = a_stored.template cast<double>();
+    const Eigen::VectorXd b = consistentRhs(a, 11 + static_cast<unsigned>(k));
+    Solver solver;
+    solver.analyze(s.pattern);
+    s.load(solver);
+    ASSERT_TRUE(solver.factor()) << "system " << k;
+    ASSERT_EQ(solver.stats().hessian_shift, 0.0) << "system " << k;  // residual of A itself
+    for (int steps : {0, 2}) {
+      std::vector<Scalar> rhs(b.size());
+      Eigen::VectorXd b_rounded(b.size()), x(b.size());
+      for (int i = 0; i < b.size(); ++i) b_rounded[i] = rhs[i] = static_cast<Scalar>(b[i]);
+      solver.solve(rhs.data(), 0.0, steps);
+      for (int i = 0; i < b.size(); ++i) x[i] = rhs[i];
+      const double dense = relativeResidual(a, x, b_rounded);
+      const double reported = solver.stats().relative_residual;
+      EXPECT_GT(dense, 0.0);
+      // (+ 1e-12: refined in double, both are roundings of a double sum, ~1e-16.)
+      EXPECT_NEAR(reported, dense, 1e-6 * dense + 1e-12)
+          << "system " << k << ", " << steps << " steps";
+    }
+  }
+}
+
 // Refactoring with new values on the same pattern; add() accumulates duplicates; multiply().
 TYPED_TEST(LdltTyped, RefactorAccumulateMultiply) {
   using Solver = TypeParam;
