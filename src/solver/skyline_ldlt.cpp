@@ -173,13 +173,16 @@ bool SkylineLdlt<Scalar>::factorAttempt(double delta) {
   Scalar* F = factor_.data();
   Scalar* W = panel_w_.data();
 
-  // K = S A S + diag(shift on primal, -eps on constraint rows, 1 on the padding rows).
+  // K = S A S + diag(shift on primal, -eps on constraint rows, 1 on the padding rows): zeros,
+  // then the scaled columns with a structural nonzero (S 0 S = +0: the same K as scaling all).
+  std::fill(factor_.begin(), factor_.end(), Scalar(0));
   for (int b = 0; b < num_blocks_; ++b) {
-    const int f = block_first_[b], i0 = b * kB, columns = i0 + kB - f;
+    const int f = block_first_[b], i0 = b * kB;
     const Scalar* a = values_.data() + panel_start_[b];
     Scalar* k = F + panel_start_[b];
     const Scalar* sr = scale_.data() + i0;
-    tile::scalePanel(a, sr, scale_.data() + f, columns, k);
+    tile::scalePanelAt(a, sr, scale_.data() + f, nz_cols_.data() + nz_start_[b],
+                       nz_start_[b + 1] - nz_start_[b], k);
     for (int r = 0; r < kB; ++r) {
       Scalar& d = k[(i0 + r - f) * kB + r];
       if (i0 + r >= n_)

@@ -135,7 +135,7 @@ class SkylineLdlt {
   std::vector<unsigned char> in_pattern_;     // per stored value (debug checks of add)
   // Block b's columns left of its diagonal block holding a structural nonzero, then its 8 diagonal
   // columns, as c - block_first_ ascending: nz_cols_[nz_start_[b] .. nz_start_[b + 1])
-  // (equilibration walks these, the residual these but the last 8).
+  // (equilibration and the scaling of K walk these, the residual these but the last 8).
   std::vector<std::int32_t> nz_cols_, nz_start_;
   std::vector<Scalar> values_;     // the assembled matrix A (permuted, blocked lower envelope)
   std::vector<Scalar> factor_;     // L (unit lower) and D on its diagonal, same layout

@@ -150,6 +150,16 @@ inline void scalePanel(const T* __restrict a, const T* __restrict sr, const T* _
     for (int r = 0; r < kB; ++r) k[c * kB + r] = a[c * kB + r] * sc[c] * sr[r];
 }
 
+// scalePanel on the columns cols[0 .. count) only (column c: a + 8 c, sc[c], k + 8 c).
+template <class T>
+inline void scalePanelAt(const T* __restrict a, const T* __restrict sr, const T* __restrict sc,
+                         const std::int32_t* __restrict cols, int count, T* __restrict k) {
+  for (int i = 0; i < count; ++i) {
+    const int c = cols[i];
+    for (int r = 0; r < kB; ++r) k[c * kB + r] = a[c * kB + r] * sc[c] * sr[r];
+  }
+}
+
 // The first `columns` columns of a solved tile t: w[q] = t[q] (W = L D), l[q] = t[q] inv[q] (L).
 template <class T>
 inline void splitColumns(const T* __restrict t, const T* __restrict inv, int columns,
@@ -437,6 +447,18 @@ inline void scalePanel(const float* __restrict a, const float* __restrict sr,
   }
 }
 
+inline void scalePanelAt(const float* __restrict a, const float* __restrict sr,
+                         const float* __restrict sc, const std::int32_t* __restrict cols,
+                         int count, float* __restrict k) {
+  const float32x4_t s0 = vld1q_f32(sr), s1 = vld1q_f32(sr + 4);
+  for (int i = 0; i < count; ++i) {
+    const int c = cols[i];
+    const float* ac = a + c * kB;
+    vst1q_f32(k + c * kB, vmulq_f32(vmulq_n_f32(vld1q_f32(ac), sc[c]), s0));
+    vst1q_f32(k + c * kB + 4, vmulq_f32(vmulq_n_f32(vld1q_f32(ac + 4), sc[c]), s1));
+  }
+}
+
 inline void splitColumns(const float* __restrict t, const float* __restrict inv, int columns,
                          float* __restrict w, float* __restrict l) {
   for (int q = 0; q < columns; ++q) {
@@ -577,6 +599,15 @@ inline void scalePanel(const T* __restrict a, const T* __restrict sr, const T* _
   if constexpr (std::is_same_v<T, float>) return neon::scalePanel(a, sr, sc, columns, k);
 #endif
   portable::scalePanel(a, sr, sc, columns, k);
+}
+
+template <class T>
+inline void scalePanelAt(const T* __restrict a, const T* __restrict sr, const T* __restrict sc,
+                         const std::int32_t* __restrict cols, int count, T* __restrict k) {
+#if defined(__ARM_NEON)
+  if constexpr (std::is_same_v<T, float>) return neon::scalePanelAt(a, sr, sc, cols, count, k);
+#endif
+  portable::scalePanelAt(a, sr, sc, cols, count, k);
 }
 
 template <class T>
