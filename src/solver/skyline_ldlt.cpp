@@ -57,7 +57,7 @@ inline void panelColumnsProduct(const T* __restrict p, const double* __restrict 
 
 #if defined(__aarch64__)
 // Both halves in one pass over the columns, for float on aarch64 (GCC does not vectorize the
-// gathered loops well: 53 instructions a column as two loops, 29 here). The same sums in the same
+// gathered loops well: 53 instructions a column as two loops, 28 here). The same sums in the same
 // order: a float times a float is exact in double, so fusing the multiply-adds changes nothing.
 inline void panelProducts(const float* __restrict p, const float* __restrict xk,
                           const double* __restrict xb, const std::int32_t* __restrict cols,

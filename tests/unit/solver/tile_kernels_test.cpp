@@ -188,6 +188,49 @@ void checkPanelOps() {
       }
     }
   }
+  // The gathered forms (scalePanelAt, panelNormsAt): on the listed columns (every other one,
+  // ascending, as SkylineLdlt lists its columns with a structural nonzero) exactly what the
+  // contiguous kernels give; the columns not listed untouched; row_max accumulated into.
+  for (int len : {0, 1, 2, 5, 9, 14, 27}) {
+    const auto a = randomPanel<T>(rng, len, 1.0);
+    const auto sr = randomScales<T>(rng, kB), sc = randomScales<T>(rng, len);
+    std::vector<std::int32_t> cols;
+    for (int c = len % 2; c < len; c += 2) cols.push_back(c);
+    const int count = static_cast<int>(cols.size());
+    for (bool dispatch : {true, false}) {
+      std::vector<T> k(a.size(), T(7));
+      if (dispatch)
+        tile::scalePanelAt(a.data(), sr.data(), sc.data(), cols.data(), count, k.data());
+      else
+        tile::portable::scalePanelAt(a.data(), sr.data(), sc.data(), cols.data(), count, k.data());
+      for (int c = 0; c < len; ++c) {
+        const bool listed = (c - len % 2) % 2 == 0 && c >= len % 2;
+        for (int r = 0; r < kB; ++r)
+          ASSERT_EQ(k[c * kB + r], listed ? a[c * kB + r] * sc[c] * sr[r] : T(7))
+              << "scalePanelAt " << dispatch << ", len " << len << ", column " << c;
+      }
+      using I = tile::Bits<T>;
+      std::vector<I> col(len, std::bit_cast<I>(T(0.75)));
+      I row[kB];
+      for (int r = 0; r < kB; ++r) row[r] = r == 3 ? std::bit_cast<I>(T(1e3)) : 0;
+      if (dispatch)
+        tile::panelNormsAt(a.data(), sr.data(), sc.data(), cols.data(), count, row, col.data());
+      else
+        tile::portable::panelNormsAt(a.data(), sr.data(), sc.data(), cols.data(), count, row,
+                                     col.data());
+      for (int r = 0; r < kB; ++r) {
+        T m = r == 3 ? T(1e3) : T(0);
+        for (int c : cols) m = std::max(m, std::abs(a[c * kB + r]) * sr[r] * sc[c]);
+        ASSERT_EQ(std::bit_cast<T>(row[r]), m) << "panelNormsAt rows " << dispatch << ", " << r;
+      }
+      for (int c = 0; c < len; ++c) {
+        T m = T(0.75);
+        if ((c - len % 2) % 2 == 0 && c >= len % 2)
+          for (int r = 0; r < kB; ++r) m = std::max(m, std::abs(a[c * kB + r]) * sr[r] * sc[c]);
+        ASSERT_EQ(std::bit_cast<T>(col[c]), m) << "panelNormsAt columns " << dispatch << ", " << c;
+      }
+    }
+  }
   // splitColumns on the last `columns` columns of a tile, as the factorization calls it.
   for (int columns = 0; columns <= kB; ++columns) {
     const auto t = randomPanel<T>(rng, kB, 1.0), inv = randomPanel<T>(rng, 1, 4.0);
