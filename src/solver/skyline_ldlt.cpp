@@ -24,14 +24,18 @@ using tile::Bits;
 
 using tile::portable::treeSum;
 
-// The two halves of a symmetric product with one panel, in double (as two loops: mixing the float
-// to double conversions of both in one loop keeps GCC from vectorizing it).
+// The two halves of a symmetric product with the columns cols[0 .. count) of one panel (column k
+// at p + 8 k), in double (as two loops: mixing the float to double conversions of both in one
+// loop keeps GCC from vectorizing it). The columns left out hold only structural zeros, whose
+// terms (+-0) would leave every sum bit for bit as it is: the same result as the whole envelope.
 // Rows: acc[r] += sum_k p[k][r] xk[k].
 template <class T>
-inline void panelRowsProduct(const T* __restrict p, const T* __restrict xk, int columns,
+inline void panelRowsProduct(const T* __restrict p, const T* __restrict xk,
+                             const std::int32_t* __restrict cols, int count,
                              double* __restrict acc) {
   double a[kB] = {};
-  for (int k = 0; k < columns; ++k) {
+  for (int i = 0; i < count; ++i) {
+    const int k = cols[i];
     const double x = static_cast<double>(xk[k]);
     for (int r = 0; r < kB; ++r) a[r] += static_cast<double>(p[k * kB + r]) * x;
   }
@@ -40,13 +44,55 @@ inline void panelRowsProduct(const T* __restrict p, const T* __restrict xk, int 
 
 // Columns: y[k] += sum_r p[k][r] xb[r].
 template <class T>
-inline void panelColumnsProduct(const T* __restrict p, const double* __restrict xb, int columns,
+inline void panelColumnsProduct(const T* __restrict p, const double* __restrict xb,
+                                const std::int32_t* __restrict cols, int count,
                                 double* __restrict y) {
-  for (int k = 0; k < columns; ++k) {
+  for (int i = 0; i < count; ++i) {
+    const int k = cols[i];
     double v[kB];
     for (int r = 0; r < kB; ++r) v[r] = static_cast<double>(p[k * kB + r]) * xb[r];
     y[k] += treeSum(v);
   }
+}
+
+#if defined(__aarch64__)
+// Both halves in one pass over the columns, for float on aarch64 (GCC does not vectorize the
+// gathered loops well: 53 instructions a column as two loops, 28 here). The same sums in the same
+// order: a float times a float is exact in double, so fusing the multiply-adds changes nothing.
+inline void panelProducts(const float* __restrict p, const float* __restrict xk,
+                          const double* __restrict xb, const std::int32_t* __restrict cols,
+                          int count, double* __restrict acc, double* __restrict y) {
+  float64x2_t a0 = vdupq_n_f64(0), a1 = a0, a2 = a0, a3 = a0;
+  const float64x2_t b0 = vld1q_f64(xb), b1 = vld1q_f64(xb + 2), b2 = vld1q_f64(xb + 4),
+                    b3 = vld1q_f64(xb + 6);
+  for (int i = 0; i < count; ++i) {
+    const int k = cols[i];
+    const float32x4_t lo = vld1q_f32(p + k * kB), hi = vld1q_f32(p + k * kB + 4);
+    const float64x2_t p0 = vcvt_f64_f32(vget_low_f32(lo)), p1 = vcvt_high_f64_f32(lo),
+                      p2 = vcvt_f64_f32(vget_low_f32(hi)), p3 = vcvt_high_f64_f32(hi);
+    const double x = static_cast<double>(xk[k]);
+    a0 = vfmaq_n_f64(a0, p0, x);
+    a1 = vfmaq_n_f64(a1, p1, x);
+    a2 = vfmaq_n_f64(a2, p2, x);
+    a3 = vfmaq_n_f64(a3, p3, x);
+    // treeSum: lanes r + 4, then r + 2, then the last pair.
+    const float64x2_t t = vaddq_f64(vaddq_f64(vmulq_f64(p0, b0), vmulq_f64(p2, b2)),
+                                    vaddq_f64(vmulq_f64(p1, b1), vmulq_f64(p3, b3)));
+    y[k] += vaddvq_f64(t);
+  }
+  vst1q_f64(acc, vaddq_f64(vld1q_f64(acc), a0));
+  vst1q_f64(acc + 2, vaddq_f64(vld1q_f64(acc + 2), a1));
+  vst1q_f64(acc + 4, vaddq_f64(vld1q_f64(acc + 4), a2));
+  vst1q_f64(acc + 6, vaddq_f64(vld1q_f64(acc + 6), a3));
+}
+#endif
+
+template <class T>
+inline void panelProducts(const T* __restrict p, const T* __restrict xk,
+                          const double* __restrict xb, const std::int32_t* __restrict cols,
+                          int count, double* __restrict acc, double* __restrict y) {
+  panelRowsProduct(p, xk, cols, count, acc);
+  panelColumnsProduct(p, xb, cols, count, y);
 }
 
 // Pivots whose size is below this many roundings of the size of their terms are "tiny".
@@ -67,16 +113,19 @@ bool SkylineLdlt<Scalar>::equilibrate() {
   // S A S is exact. Returns false if A holds an inf or NaN (found by the first sweep). Zero rows (a
   // constraint that touches nothing) keep scale 1. Stops after a sweep that moved no scale by more
   // than a factor 4 (two sweeps on the KKT systems of folio; one more changes the residual of the
-  // unrefined float solve by < 5 %).
+  // unrefined float solve by < 5 %). Per block, the norms visit the diagonal block and the
+  // columns left of it with a structural nonzero (nz_cols_), not the envelope's zeros.
   std::fill(scale_.begin(), scale_.end(), Scalar(1));
   Bits<Scalar>* norm = norm_bits_.data();
   for (int sweep = 0; sweep < kRuizSweeps; ++sweep) {
     std::fill(norm_bits_.begin(), norm_bits_.end(), 0);
     for (int b = 0; b < num_blocks_; ++b) {
-      const int f = block_first_[b], i0 = b * kB, columns = i0 + kB - f;
-      Bits<Scalar> row_max[kB];
-      tile::panelNorms(values_.data() + panel_start_[b], scale_.data() + i0, scale_.data() + f,
-                       columns, row_max, norm + f);
+      const int f = block_first_[b], i0 = b * kB;
+      const Scalar* P = values_.data() + panel_start_[b];
+      Bits<Scalar> row_max[kB] = {};
+      const std::int32_t* cols = nz_cols_.data() + nz_start_[b];
+      tile::panelNormsAt(P, scale_.data() + i0, scale_.data() + f, cols,
+                         nz_start_[b + 1] - nz_start_[b], row_max, norm + f);
       for (int r = 0; r < kB; ++r) norm[i0 + r] = std::max(norm[i0 + r], row_max[r]);
     }
     if (sweep == 0) {  // scales are 1: the norms are the largest |A_rc|; inf and NaN order last
@@ -124,13 +173,16 @@ bool SkylineLdlt<Scalar>::factorAttempt(double delta) {
   Scalar* F = factor_.data();
   Scalar* W = panel_w_.data();
 
-  // K = S A S + diag(shift on primal, -eps on constraint rows, 1 on the padding rows).
+  // K = S A S + diag(shift on primal, -eps on constraint rows, 1 on the padding rows): zeros,
+  // then the scaled columns with a structural nonzero (S 0 S = +0: the same K as scaling all).
+  std::fill(factor_.begin(), factor_.end(), Scalar(0));
   for (int b = 0; b < num_blocks_; ++b) {
-    const int f = block_first_[b], i0 = b * kB, columns = i0 + kB - f;
+    const int f = block_first_[b], i0 = b * kB;
     const Scalar* a = values_.data() + panel_start_[b];
     Scalar* k = F + panel_start_[b];
     const Scalar* sr = scale_.data() + i0;
-    tile::scalePanel(a, sr, scale_.data() + f, columns, k);
+    tile::scalePanelAt(a, sr, scale_.data() + f, nz_cols_.data() + nz_start_[b],
+                       nz_start_[b + 1] - nz_start_[b], k);
     for (int r = 0; r < kB; ++r) {
       Scalar& d = k[(i0 + r - f) * kB + r];
       if (i0 + r >= n_)
@@ -295,10 +347,11 @@ double SkylineLdlt<Scalar>::residual(const Scalar* x) {
   for (int b = 0; b < num_blocks_; ++b) {
     const int f = block_first_[b], i0 = b * kB, columns = i0 - f;
     const Scalar* P = values_.data() + panel_start_[b];
+    const std::int32_t* cols = nz_cols_.data() + nz_start_[b];
+    const int count = nz_start_[b + 1] - nz_start_[b] - kB;  // without the diagonal block
     double xb[kB], acc[kB] = {};
     for (int r = 0; r < kB; ++r) xb[r] = static_cast<double>(x[i0 + r]);
-    panelRowsProduct(P, x + f, columns, acc);
-    panelColumnsProduct(P, xb, columns, y + f);
+    panelProducts(P, x + f, xb, cols, count, acc, y + f);
     const Scalar* D = P + columns * kB;
     for (int q = 0; q < kB; ++q) {
       acc[q] += static_cast<double>(D[q * kB + q]) * xb[q];
