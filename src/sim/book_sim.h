@@ -87,6 +87,9 @@ class BookSim final : public SimulationProbe {
   solver::SkylineLdlt<S>& solverInUse() { return cur().ldlt; }
   // Makes the current nodes the start of a step (x_prev = x, v = 0) for probing.
   void freezeVelocities();
+  // The multipliers of the last Newton iteration (numRows() of them): the step solves
+  // [H J^T; J 0] [dx; lambda] = [-g; -c], so g + J^T lambda = 0 at a solution (E + lambda^T C).
+  void multipliers(double* lambda) const;
   // How the KKT values reach the solver: through the slot lists recorded at start-up (the step),
   // or through SkylineLdlt::add's lookups (the reference the tests compare the lists with).
   enum class Assembly { Slots, Lookups };
@@ -151,7 +154,11 @@ class BookSim final : public SimulationProbe {
 
   // Per-step pieces.
   // The Newton system at x_ into sys (solver values, grad, cval); returns the energy at x_.
-  S assembleNewtonSystem(System& sys, Assembly how);
+  // with_multipliers: the constraint Hessian (p_.constraint_hessian) weighted by lambda_; false
+  // adds its entries as zeros (the slot lists stay in step).
+  S assembleNewtonSystem(System& sys, Assembly how, bool with_multipliers = true);
+  // Factors sys.ldlt; with the constraint Hessian, drops it rather than shift (book_sim_assembly.h).
+  bool factorNewtonSystem(System& sys, StepInfo& info, bool with_multipliers);
   template <class Sink>
   S evalPotentials(const V3* x, System* sys, S* grad, Sink* hess) const;
   S energy(const V3* x) const;

@@ -206,6 +206,7 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
     };
     const S lam = lambda ? lambda[r] : S(0);
     const bool wh = with_hessian && hess != nullptr;
+    const bool weighted = wh && lambda != nullptr;  // else the Hessian's entries are added as 0
     switch (row.kind) {
       case RowKind::Dog: {
         V3 star[5];
@@ -214,7 +215,7 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
           cval[r] = DogRow<S>::valueOf(star, row.a, row.b, row.c, row.d);
           break;
         }
-        const auto t = DogRow<S>::eval(star, row.a, row.b, row.c, row.d, wh);
+        const auto t = DogRow<S>::eval(star, row.a, row.b, row.c, row.d, weighted);
         cval[r] = t.value;
         for (int k = 0; k < 5; ++k)
           if (row.node[k] >= 0)
@@ -226,7 +227,7 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
               for (int a = 0; a < 3; ++a)
                 for (int b = (k == l ? a : 0); b < 3; ++b) {
                   const int i = dof[row.node[k]][a], j = dof[row.node[l]][b];
-                  if (i >= 0 && j >= 0) hess->add(i, j, lam * t.hess[k][l](a, b));
+                  if (i >= 0 && j >= 0) hess->add(i, j, weighted ? lam * t.hess[k][l](a, b) : S(0));
                 }
             }
         break;
@@ -286,14 +287,15 @@ void BookSim<S, QX, QY>::recordSlots(System& sys) {
 }
 
 template <class S, int QX, int QY>
-S BookSim<S, QX, QY>::assembleNewtonSystem(System& sys, Assembly how) {
+S BookSim<S, QX, QY>::assembleNewtonSystem(System& sys, Assembly how, bool with_multipliers) {
   sys.ldlt.setZero();
   std::fill(sys.grad.begin(), sys.grad.end(), S(0));
   const bool ch = p_.constraint_hessian;
+  const S* lam = with_multipliers ? lambda_.data() : nullptr;
   if (how == Assembly::Lookups) {
     detail::SolverSink<S> sink{&sys.ldlt};
     const S e = evalPotentials(x_.data(), &sys, sys.grad.data(), &sink);
-    evalConstraints(x_.data(), sys, sys.cval.data(), &sink, ch, lambda_.data(), &sink);
+    evalConstraints(x_.data(), sys, sys.cval.data(), &sink, ch, lam, &sink);
     return e;
   }
   const auto& hs = sys.hessian_slots;
@@ -302,9 +304,30 @@ S BookSim<S, QX, QY>::assembleNewtonSystem(System& sys, Assembly how) {
   assert(potentials.next == potentials.end && "SlotSink: fewer adds than recorded");
   const auto& cs = sys.constraint_slots;
   detail::SlotSink<S> constraints{&sys.ldlt, cs.data(), cs.data() + cs.size()};
-  evalConstraints(x_.data(), sys, sys.cval.data(), &constraints, ch, lambda_.data(), &constraints);
+  evalConstraints(x_.data(), sys, sys.cval.data(), &constraints, ch, lam, &constraints);
   assert(constraints.next == constraints.end && "SlotSink: fewer adds than recorded");
   return e;
+}
+
+// The constraint Hessian sum lambda_r Hess C_r makes the Newton matrix indefinite on the rows'
+// tangent space away from a solution: on a light page the DOG rows' lambda Hess C (~1e3 N/m on
+// the benchmark) dwarfs the page's own Hessian (inertia m/h^2 ~ 0.07 N/m a node), so a small
+// error in x or lambda turns it. The solver's answer to a wrong inertia, a shift of the whole
+// primal diagonal, must then be as large as lambda Hess C and damps the hand's pull with the
+// rest: the page stops following the hand. So the matrix with the constraint Hessian gets one
+// unshifted try; with a wrong inertia this iteration takes the matrix without it (the default's,
+// which rarely needs a shift). A drop counts as one inertia correction (one more factorization).
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::factorNewtonSystem(System& sys, StepInfo& info, bool with_multipliers) {
+  if (!p_.constraint_hessian || !with_multipliers) return sys.ldlt.factor();
+  const double max_shift = sys.ldlt.max_shift;
+  sys.ldlt.max_shift = 0;  // no shift: factor() fails on a wrong inertia
+  const bool ok = sys.ldlt.factor();
+  sys.ldlt.max_shift = max_shift;
+  if (ok) return true;
+  ++info.inertia_corrections;
+  assembleNewtonSystem(sys, Assembly::Slots, false);  // the same gradient and rows: rhs stands
+  return sys.ldlt.factor();
 }
 
 template <class S, int QX, int QY>

@@ -107,6 +107,11 @@ void BookSim<S, QX, QY>::denseBlocks(Eigen::MatrixXd& h, Eigen::MatrixXd& j, con
 }
 
 template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::multipliers(double* lambda) const {
+  for (int r = 0; r < int(cur().rows.size()); ++r) lambda[r] = double(lambda_[r]);
+}
+
+template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::assembleStepSystem(std::vector<double>& rhs, Assembly how) {
   System& sys = cur();
   const auto prev = xprev_, pred = xpred_;

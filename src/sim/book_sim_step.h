@@ -66,14 +66,17 @@ StepInfo BookSim<S, QX, QY>::step() {
       ++info.corrections;
     }
     const auto t0 = clock::now();
-    const S e0 = assembleNewtonSystem(sys, Assembly::Slots);
+    // The constraint Hessian from the second iteration on: the last step's multipliers belong
+    // to a configuration the collisions and the hand have moved since.
+    const bool with_multipliers = it > 0;
+    const S e0 = assembleNewtonSystem(sys, Assembly::Slots, with_multipliers);
     for (int i = 0; i < np; ++i) sys.rhs[i] = -sys.grad[i];
     for (int r = 0; r < nr; ++r) sys.rhs[np + r] = -sys.cval[r];
     const auto t1 = clock::now();
     info.t_assembly += detail::seconds(t0, t1);
     bool ok = false;
     if (ext_ == nullptr) {
-      ok = sys.ldlt.factor();
+      ok = factorNewtonSystem(sys, info, with_multipliers);
       const auto t2 = clock::now();
       sys.ldlt.solve(sys.rhs.data());
       info.t_factor += detail::seconds(t1, t2);
