@@ -3,6 +3,7 @@
 // random configurations of a book with an active page, a hard-cover book and a clamped sheet.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <random>
 
@@ -165,6 +166,66 @@ TEST(SimDerivatives, FreeSheetEdgeBending) {
   sim.freezeVelocities();
   perturb(sim, 0.002, 14);
   expectMatches(check(sim));
+}
+
+// The sign convention of the multipliers, from the step itself: it solves
+// [H J^T; J 0] [dx; lambda] = [-g; -c], so at a converged step g + J^T lambda = 0 and the Lagrangian
+// is E + lambda^T C; the constraint Hessian the assembly adds with those multipliers must be the
+// Hessian of that Lagrangian (finite differences of g + J^T lambda), and at the step's solution
+// (a constrained minimum) positive definite on the rows' tangent space. A clamped sheet pulled by
+// the hand: no collisions move it after the iterations. Fails if the step stored -lambda
+// (|g - J^T lambda| = 1.03 here for |g| = 0.52, |g + J^T lambda| = 7e-7) or the assembly weighted
+// the Hessian by -lambda (the finite differences then differ by twice the constraint Hessian).
+TEST(SimDerivatives, StepMultipliersMakeTheLagrangianStationary) {
+  SimParams p = bookParams(book::CoverType::None, false);
+  p.sheet = true;
+  p.clamp = book::Clamp::X0;
+  p.clamp_angle = 0.6;
+  p.newton_iterations = 30;
+  p.constraint_hessian = true;
+  Sim sim(p);
+  // The hand pulls the free edge's middle out and up: the rows carry the sheet against it.
+  sim.setGrab(0, Sim::pageIndex(5, 2), Eigen::Vector3d(0.17, 0.06, 0.05));
+  for (int f = 0; f < 4; ++f) ASSERT_TRUE(sim.step().finite);
+  const int n = sim.numPrimal(), m = sim.numRows();
+  std::vector<double> g(n), lam(m), q(n);
+  sim.energyGradient(g.data());
+  sim.multipliers(lam.data());
+  const Eigen::Map<Eigen::VectorXd> gv(g.data(), n), lv(lam.data(), m);
+  Eigen::MatrixXd H0, J, Hl;
+  sim.denseBlocks(H0, J, nullptr);
+  sim.denseBlocks(Hl, J, lam.data());
+  ASSERT_GT(gv.norm(), 1e-3);  // the rows carry the sheet: a real test of the sign
+  EXPECT_LT((gv + J.transpose() * lv).norm(), 1e-5 * gv.norm());
+  EXPECT_GT((gv - J.transpose() * lv).norm(), gv.norm());
+  // Finite differences of the Lagrangian's gradient against the assembled Hessian.
+  sim.freeCoords(q.data());
+  const double h = 1e-7;
+  Eigen::MatrixXd fd(n, n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd side[2];
+    for (int s = 0; s < 2; ++s) {
+      std::vector<double> qq = q;
+      qq[i] += s == 0 ? h : -h;
+      sim.setFreeCoords(qq.data());
+      Eigen::MatrixXd Hs, Js;
+      sim.denseBlocks(Hs, Js, nullptr);
+      std::vector<double> gs(n);
+      sim.energyGradient(gs.data());
+      side[s] = Eigen::Map<Eigen::VectorXd>(gs.data(), n) + Js.transpose() * lv;
+    }
+    fd.col(i) = (side[0] - side[1]) / (2 * h);
+  }
+  sim.setFreeCoords(q.data());
+  EXPECT_LT((Hl - fd).norm(), 1e-5 * fd.norm());
+  // Second order: positive on the tangent space of the rows with +lambda.
+  const Eigen::MatrixXd Z = Eigen::FullPivLU<Eigen::MatrixXd>(J).kernel();
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(Z).householderQ() *
+                            Eigen::MatrixXd::Identity(Z.rows(), Z.cols());
+  auto minEig = [&](const Eigen::MatrixXd& a) {
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q.transpose() * a * Q).eigenvalues().minCoeff();
+  };
+  EXPECT_GT(minEig(Hl), 0.1 * minEig(H0));  // 0.47 against 0.51 for the energy alone
 }
 
 // The line search and the step's residual take the rows' values from a values-only pass; it must
