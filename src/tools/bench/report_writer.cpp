@@ -284,10 +284,16 @@ void writeReport(const std::string& dir, const std::vector<Run>& runs, const Ben
        << " GFLOP/s of scalar sparse updates. Reaching 2x needs less envelope (an ordering with less fill) "
           "or a faster kernel, not just more GFLOP/s.\n\n";
   if (n2 && ch)
-    md << "Constraint Hessian: on the benchmark it costs " << ch->corrections << " inertia corrections ("
-       << "each one more factorization) where the default needs " << def.corrections
-       << "; with them the page barely follows the hand (see its trajectory error), so its -"
-       << num(100.0 * (1.0 - def_ms / median(ch->step_ms)), 3) << " % is not the seed's -7 %.\n\n";
+    md << "Constraint Hessian: it enters from a step's second Newton iteration on (the last step's "
+       << "multipliers belong to a configuration the collisions and the hand have moved since) and an "
+       << "iteration whose matrix with it has the wrong inertia drops it (" << ch->corrections
+       << " times on the benchmark with one iteration, each one more factorization; the default "
+       << "needs " << def.corrections << " inertia corrections). On this light page the DOG rows' "
+       << "lambda Hess C outweighs the page's own Hessian (inertia m/h^2 ~ 0.09 N/m a node) by "
+       << "about 1e4, so away from a solution the Lagrangian's Hessian is indefinite; the solver's "
+       << "uniform shift that used to restore the inertia held the page back. With one Newton "
+       << "iteration it is the default's step but for the corrections; leaving it out saves "
+       << num(100.0 * (1.0 - def_ms / median(ch->step_ms)), 3) << " % (seed 7 %).\n\n";
 
   md << "## What a scene does not need (same run)\n\n| scene | steps | step median ms | KKT size | cover nodes |\n|---|---|---|---|---|\n"
      << "| book at rest | " << def.rest_ms.size() << " | " << num(median(def.rest_ms), 3) << " | 0 | " << def.sim->coverCount() << " |\n"
