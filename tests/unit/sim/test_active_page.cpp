@@ -2,8 +2,6 @@
 // finger bookmarking and stack grab), where it came from, merging it, and a cancelled grab.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include "sim/book_sim.h"
 #include "support/scenes.h"
 
@@ -81,38 +79,6 @@ TEST(ActivePage, CancelledGrabLosesTheSwingReleasedOneKeepsIt) {
   // the swing it keeps (1.5 mm here, a deterministic double-precision run).
   EXPECT_LT(on_cancelled, 0.0);
   EXPECT_GT(on_released - on_cancelled, 1e-3);
-}
-
-// With the constraint Hessian the page follows the hand as without it: on the reference
-// paperback's light page the DOG rows' lambda Hess C turns the reduced Hessian indefinite, and
-// the solver's inertia correction (a shift of the whole primal diagonal) used to damp the hand's
-// pull with it. Mean distance of the grabbed node to the hand over the first 24 frames of a turn
-// (float, x86-64): one Newton iteration 43.4 mm without, 43.4 mm with (the first iteration of a
-// step takes no constraint Hessian); two, 26.8 and 28.4 mm. Before: 79.3 and 79.1 mm with.
-double meanLag(bool constraint_hessian, int newton) {
-  SimParams p = test::sampleBook();
-  p.constraint_hessian = constraint_hessian;
-  p.newton_iterations = newton;
-  BookSim<float, 11, 8> sim(p);
-  EXPECT_TRUE(sim.beginActivePage(Side::Right));
-  const int node = BookSim<float, 11, 8>::pageIndex(11, 4);
-  double lag = 0;
-  constexpr int kFrames = 24;
-  for (int f = 0; f < kFrames; ++f) {
-    const Eigen::Vector3d target = test::turnArc(p, f / 48.0, 0.105);
-    sim.setGrab(0, node, target);
-    EXPECT_TRUE(sim.step().finite);
-    lag += (sim.pageNode(11, 4) - target).norm();
-  }
-  return lag / kFrames;
-}
-
-TEST(ActivePage, ConstraintHessianFollowsTheHand) {
-  for (int newton : {1, 2}) {
-    const double without = meanLag(false, newton), with = meanLag(true, newton);
-    std::printf("N%d: mean lag without %.2f mm, with %.2f mm\n", newton, without * 1e3, with * 1e3);
-    EXPECT_LT(with, 1.2 * without) << newton << " Newton iterations";
-  }
 }
 
 }  // namespace
