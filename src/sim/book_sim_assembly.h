@@ -310,9 +310,9 @@ S BookSim<S, QX, QY>::assembleNewtonSystem(System& sys, Assembly how, bool with_
 }
 
 // The constraint Hessian sum lambda_r Hess C_r makes the Newton matrix indefinite on the rows'
-// tangent space away from a solution: on a light page the DOG rows' lambda Hess C (~1e3 N/m on
-// the benchmark) dwarfs the page's own Hessian (inertia m/h^2 ~ 0.07 N/m a node), so a small
-// error in x or lambda turns it. The solver's answer to a wrong inertia, a shift of the whole
+// tangent space away from a solution: on a light page the DOG rows' lambda Hess C (eigenvalues
+// to -3e3 N/m there on the benchmark) dwarfs the page's own Hessian (0.06-0.13 N/m, about a
+// node's inertia m/h^2), so a small error in x or lambda turns it. The solver's answer to a wrong inertia, a shift of the whole
 // primal diagonal, must then be as large as lambda Hess C and damps the hand's pull with the
 // rest: the page stops following the hand. So the matrix with the constraint Hessian gets one
 // unshifted try; with a wrong inertia this iteration takes the matrix without it (the default's,

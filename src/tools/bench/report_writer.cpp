@@ -289,8 +289,9 @@ void writeReport(const std::string& dir, const std::vector<Run>& runs, const Ben
        << "iteration whose matrix with it has the wrong inertia drops it (" << ch->corrections
        << " times on the benchmark with one iteration, each one more factorization; the default "
        << "needs " << def.corrections << " inertia corrections). On this light page the DOG rows' "
-       << "lambda Hess C outweighs the page's own Hessian (inertia m/h^2 ~ 0.09 N/m a node) by "
-       << "about 1e4, so away from a solution the Lagrangian's Hessian is indefinite; the solver's "
+       << "lambda Hess C (to -3e3 N/m on the rows' tangent space) outweighs the page's own Hessian "
+       << "(0.06-0.13 N/m, a node's inertia m/h^2), so away from a solution the Lagrangian's "
+       << "Hessian is indefinite; the solver's "
        << "uniform shift that used to restore the inertia held the page back. With one Newton "
        << "iteration it is the default's step but for the corrections; leaving it out saves "
        << num(100.0 * (1.0 - def_ms / median(ch->step_ms)), 3) << " % (seed 7 %).\n\n";
