@@ -12,7 +12,7 @@ namespace detail {
 // (projection parameter in [0, 1]) limits which segment acts.
 constexpr double kSlabMargin = 0.03;
 constexpr double kLyingGap = 0.003;   // m: a fore-edge this close to a surface lies on it
-// The contacts inside the step (findContacts, evalPotentials). A node's plane lies kContactSkin
+// The contacts inside the step (findContacts, evalContacts). A node's plane lies kContactSkin
 // above the clearance the collisions keep, and its stiffness per unit of the node's mass
 // (1/s^2) lets gravity press it only kContactSag into that skin: at rest a page lies
 // kContactSkin - kContactSag above the surface and the collisions after the step have nothing
@@ -129,8 +129,9 @@ bool BookSim<S, QX, QY>::pushOutOfBlocks(V2& p, const Surface* tops, const int* 
 
 template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::findContacts() {
-  // Each page node's nearest surface below it, as surfaceGap finds it: the table, or the top
-  // segment of a block whose span holds the node, down to kSlabMargin below the block.
+  // Each page node's nearest surface below it: the table, the top segment of a block whose span
+  // holds the node (down to kSlabMargin below the block, as surfaceGap), or past a segment's end
+  // its end point seen from the node (a block corner, rounded).
   for (Contact& c : contact_) c.active = false;
   for (auto& row : edge_contact_)
     for (EdgeContact& c : row) c.active = false;
@@ -204,8 +205,9 @@ void BookSim<S, QX, QY>::findContacts() {
           const S reach = S(detail::kContactReach) + 2 * (h_ * v + fall);
           EdgeContact& c = edge_contact_[i][j];
           const S gap = mu - half_page;
-          if (gap >= reach || (c.active && gap >= c.normal.dot(a + c.lambda * e - c.point) + lift - half_page))
-            continue;
+          if (gap >= reach) continue;
+          // A corner found before for this edge stays if the edge is closer to it.
+          if (c.active && gap >= c.normal.dot(a + c.lambda * e - c.point) + (lift - half_page)) continue;
           c.point = q + lift * n;
           c.normal = n;
           c.lambda = lambda;
