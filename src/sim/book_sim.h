@@ -127,7 +127,8 @@ class BookSim final : public SimulationProbe {
     std::vector<S> rhs, grad, cval, mu;
     std::vector<std::int16_t> free_nodes;  // nodes with at least one free coordinate
     // Where each add of the potentials pass / the constraints pass (Jacobian, constraint
-    // Hessian) / the contacts pass writes in ldlt, in the order of the pass: recorded once by recordSlots.
+    // Hessian) / the contacts pass writes in ldlt, in the order of the pass: recorded once by
+    // recordSlots.
     std::vector<std::int32_t> hessian_slots, constraint_slots, contact_slots;
   };
   static constexpr int kBlocksOnly = 0, kWithPage = 1;
@@ -221,7 +222,7 @@ class BookSim final : public SimulationProbe {
   S pos_w_ = 0;
   // A page node's contact with the surface under it (the table or a block's top), found at the
   // start of each step and frozen for it: the plane through `point` with unit normal `normal`
-  // (X-Y). The step's energy pushes the node back above it (evalPotentials).
+  // (X-Y). The step's energy pushes the node back above it (evalContacts).
   struct Contact {
     V2 point = V2::Zero();
     V2 normal = V2(0, 1);
