@@ -142,7 +142,7 @@ class SkylineLdlt {
   std::vector<Scalar> inv_pivot_;  // 1 / D
   std::vector<Scalar> scale_;      // equilibration, permuted order
   std::vector<Scalar> panel_w_;    // W = L D of the block being factored, panel layout
-  // Row norms during equilibration, as bit patterns (see panelNorms).
+  // Row norms during equilibration, as bit patterns (see tile::panelNormsAt).
   std::vector<std::conditional_t<sizeof(Scalar) == 4, std::int32_t, std::int64_t>> norm_bits_;
   std::vector<Scalar> work_;        // permuted right-hand side / correction
   std::vector<Scalar> x_, x_prev_;  // permuted solution during refinement

@@ -10,7 +10,7 @@
 // arithmetic needs -funsafe-math-optimizations, because ARMv7 NEON flushes denormals to zero), so
 // with __ARM_NEON the float kernels are written with arm_neon.h intrinsics, on aarch64 too (one
 // NEON path; there the tile product also keeps its accumulators in registers, where GCC's
-// vectorized loop spilled them every iteration), except the norms on aarch64 (tile::panelNorms).
+// vectorized loop spilled them every iteration).
 //
 // Rounding: the NEON kernels do the same multiply-adds in the same order as the portable loops,
 // fused where the target has FMA (aarch64, ARMv7 with VFPv4: as GCC contracts the portable loop),
@@ -142,15 +142,8 @@ inline void triangle(T* __restrict tile, const T* __restrict diag, int cs) {
   }
 }
 
-// k[c][r] = a[c][r] sc[c] sr[r] over `columns` columns: the equilibrated panel.
-template <class T>
-inline void scalePanel(const T* __restrict a, const T* __restrict sr, const T* __restrict sc,
-                       int columns, T* __restrict k) {
-  for (int c = 0; c < columns; ++c)
-    for (int r = 0; r < kB; ++r) k[c * kB + r] = a[c * kB + r] * sc[c] * sr[r];
-}
-
-// scalePanel on the columns cols[0 .. count) only (column c: a + 8 c, sc[c], k + 8 c).
+// k[c][r] = a[c][r] sc[c] sr[r] on the columns c in cols[0 .. count) (column c: a + 8 c, sc[c],
+// k + 8 c): the equilibrated panel.
 template <class T>
 inline void scalePanelAt(const T* __restrict a, const T* __restrict sr, const T* __restrict sc,
                          const std::int32_t* __restrict cols, int count, T* __restrict k) {
@@ -181,29 +174,11 @@ inline void diagonalSize(const T* __restrict w, const T* __restrict p, int len,
   for (int r = 0; r < kB; ++r) size[r] = m[r];
 }
 
-// Equilibration norms of one panel of `columns` columns: row_max[r] and col_norm[k] take the max
-// of |panel(k, r)| sr[r] sc[k]. The maxima are taken on the bit patterns (for non-negative
-// finite floats they order as the integers do), so that the loops vectorize without
-// -ffinite-math-only.
-template <class T>
-inline void panelNorms(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
-                       int columns, Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
-  using I = Bits<T>;
-  I rm[kB] = {};
-  for (int k = 0; k < columns; ++k) {
-    I v[kB];
-    for (int r = 0; r < kB; ++r)
-      v[r] = std::bit_cast<I>(std::abs(panel[k * kB + r]) * sr[r] * sc[k]);
-    for (int r = 0; r < kB; ++r) rm[r] = std::max(rm[r], v[r]);
-    for (int r = 0; r < kB / 2; ++r) v[r] = std::max(v[r], v[r + kB / 2]);
-    for (int r = 0; r < kB / 4; ++r) v[r] = std::max(v[r], v[r + kB / 4]);
-    col_norm[k] = std::max(col_norm[k], std::max(v[0], v[1]));
-  }
-  for (int r = 0; r < kB; ++r) row_max[r] = rm[r];
-}
-
-// panelNorms over the columns cols[0 .. count) of the panel only (column k: panel + 8 k, sc[k],
-// col_norm[k]): the ones that hold a structural nonzero (the maxima of the others are 0).
+// Equilibration norms of a panel on the columns k in cols[0 .. count) (column k: panel + 8 k,
+// sc[k], col_norm[k]; the ones that hold a structural nonzero, the maxima of the others are 0):
+// row_max[r] and col_norm[k] are max-accumulated with |panel(k, r)| sr[r] sc[k]. The maxima are
+// taken on the bit patterns (for non-negative finite floats they order as the integers do), so
+// that the loops vectorize without -ffinite-math-only.
 template <class T>
 inline void panelNormsAt(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
                          const std::int32_t* __restrict cols, int count,
@@ -437,16 +412,6 @@ inline void triangle(float* __restrict tile, const float* __restrict diag, int c
   triangleRows4(tile, diag, 4);
 }
 
-inline void scalePanel(const float* __restrict a, const float* __restrict sr,
-                       const float* __restrict sc, int columns, float* __restrict k) {
-  const float32x4_t s0 = vld1q_f32(sr), s1 = vld1q_f32(sr + 4);
-  for (int c = 0; c < columns; ++c) {
-    const float* ac = a + c * kB;
-    vst1q_f32(k + c * kB, vmulq_f32(vmulq_n_f32(vld1q_f32(ac), sc[c]), s0));
-    vst1q_f32(k + c * kB + 4, vmulq_f32(vmulq_n_f32(vld1q_f32(ac + 4), sc[c]), s1));
-  }
-}
-
 inline void scalePanelAt(const float* __restrict a, const float* __restrict sr,
                          const float* __restrict sc, const std::int32_t* __restrict cols,
                          int count, float* __restrict k) {
@@ -481,32 +446,7 @@ inline void diagonalSize(const float* __restrict w, const float* __restrict p, i
   vst1q_f32(size + 4, m1);
 }
 
-#if !defined(__aarch64__)  // see tile::panelNorms
-inline void panelNorms(const float* __restrict panel, const float* __restrict sr,
-                       const float* __restrict sc, int columns, std::int32_t* __restrict row_max,
-                       std::int32_t* __restrict col_norm) {
-  const float32x4_t s0 = vld1q_f32(sr), s1 = vld1q_f32(sr + 4);
-  int32x4_t rm0 = vdupq_n_s32(0), rm1 = rm0;
-  for (int k = 0; k < columns; ++k) {
-    const float* pk = panel + k * kB;
-    const int32x4_t v0 =
-        vreinterpretq_s32_f32(vmulq_n_f32(vmulq_f32(vabsq_f32(vld1q_f32(pk)), s0), sc[k]));
-    const int32x4_t v1 =
-        vreinterpretq_s32_f32(vmulq_n_f32(vmulq_f32(vabsq_f32(vld1q_f32(pk + 4)), s1), sc[k]));
-    rm0 = vmaxq_s32(rm0, v0);
-    rm1 = vmaxq_s32(rm1, v1);
-    const int32x4_t v = vmaxq_s32(v0, v1);
-    int32x2_t h = vpmax_s32(vget_low_s32(v), vget_high_s32(v));
-    h = vpmax_s32(h, h);
-    col_norm[k] = std::max(col_norm[k], vget_lane_s32(h, 0));
-  }
-  vst1q_s32(row_max, rm0);
-  vst1q_s32(row_max + 4, rm1);
-}
-
-#endif
-
-// On aarch64 too: GCC does not vectorize the portable loop once the columns are gathered.
+// On aarch64 too: GCC does not vectorize the portable loop, whose columns are gathered.
 inline void panelNormsAt(const float* __restrict panel, const float* __restrict sr,
                          const float* __restrict sc, const std::int32_t* __restrict cols,
                          int count, std::int32_t* __restrict row_max,
@@ -593,15 +533,6 @@ inline void triangle(T* __restrict tile, const T* __restrict diag, int cs) {
 }
 
 template <class T>
-inline void scalePanel(const T* __restrict a, const T* __restrict sr, const T* __restrict sc,
-                       int columns, T* __restrict k) {
-#if defined(__ARM_NEON)
-  if constexpr (std::is_same_v<T, float>) return neon::scalePanel(a, sr, sc, columns, k);
-#endif
-  portable::scalePanel(a, sr, sc, columns, k);
-}
-
-template <class T>
 inline void scalePanelAt(const T* __restrict a, const T* __restrict sr, const T* __restrict sc,
                          const std::int32_t* __restrict cols, int count, T* __restrict k) {
 #if defined(__ARM_NEON)
@@ -628,19 +559,6 @@ inline void diagonalSize(const T* __restrict w, const T* __restrict p, int len,
   portable::diagonalSize(w, p, len, size);
 }
 
-template <class T>
-inline void panelNorms(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
-                       int columns, Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
-  // Not on aarch64, where GCC vectorizes the portable loop into fewer instructions (0.93 M per
-  // solved step against 1.04 M for neon::panelNorms, default scene).
-#if defined(__ARM_NEON) && !defined(__aarch64__)
-  if constexpr (std::is_same_v<T, float>)
-    return neon::panelNorms(panel, sr, sc, columns, row_max, col_norm);
-#endif
-  portable::panelNorms(panel, sr, sc, columns, row_max, col_norm);
-}
-
-// row_max: max-accumulated into (unlike panelNorms, which sets it).
 template <class T>
 inline void panelNormsAt(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
                          const std::int32_t* __restrict cols, int count,

@@ -135,8 +135,9 @@ std::vector<T> randomScales(std::mt19937& rng, int n) {
   return v;
 }
 
-// The elementwise panel kernels: scalePanel, splitColumns and panelNorms are exact here (scales
-// are powers of two; one rounded multiply), diagonalSize within len roundings of its double sum.
+// The elementwise panel kernels: scalePanelAt and panelNormsAt (here on every column of the
+// panel) and splitColumns are exact (scales are powers of two; one rounded multiply),
+// diagonalSize within len roundings of its double sum.
 template <class T>
 void checkPanelOps() {
   std::mt19937 rng(5);
@@ -144,12 +145,14 @@ void checkPanelOps() {
   for (int len : {0, 1, 2, 3, 5, 8, 9, 14, 27}) {
     const auto a = randomPanel<T>(rng, len, 1.0), b = randomPanel<T>(rng, len, 1.0);
     const auto sr = randomScales<T>(rng, kB), sc = randomScales<T>(rng, len);
+    std::vector<std::int32_t> all(len);
+    for (int c = 0; c < len; ++c) all[c] = c;
     for (bool dispatch : {true, false}) {  // the kernel the solver calls, then the reference
       std::vector<T> k(a.size());
       if (dispatch)
-        tile::scalePanel(a.data(), sr.data(), sc.data(), len, k.data());
+        tile::scalePanelAt(a.data(), sr.data(), sc.data(), all.data(), len, k.data());
       else
-        tile::portable::scalePanel(a.data(), sr.data(), sc.data(), len, k.data());
+        tile::portable::scalePanelAt(a.data(), sr.data(), sc.data(), all.data(), len, k.data());
       for (int c = 0; c < len; ++c)
         for (int r = 0; r < kB; ++r)
           ASSERT_EQ(k[c * kB + r], a[c * kB + r] * sc[c] * sr[r])
@@ -171,11 +174,12 @@ void checkPanelOps() {
       using I = tile::Bits<T>;
       std::vector<I> col(len);
       for (int c = 0; c < len; ++c) col[c] = c % 3 == 0 ? std::bit_cast<I>(T(0.75)) : 0;
-      I row[kB];
+      I row[kB] = {};
       if (dispatch)
-        tile::panelNorms(a.data(), sr.data(), sc.data(), len, row, col.data());
+        tile::panelNormsAt(a.data(), sr.data(), sc.data(), all.data(), len, row, col.data());
       else
-        tile::portable::panelNorms(a.data(), sr.data(), sc.data(), len, row, col.data());
+        tile::portable::panelNormsAt(a.data(), sr.data(), sc.data(), all.data(), len, row,
+                                     col.data());
       for (int r = 0; r < kB; ++r) {
         T m = 0;
         for (int c = 0; c < len; ++c) m = std::max(m, std::abs(a[c * kB + r]) * sr[r] * sc[c]);
@@ -188,9 +192,9 @@ void checkPanelOps() {
       }
     }
   }
-  // The gathered forms (scalePanelAt, panelNormsAt): on the listed columns (every other one,
-  // ascending, as SkylineLdlt lists its columns with a structural nonzero) exactly what the
-  // contiguous kernels give; the columns not listed untouched; row_max accumulated into.
+  // The same kernels on a gathered list (every other column, ascending, as SkylineLdlt lists its
+  // columns with a structural nonzero): the listed columns as above, the others untouched;
+  // row_max accumulated into.
   for (int len : {0, 1, 2, 5, 9, 14, 27}) {
     const auto a = randomPanel<T>(rng, len, 1.0);
     const auto sr = randomScales<T>(rng, kB), sc = randomScales<T>(rng, len);
