@@ -195,6 +195,10 @@ class BookSim final : public SimulationProbe {
   bool allFinite() const;
   using Surface = std::array<V2, kMaxMidline>;
   static bool pushOut(V2& p, const V2& a, const V2& b, const V2& n, S need, S depth);
+  // The reverse test's geometry (collide, findContacts): the normal at a top surface's corner k,
+  // and where the line from a corner along it crosses a page edge (false: parallel).
+  static bool cornerNormal(Side side, const Surface& top, int k, V2& n);
+  static bool edgeOverCorner(const V2& q, const V2& n, const V2& a, const V2& e, S& lambda, S& mu);
   bool pushOutOfBlocks(V2& p, const Surface* tops, const int* counts, S need) const;
   int topSurface(Side side, Surface& pts) const;
   S surfaceGap(const V2& p, const Surface* tops, const int* counts) const;

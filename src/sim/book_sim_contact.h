@@ -128,6 +128,28 @@ bool BookSim<S, QX, QY>::pushOutOfBlocks(V2& p, const Surface* tops, const int* 
 }
 
 template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::cornerNormal(Side side, const Surface& top, int k, V2& n) {
+  // Along the bisector of the two segments at corner k (1 <= k < count - 1) of a top surface.
+  const V2 d0 = (top[k] - top[k - 1]).normalized(), d1 = (top[k + 1] - top[k]).normalized();
+  n = sideNormal(side, d0 + d1);
+  if (n.squaredNorm() <= S(0)) return false;
+  n.normalize();
+  return true;
+}
+
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::edgeOverCorner(const V2& q, const V2& n, const V2& a, const V2& e, S& lambda,
+                                        S& mu) {
+  // q + mu n = a + lambda e: where the line from corner q along n meets the edge from a along e.
+  const S det = e[0] * n[1] - e[1] * n[0];
+  if (std::abs(det) < S(1e-12)) return false;
+  const V2 r = q - a;
+  lambda = (r[0] * n[1] - r[1] * n[0]) / det;
+  mu = (r[0] * e[1] - r[1] * e[0]) / det;
+  return true;
+}
+
+template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::findContacts() {
   // Each page node's nearest surface below it: the table, the top segment of a block whose span
   // holds the node (down to kSlabMargin below the block, as surfaceGap), or past a segment's end
@@ -186,20 +208,14 @@ void BookSim<S, QX, QY>::findContacts() {
     const S depth = blockT(side) + S(detail::kSlabMargin);
     for (int k = 1; k + 1 < counts[s]; ++k) {
       const V2 q = tops[s][k];
-      const V2 d0 = (tops[s][k] - tops[s][k - 1]).normalized(), d1 = (tops[s][k + 1] - tops[s][k]).normalized();
-      V2 n = sideNormal(side, d0 + d1);
-      if (n.squaredNorm() <= S(0)) continue;
-      n.normalize();
+      V2 n;
+      if (!cornerNormal(side, tops[s], k, n)) continue;
       for (int i = 1; i < QX; ++i)
         for (int j = 0; j < kNy; ++j) {
           const int na = pageIndex(i, j), nb = pageIndex(i + 1, j);
           const V2 a = x_[na].template head<2>(), e = x_[nb].template head<2>() - a;
-          // q + mu n = a + lambda e
-          const S det = e[0] * n[1] - e[1] * n[0];
-          if (std::abs(det) < S(1e-12)) continue;
-          const V2 r = q - a;
-          const S lambda = (r[0] * n[1] - r[1] * n[0]) / det;
-          const S mu = (r[0] * e[1] - r[1] * e[0]) / det;
+          S lambda, mu;
+          if (!edgeOverCorner(q, n, a, e, lambda, mu)) continue;
           if (lambda <= 0 || lambda >= 1 || mu < -depth) continue;
           const S v = std::max(vel_[na].template head<2>().norm(), vel_[nb].template head<2>().norm());
           const S reach = S(detail::kContactReach) + 2 * (h_ * v + fall);
@@ -308,21 +324,15 @@ void BookSim<S, QX, QY>::collide() {
       for (int s = 0; s < 2; ++s)
         for (int k = 1; k + 1 < counts[s]; ++k) {
           const V2 q = tops[s][k];
-          const V2 d0 = (tops[s][k] - tops[s][k - 1]).normalized(), d1 = (tops[s][k + 1] - tops[s][k]).normalized();
-          V2 n = sideNormal(s == 0 ? Side::Left : Side::Right, d0 + d1);
-          if (n.squaredNorm() <= S(0)) continue;
-          n.normalize();
+          V2 n;
+          if (!cornerNormal(s == 0 ? Side::Left : Side::Right, tops[s], k, n)) continue;
           for (int i = 1; i + 1 < kNx; ++i)
             for (int j = 0; j < kNy; ++j) {
               V3& xa = x_[pageIndex(i, j)];
               V3& xb = x_[pageIndex(i + 1, j)];
               const V2 a = xa.template head<2>(), e = xb.template head<2>() - a;
-              // q + mu n = a + lambda e
-              const S det = e[0] * n[1] - e[1] * n[0];
-              if (std::abs(det) < S(1e-12)) continue;
-              const V2 r = q - a;
-              const S lambda = (r[0] * n[1] - r[1] * n[0]) / det;
-              const S mu = (r[0] * e[1] - r[1] * e[0]) / det;
+              S lambda, mu;
+              if (!edgeOverCorner(q, n, a, e, lambda, mu)) continue;
               if (lambda <= 0 || lambda >= 1) continue;
               if (mu >= half_page || mu < -(blockT(s == 0 ? Side::Left : Side::Right) + S(detail::kSlabMargin)))
                 continue;
