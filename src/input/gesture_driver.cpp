@@ -41,13 +41,13 @@ void GestureDriver::apply(const TouchEvent& e) {
                       e.y >= 0 && e.y <= 1;
   switch (e.kind) {
     case TouchKind::Down:
-      if (finite) press(e.slot, e.x, e.y);
+      if (finite) press(e.slot, e.x, e.y, e.t_ms);
       break;
     case TouchKind::Move:
-      if (finite) drag(e.slot, e.x, e.y);
+      if (finite) drag(e.slot, e.x, e.y, e.t_ms);
       break;
     case TouchKind::Up:
-      lift(e.slot);
+      lift(e.slot, e.t_ms);
       break;
     case TouchKind::Cancel:
       cancel(e.slot);
@@ -76,7 +76,7 @@ std::optional<sim::Side> GestureDriver::blockAt(float sx, float sy) const {
   return std::nullopt;
 }
 
-bool GestureDriver::press(int slot, float sx, float sy) {
+bool GestureDriver::press(int slot, float sx, float sy, double t_ms) {
   if (slot < 0 || slot >= kSlots || !std::isfinite(sx) || !std::isfinite(sy)) return false;
   Finger& f = fingers_[slot];
   lift(slot);  // a repeated down on a slot starts over
@@ -98,14 +98,15 @@ bool GestureDriver::press(int slot, float sx, float sy) {
   f.origin = nodes_[node];
   f.reach = (f.origin - nodes_[node % (ny + 1)]).norm();  // node (0, j): its row's binding node
   f.goal = f.hand = f.origin;
+  record(f, t_ms);
   sim_.setGrab(grab, node, f.origin.cast<double>());
   return true;
 }
 
-void GestureDriver::drag(int slot, float sx, float sy) {
+void GestureDriver::drag(int slot, float sx, float sy, double t_ms) {
   if (slot < 0 || slot >= kSlots || !std::isfinite(sx) || !std::isfinite(sy)) return;
   Finger& f = fingers_[slot];
-  if (!f.down || f.grab < 0 || !sim_.hasActivePage()) return;
+  if (!f.down || f.grab < 0 || f.thrown || !sim_.hasActivePage()) return;
   const BookFootprint book = footprint();
   // The page view shows one page: a swipe across it carries the page across both.
   const float gain = camera_.kind() == view::CameraView::Page ? kPageDragGain : 1.0f;
@@ -117,9 +118,39 @@ void GestureDriver::drag(int slot, float sx, float sy) {
   const float dz = kMaxAlongBinding * book.page_height;
   target.z() = std::clamp(target.z(), f.origin.z() - dz, f.origin.z() + dz);
   f.goal = clampToReach(target, binding, f.reach);
+  record(f, t_ms);
   if (lead_ > 0.0f) return;  // follow() carries the hand there
-  f.hand = f.goal;
+  moveHand(f, f.goal);
+}
+
+void GestureDriver::moveHand(Finger& f, const Eigen::Vector3f& hand) {
+  f.hand = hand;
   sim_.setGrab(f.grab, f.node, f.hand.cast<double>());
+}
+
+void GestureDriver::record(Finger& f, double t_ms) {
+  if (!(t_ms >= 0.0)) return;  // kNoTime (or not finite): no speed to measure
+  const int k = f.samples % Finger::kSamples;
+  f.sample_x[std::size_t(k)] = f.goal.x();
+  f.sample_t[std::size_t(k)] = t_ms;
+  ++f.samples;
+}
+
+float GestureDriver::flickSpeed(const Finger& f, double t_ms) const {
+  if (!(t_ms >= 0.0) || f.samples < 2) return 0.0f;
+  const int newest = (f.samples - 1) % Finger::kSamples;
+  const double t1 = f.sample_t[std::size_t(newest)];
+  // A finger that stopped before it lifted has no flick (kFlickWindowMs / 2 without a move).
+  if (t_ms - t1 > 0.5 * kFlickWindowMs) return 0.0f;
+  int oldest = newest;
+  for (int back = 1; back < std::min(f.samples, Finger::kSamples); ++back) {
+    const int k = (newest - back + Finger::kSamples) % Finger::kSamples;
+    if (t1 - f.sample_t[std::size_t(k)] > kFlickWindowMs) break;
+    oldest = k;
+  }
+  const double span_s = (t1 - f.sample_t[std::size_t(oldest)]) * 1e-3;
+  if (!(span_s >= 1e-3)) return 0.0f;
+  return float((f.sample_x[std::size_t(newest)] - f.sample_x[std::size_t(oldest)]) / span_s);
 }
 
 Eigen::Vector3f GestureDriver::bindingNode(const Finger& f) const {
@@ -131,12 +162,34 @@ void GestureDriver::setLead(float metres) {
 }
 
 void GestureDriver::follow() {
-  if (!(lead_ > 0.0f) || !sim_.hasActivePage()) return;
+  const bool page = sim_.hasActivePage();
   const TentParams tent = defaultTent(footprint());
+  const float width = float(sim_.params().width);
+  const double dt_ms = sim_.params().dt * 1e3;
   const int ny = sim_.gridY() + 1;
   for (Finger& f : fingers_) {
     if (!f.down || f.grab < 0) continue;
+    if (!page) {  // merged: the simulation's grabs have ended, and with them any throw
+      if (f.thrown) f = Finger{};
+      continue;
+    }
     const float node_x = float(sim_.pageNode(f.node / ny, f.node % ny).x());
+    if (f.thrown) {
+      f.throw_left_ms -= dt_ms;
+      const float dir = f.throw_speed > 0.0f ? 1.0f : -1.0f;
+      if (node_x * dir >= kThrowPast * width || f.throw_left_ms <= 0.0) {
+        sim_.releaseGrab(f.grab);
+        f = Finger{};
+        continue;
+      }
+      const float x = std::clamp(f.goal.x() + f.throw_speed * float(dt_ms * 1e-3), -width, width);
+      f.goal = clampToReach({x, tentHeight(tent, x), f.goal.z()}, bindingNode(f), f.reach);
+      if (!(lead_ > 0.0f)) {
+        moveHand(f, f.goal);
+        continue;
+      }
+    }
+    if (!(lead_ > 0.0f)) continue;
     Eigen::Vector3f next = f.goal;
     const float x = std::clamp(f.goal.x(), node_x - lead_, node_x + lead_);
     if (x != f.goal.x()) {
@@ -148,14 +201,25 @@ void GestureDriver::follow() {
       next = clampToReach(next, bindingNode(f), f.reach);
     }
     if (next == f.hand) continue;
-    f.hand = next;
-    sim_.setGrab(f.grab, f.node, f.hand.cast<double>());
+    moveHand(f, next);
   }
 }
 
-void GestureDriver::lift(int slot) {
+void GestureDriver::lift(int slot, double t_ms) {
   if (slot < 0 || slot >= kSlots) return;
   Finger& f = fingers_[slot];
+  if (f.down && f.grab >= 0 && !f.thrown && sim_.hasActivePage()) {
+    // A flick toward the binding from the side the page is still on: follow through.
+    const float speed = flickSpeed(f, t_ms);
+    const int ny = sim_.gridY() + 1;
+    const float node_x = float(sim_.pageNode(f.node / ny, f.node % ny).x());
+    if (std::abs(speed) >= kFlickSpeed * float(sim_.params().width) && node_x * speed < 0.0f) {
+      f.thrown = true;
+      f.throw_speed = speed;
+      f.throw_left_ms = kThrowMs;
+      return;
+    }
+  }
   if (f.down && f.grab >= 0) sim_.releaseGrab(f.grab);
   f = Finger{};
 }

@@ -25,6 +25,11 @@ class GestureDriver {
   // How far (a fraction of the page height) a drag target may move along the binding from where
   // the page was taken.
   static constexpr float kMaxAlongBinding = 0.05f;
+  static constexpr double kNoTime = -1.0;  // press/drag/lift without a time: no flick
+  static constexpr float kFlickSpeed = 2.0f;      // page widths a second across the book
+  static constexpr double kFlickWindowMs = 100.0;  // the lift's speed is measured over this
+  static constexpr double kThrowMs = 500.0;
+  static constexpr float kThrowPast = 0.25f;       // page widths past the binding
 
   GestureDriver(sim::Simulation& sim, const view::Camera& camera);
 
@@ -36,7 +41,8 @@ class GestureDriver {
   // instead of lifting over it (Reader.JumpAcrossTheBookTurnsALeaf).
   void setLead(float metres);
   // Moves each finger's target toward its finger along the tent, at most the lead ahead of its
-  // node across the book; call once before each step. Nothing happens without a lead.
+  // node across the book, and carries thrown pages on (lift); call once before each step.
+  // Without a lead and without a throw nothing happens.
   void follow();
 
   // Applies one event. Non-finite or out-of-range coordinates and unknown slots are ignored
@@ -56,9 +62,18 @@ class GestureDriver {
 
   // The hand itself, one finger per slot (0..kSlots-1). press: grabs the active page, or makes
   // one of the top leaf of the block under the point first; false when nothing was grabbed.
-  bool press(int slot, float sx, float sy);
-  void drag(int slot, float sx, float sy);
-  void lift(int slot);    // lets go: the page keeps the hand's velocity
+  // t_ms (the event's time; optional) lets the driver measure the finger's speed across the
+  // book for lift's flick.
+  bool press(int slot, float sx, float sy, double t_ms = kNoTime);
+  void drag(int slot, float sx, float sy, double t_ms = kNoTime);
+  // Lets go: the page keeps the hand's velocity. A flick is thrown instead: lifted at t_ms while
+  // its target crossed the book toward the binding at kFlickSpeed page widths a second or more
+  // (over the last kFlickWindowMs), the hand follows through. follow() carries the target on at
+  // that speed along the tent and lets go once the node has passed the binding by kThrowPast
+  // page widths, the target has reached the far side, or after kThrowMs. One implicit step a frame
+  // lags a fast hand (a 150 ms flick: the hand crossed at 1.6 m/s, the fore-edge followed at
+  // 0.6 m/s and fell back), so without the follow-through a flick would never turn a page.
+  void lift(int slot, double t_ms = kNoTime);
   void cancel(int slot);  // lets go without the velocity (sim::Simulation::cancelGrab)
   // The block under a screen point (its top face, or within kFingerReach of its outer edges).
   std::optional<sim::Side> blockAt(float sx, float sy) const;
@@ -72,7 +87,20 @@ class GestureDriver {
     float reach = -1.0f;  // the grabbed node's distance from its binding node when grabbed
     Eigen::Vector3f goal = Eigen::Vector3f::Zero();  // where the finger wants the node
     Eigen::Vector3f hand = Eigen::Vector3f::Zero();  // the target the simulation has
+    // The goal's last positions across the book (X) and their times, for the flick's speed.
+    static constexpr int kSamples = 8;
+    std::array<float, kSamples> sample_x{};
+    std::array<double, kSamples> sample_t{};
+    int samples = 0;  // recorded so far (the ring's newest is (samples - 1) % kSamples)
+    // A throw (lift's flick): the goal runs on at throw_speed (m/s across the book) until
+    // throw_left_ms has passed.
+    bool thrown = false;
+    float throw_speed = 0.0f;
+    double throw_left_ms = 0.0;
   };
+  void record(Finger& f, double t_ms);
+  float flickSpeed(const Finger& f, double t_ms) const;  // m/s across the book, 0 if none
+  void moveHand(Finger& f, const Eigen::Vector3f& hand);
   int freeGrabSlot() const;
   Eigen::Vector3f bindingNode(const Finger& f) const;  // the binding node of the grabbed row
 

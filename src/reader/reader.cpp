@@ -83,15 +83,15 @@ void Reader::apply(const input::Intent& in) {
       holding_ = true;
       {
         const bool had_page = sim_.hasActivePage();
-        hand_.press(kHand, in.x, in.y);
+        hand_.press(kHand, in.x, in.y, in.t_ms);
         notePage(had_page);
       }
       break;
     case input::IntentKind::Drag:
-      if (holding_) hand_.drag(kHand, in.x, in.y);
+      if (holding_) hand_.drag(kHand, in.x, in.y, in.t_ms);
       break;
     case input::IntentKind::Release:
-      hand_.lift(kHand);
+      hand_.lift(kHand, in.t_ms);  // a flick is thrown: the hand follows through (follow())
       holding_ = hold_made_page_ = false;
       break;
     case input::IntentKind::Cancel:

@@ -133,6 +133,7 @@ int run(const Options& o) {
     const double t_ms = double(f) * dt * 1e3;
     while (next_event < events.size() && events[next_event].t_ms <= t_ms)
       driver.apply(events[next_event++]);
+    driver.follow();  // a thrown flick's follow-through
     const auto t0 = std::chrono::steady_clock::now();
     const folio::sim::StepInfo info = turns.step(*sim);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -39,6 +39,7 @@ int main() {
   reader::TurnLifecycle turns;
   for (int f = 0; f < 600; ++f) {
     while (next < events.size() && events[next].t_ms <= f * dt_ms) driver.apply(events[next++]);
+    driver.follow();
     turns.step(*sim);
     const auto t0 = std::chrono::steady_clock::now();
     changed_frames += mesh.update(*sim);

@@ -86,6 +86,7 @@ void bench(const folio::book::BookFolder& folder, const std::vector<folio::input
   for (long f = 0; f < 2000; ++f) {
     const double t_ms = double(f) * dt * 1e3;
     while (next < events.size() && events[next].t_ms <= t_ms) driver.apply(events[next++]);
+    driver.follow();
     const folio::sim::StepInfo info = turns.step(*sim);
     const bool changed = mesh.update(*sim);
     display->beginFrame();

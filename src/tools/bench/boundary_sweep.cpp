@@ -27,6 +27,7 @@ BoundaryRow boundaryRun(const sim::SimParams& p, const std::vector<input::TouchE
   for (long k = 0; k < max_steps; ++k) {
     const double t_ms = double(k) * p.dt * 1e3;
     while (next < events.size() && events[next].t_ms <= t_ms) driver.apply(events[next++]);
+    driver.follow();
     const auto info = turns.step(*sim);
     if (!info.finite) ++row.nonfinite;
     page_steps = sim->hasActivePage() ? page_steps + 1 : 0;

@@ -82,6 +82,7 @@ void advance(Run& r, const Bench& b, int f) {
     const long a0 = test::allocationCount();
     while (r.next_event < b.events.size() && b.events[r.next_event].t_ms <= t_ms)
       r.driver->apply(b.events[r.next_event++]);
+    r.driver->follow();
     // Probes are costly on fine grids: fewer of them there.
     const long every = long(b.step_error_every) * (r.c.qx >= 22 ? 10 : r.c.qx >= 16 ? 4 : 1);
     const bool probe_now = r.probe && b.step_error_every > 0 && r.steps % every == 0;

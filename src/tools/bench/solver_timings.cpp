@@ -42,6 +42,7 @@ std::vector<KktSystem> captureSystems(const Bench& b, const Config& c, int every
   reader::TurnLifecycle turns;
   for (int f = 0; f < b.frames; ++f) {
     while (next < b.events.size() && b.events[next].t_ms <= f * kFrame * 1e3) driver.apply(b.events[next++]);
+    driver.follow();
     turns.step(*sim);
   }
   return std::move(capture.systems);

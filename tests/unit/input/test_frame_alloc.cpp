@@ -40,6 +40,7 @@ TEST(FrameLoop, ThousandFramesAllocateNothing) {
   reader::TurnLifecycle turns;
   for (int f = 0; f < 1000; ++f) {
     while (next < events.size() && events[next].t_ms <= f * dt_ms) driver.apply(events[next++]);
+    driver.follow();
     const sim::StepInfo info = turns.step(*sim);
     solved += info.solved;
     with_page += sim->metrics().has_page;
@@ -88,11 +89,18 @@ int leavesTurnedBy(double t0_ms, double t1_ms) {
       g.driver.apply(g.events[next++]);
       pressed |= g.sim->grabbed();
     }
+    g.driver.follow();
     if (turns.step(*g.sim).merged) break;
   }
   EXPECT_TRUE(pressed) << "the finger took no page";
   EXPECT_FALSE(g.sim->hasActivePage()) << "the page never came to rest";
   return g.sim->leftLeaves() - left_before;
+}
+
+TEST(BenchGestures, FlickBackTurnsOneLeaf) {
+  // 150 ms from the left block's fore-edge to the right (1.6 m/s across the book): the page
+  // lags the hand (let go at once, it fell back onto the left block); thrown, it turns.
+  EXPECT_EQ(leavesTurnedBy(10300, 10450), -1);
 }
 
 TEST(BenchGestures, FarCornerBackTurnTurnsOneLeaf) {
@@ -122,6 +130,7 @@ void expectDroppedPageRests(int newton_iterations, book::Contact contact, double
   double reversal = 0, move = 0;
   for (int f = 0; f * dt_ms < 6000; ++f) {
     while (next < g.events.size() && g.events[next].t_ms <= f * dt_ms) g.driver.apply(g.events[next++]);
+    g.driver.follow();
     if (!sim->hasActivePage()) continue;
     for (int i = 0; i <= nx; ++i)
       for (int j = 0; j <= ny; ++j) before[i * (ny + 1) + j] = sim->pageNode(i, j);

@@ -124,6 +124,26 @@ struct Session {
 // The right page's fore-edge area and the left page's, at mid height, on the default camera.
 constexpr double kRightX = 0.85, kLeftX = 0.15, kMidY = 0.5;
 
+// A flick: the finger crosses a third of the screen in 120 ms and lifts while moving. The page
+// lags such a hand (one implicit step a frame), so let go at once it falls back onto its block;
+// the driver's follow-through (input::GestureDriver::lift) carries it over. A drag as far but
+// slow, let go before the binding, falls back, and so does a flick that stopped before it lifted.
+TEST(Reader, FlickTurnsOneLeafEachWay) {
+  Session s;
+  Script g;
+  g.drag(0, 0, kRightX, kMidY, 0.52, kMidY, 120);
+  g.drag(3000, 0, kLeftX, kMidY, 0.48, kMidY, 120);
+  g.drag(6000, 0, kRightX, kMidY, 0.52, kMidY, 1500);
+  // A flick that stops and holds the page 200 ms before it lifts is a drag let go, too.
+  g.drag(9000, 0, kRightX, kMidY, 0.52, kMidY, 120, false);
+  g.at(9320, TouchKind::Up, 0, 0.52, kMidY);
+  s.run(g);
+  EXPECT_EQ(s.reader->stats().turns_forward, 1);
+  EXPECT_EQ(s.reader->stats().turns_back, 1);
+  EXPECT_EQ(s.left(), s.left_before);
+  EXPECT_EQ(s.reader->stats().contacts, 4);
+}
+
 TEST(Reader, DragsTurnThreeForwardAndOneBack) {
   Session s;
   Script g;
