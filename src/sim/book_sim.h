@@ -224,6 +224,7 @@ class BookSim final : public SimulationProbe {
   std::array<Grab, kMaxGrabs> grabs_{};
   std::array<V3, kMaxGrabs> grab_target_{};
   S pos_w_ = 0;
+  S grab_reach_ = 0;  // beyond it the grab pulls with SimParams::grab_weights (0: no bound)
   // A page node's contact with the surface under it (the table or a block's top), found at the
   // start of each step and frozen for it: the plane through `point` with unit normal `normal`
   // (X-Y). The step's energy pushes the node back above it (evalContacts).

@@ -138,15 +138,15 @@ S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* he
       const M3 neg = -t.hess_e;
       addH(e.i, e.j, neg, 3);
     }
-    // The reader's grab: w |x_i - p|^2.
+    // The reader's grab: w |x_i - p|^2, a pull no stronger than a finger's friction beyond
+    // grab_reach_ (GrabTerm).
     for (int s = 0; s < kMaxGrabs; ++s) {
       const int n = grabs_[s].node;
       if (n < 0) continue;
-      const V3 d = x[n] - grab_target_[s];
-      energy += pos_w_ * d.squaredNorm();
-      for (int c = 0; c < 3; ++c) addG(n, c, 2 * pos_w_ * d[c]);
-      const M3 hh = 2 * pos_w_ * M3::Identity();
-      addH(n, n, hh, 3, /*moving=*/true);  // the grab moves between nodes: not in the slot lists
+      const auto t = GrabTerm<S>::eval(x[n] - grab_target_[s], pos_w_, grab_reach_);
+      energy += t.energy;
+      for (int c = 0; c < 3; ++c) addG(n, c, t.grad[c]);
+      addH(n, n, t.hess, 3, /*moving=*/true);  // the grab moves between nodes: not in the slot lists
     }
   }
   if (nm_ > 0) {

@@ -237,6 +237,9 @@ void BookSim<S, QX, QY>::updateMassesAndWeights() {
     }
   stencil_scale_[0] = S(p_.bend3d * held_);
   pos_w_ = S(p_.pos * held_);
+  // The pull 2 w r at the reach r is grab_weights leaf weights a held leaf, as pos_w_ is pos.
+  const double pull = p_.grab_weights * leaf * p_.gravity;
+  grab_reach_ = S(pull > 0 && p_.pos > 0 ? pull / (2 * p_.pos) : 0.0);
   if (p_.sheet) return;
 
   const bool soft = p_.cover == book::CoverType::Soft;

@@ -13,6 +13,11 @@ constexpr double kMembraneStiffness = 2.0e3;
 // Glue: a binding that holds the leaves about as firmly as the block's own bending resists, per
 // leaf (J). Calibrated so a 100-leaf block of book paper rises from the gutter like a real book.
 constexpr double kGluePerLeafStiffness = 0.2;
+// The most the hand pulls, in weights of the leaves it holds (a finger's friction on paper). The
+// default hand never pulls that hard (1.7 N/m, up to 13 cm behind: 11 weights of book paper), so
+// it binds only a hand stiffer than the page is heavy: a 100x lighter page pulled by the same
+// spring left the developability rows 0.23 off (stability suite, MassX0_01), 4e-4 with the bound.
+constexpr double kGrabWeights = 25.0;
 }  // namespace
 
 SimParams deriveParams(const book::SceneSpec& spec) {
@@ -72,6 +77,7 @@ SimParams deriveParams(const book::SceneSpec& spec) {
              factor(spec.overrides.glue, def.glue);
     p.iso3d = kMembraneStiffness * factor(spec.overrides.iso3d, def.iso3d);
     p.pos = def.pos * m * factor(spec.overrides.pos, def.pos);  // the seed's w_pos per unit mass
+    p.grab_weights = kGrabWeights;
   }
   return p;
 }

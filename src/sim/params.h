@@ -40,6 +40,10 @@ struct SimParams {
   double glue = 0.0;     // J, per leaf of the block
   double iso3d = 0.0;    // membrane stiffness k_m (N/m) per leaf; seed: J/m^4 per edge
   double pos = 0.0;      // J/m^2 per held leaf
+  // The most the hand pulls, in weights of the leaves it holds (0: a spring at any stretch). A
+  // finger drags paper by friction: pulled harder than that it slides, so a stiff hand cannot
+  // tear its node out of the page.
+  double grab_weights = 0.0;
   double gravity = 9.81; // m/s^2
   double air_damping = 3.0;  // 1/s, linear drag on every node (paper in air)
 

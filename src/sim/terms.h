@@ -151,6 +151,33 @@ struct IsoEdge {
   }
 };
 
+// The reader's grab: a spring w |d|^2 (d = node - target) up to the reach r, beyond it the pull
+// of a finger sliding on paper, a constant force 2 w r along d (energy w r (2 |d| - r), the Huber
+// function: continuous in value and gradient). r <= 0: the spring at any distance. Beyond r the
+// Hessian is 2 w r / |d| (I - u u^T), u = d / |d|: positive semi-definite, stiff only across the
+// pull.
+template <class S>
+struct GrabTerm {
+  S energy;
+  Vec<S, 3> grad;
+  Mat<S, 3> hess;
+  static GrabTerm eval(const Vec<S, 3>& d, S w, S reach) {
+    GrabTerm t;
+    const S len = d.norm();
+    if (!(reach > S(0)) || len <= reach) {
+      t.energy = w * d.squaredNorm();
+      t.grad = 2 * w * d;
+      t.hess = 2 * w * Mat<S, 3>::Identity();
+    } else {
+      const Vec<S, 3> u = d / len;
+      t.energy = w * reach * (2 * len - reach);
+      t.grad = (2 * w * reach) * u;
+      t.hess = (2 * w * reach / len) * (Mat<S, 3>::Identity() - u * u.transpose());
+    }
+    return t;
+  }
+};
+
 // Glue at the binding (seed Eq. 11): w (<n, d> - 1)^2 where n is the normal of the binding edge
 // t = b2 - b1 rotated by +90 degrees and d = unit(outer - binding node). <n, d> equals the 2D cross
 // product of unit(t) and d, i.e. UnitBilinear with M = [[0, 1], [-1, 0]].

@@ -137,6 +137,26 @@ TEST(SimDerivatives, BookWithActivePageAndGrab) {
   }
 }
 
+// The same with the hand's pull bounded (SimParams::grab_weights) and the target far enough for
+// the grab to slide: the sliding branch of GrabTerm inside the whole step's energy.
+TEST(SimDerivatives, BookWithASlidingGrab) {
+  SimParams p = bookParams(book::CoverType::Soft, false);
+  p.grab_weights = 0.5;  // reach 0.5 * leaf weight / (2 pos): well under the 0.1 m to the target
+  Sim sim(p);
+  ASSERT_TRUE(sim.beginActivePage(Side::Right));
+  const Eigen::Vector3d target(0.05, 0.08, 0.1);
+  sim.setGrab(0, Sim::pageIndex(4, 2), target);
+  const double reach = p.grab_weights * p.leaf_mass() * p.gravity / (2 * p.pos);
+  ASSERT_GT((sim.pageNode(4, 2) - target).norm(), 2 * reach) << "the grab would not slide";
+  for (unsigned trial = 0; trial < 3; ++trial) {
+    perturb(sim, 0.004, 300 + trial);
+    sim.freezeVelocities();
+    perturb(sim, 0.002, 400 + trial);
+    SCOPED_TRACE(testing::Message() << "trial " << trial);
+    expectMatches(check(sim));
+  }
+}
+
 TEST(SimDerivatives, PagePressedIntoItsBlockWithContactsInTheStep) {
   // The page lies on the right block; the contacts are found there, then the nodes are moved up
   // to 2 mm either way, so some press into their planes (node and corner contacts) and some not.

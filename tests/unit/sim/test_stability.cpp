@@ -8,7 +8,8 @@
 //   - the page's max edge stretch |l/l0 - 1| (FrameMetrics::stretch_max) below kStretchBound;
 //   - the page merges and the scene comes to rest within kRestLimitSeconds after the release;
 //   - a turn script turns the page: it ends one leaf further left, merged lying on the block, not
-//     by the simulation's 4 s time-out;
+//     by the simulation's 4 s time-out; unless the page is too stiff for its weight to bend it
+//     (gravity number below kStandsBelow), which must not turn: it stands, as a card would;
 //   - no leaf is lost; the presettled blocks each stay on their side of the binding and the new page
 //     starts above the table.
 // The knobs are swept alone from the default (weights x0.1 .. x1e4, mass x0.01 .. x100, dt 1/240 ..
@@ -60,6 +61,10 @@ constexpr double kMetricBound = 1e-3;  // m
 constexpr double kStretchBound = 0.5;
 constexpr double kRestLimitSeconds = 20.0;  // simulated, after the release
 constexpr int kWarmupFrames = 3;            // frames after beginActivePage not in the residual max
+// A sheet whose weight cannot bend it stands where the hand left it, as a card does: its gravity
+// number q W^3 / B (areal weight q, width W, bending stiffness B; the clamped sheet's alpha) below
+// this, a turn case is asserted not to turn. Today's cases are 0.0011 .. 1110, the default 11.
+constexpr double kStandsBelow = 0.5;
 constexpr double kPi = 3.14159265358979323846;
 
 enum class Script { Turn, Far, Jump, Shake };
@@ -97,6 +102,7 @@ struct Result {
   double page_low = 0;        // lowest page node below the table after beginActivePage (m, >= 0)
   double dt = 0, wall = 0;
   int max_halvings = 0;
+  double gravity_number = 0;  // q W^3 / B of the case's page (kStandsBelow)
 };
 
 std::vector<Result>& table() {
@@ -156,6 +162,7 @@ Result run(const Case& c) {
   int left0 = 0;
   r.dt = p.dt;
   r.leaves = p.leaves;
+  r.gravity_number = p.areal_density * p.gravity * p.width * p.width * p.width / p.bend3d;
   Sim sim(p);
   EXPECT_TRUE(nodesFinite(sim)) << c.name << ": presettle left a non-finite node";
   // The presettled blocks: the left block's midline (first half of the nodes) lies left of the
@@ -294,6 +301,7 @@ TEST_P(StabilityTurn, TurnStaysFiniteBoundedAndComesToRest) {
   EXPECT_EQ(r.nonfinite_nodes, 0) << c.name;
   // Each check a case can break; a known issue prints the ones its note names and asserts the
   // rest.
+  const bool stands = r.gravity_number < kStandsBelow;
   struct Check {
     const char* what;
     bool ok;
@@ -303,8 +311,9 @@ TEST_P(StabilityTurn, TurnStaysFiniteBoundedAndComesToRest) {
       {"dog residual", r.dog_max < kDogBound, r.dog_max, kDogBound},
       {"metric residual (m)", r.metric_max < kMetricBound, r.metric_max, kMetricBound},
       {"stretch", r.stretch_max < kStretchBound, r.stretch_max, kStretchBound},
-      {"not turned", !c.turns || r.turned, double(r.left), double(r.left)},
-      {"no time-out", !c.turns || !r.merge_timeout, double(r.merge_frame), 4.0 / r.dt},
+      {"not turned", !c.turns || stands || r.turned, double(r.left), double(r.left)},
+      {"no time-out", !c.turns || stands || !r.merge_timeout, double(r.merge_frame), 4.0 / r.dt},
+      {"stands", !c.turns || !stands || !r.turned, r.gravity_number, kStandsBelow},
   };
   for (const Check& k : checks) {
     const bool known = !c.known_issue.empty() && c.known_issue.find(k.what) != std::string::npos;
@@ -378,30 +387,23 @@ std::vector<Case> cases() {
   v.push_back(turn("Aspect0_3", [](SimParams& p) { p.height = 0.3 * p.width; }));
   v.push_back(turn("Aspect3", [](SimParams& p) { p.height = 3.0 * p.width; }));
   // Open defects (float, one Newton step plus the corrections); each note names the checks it
-  // leaves unasserted. Figures: x86-64 / qemu-aarch64 / qemu-arm.
+  // leaves unasserted. Figures: x86-64 / qemu-aarch64.
   const std::pair<const char*, const char*> open[] = {
-      {"Bend3dX1000", "not turned, merged only by the 4 s time-out (no time-out check): the stiff "
-                      "page springs back upright after the release and stays there"},
-      {"Bend3dX1e4", "not turned, merged only by the 4 s time-out (no time-out check), as "
-                     "Bend3dX1000"},
       {"Iso3dX1000", "not turned, merged only by the 4 s time-out (no time-out check): the page "
-                     "stays upright after the release"},
+                     "stays upright after the release. One Newton step locks against a membrane "
+                     "1000x stiffer: its rotation lengthens the edges at second order, which costs so much that the "
+                     "step barely lifts the page (the fore-edge rose 48 mm in the sample turn, "
+                     "double, no inertia correction); 30 iterations turn it"},
       {"Iso3dX1e4", "not turned, merged only by the 4 s time-out (no time-out check), as "
                     "Iso3dX1000"},
       {"PosX0_1", "not turned: a 10x weaker hand lags the arc and the page falls back"},
-      {"PosX1000", "stretch 0.27 / 0.40: the 1000x hand yanks its node away from the page at "
-                   "the end of the drag (too close to the bound on aarch64 to assert)"},
-      {"PosX1e4", "stretch 0.48 / 0.30: as PosX1000"},
-      {"AllWeightsX1000", "not turned: the page falls back right after the release"},
-      {"MassX0_01", "dog residual 0.23 / 0.33: the hand's spring against 100x less inertia at the left "
-                    "block, the line search halves up to 19 times a frame (Maratos-like: the "
-                    "full step raises |C|); with the hand scaled like the mass it is 1.4e-4"},
-      {"MassX0_1", "dog residual 0.17 / 0.16 (0.29 before the corrections): as MassX0_01, too "
-                   "close to the bound to assert"},
-      {"MassX0_01WithHand", "not turned, merged only by the 4 s time-out (no time-out check): "
-                            "the light page stays up after the release"},
-      {"MassX0_1WithHand", "not turned, merged only by the 4 s time-out (no time-out check), as "
-                           "MassX0_01WithHand"},
+      {"PosX1000", "stretch 0.41 / 0.40: a hand as stiff as the membrane (1.7e3 N/m against "
+                   "2e3) pulls its node out of the page at the end of the drag (too close to "
+                   "the bound to assert)"},
+      {"PosX1e4", "stretch 0.32 / 0.30: as PosX1000"},
+      {"MassX0_1WithHand", "not turned, merged only by the 4 s time-out (no time-out check): "
+                           "the light page (gravity number 1.1, near kStandsBelow) stays up "
+                           "after the release"},
       {"MassX100", "not turned: the hand's spring is not scaled with the mass here, a 100x "
                    "heavier page sags back (MassX100WithHand turns)"},
       {"Dt1_15", "not turned: 11 frames of drag at 1/15 s, the page falls back"},

@@ -133,6 +133,34 @@ TEST_F(TermsTest, IsoEdge) {
   }
 }
 
+TEST_F(TermsTest, GrabTermSpringAndSlidingPull) {
+  const double w = 2.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vx d0 = random(3, 0.1);
+    // Both sides of the reach: the spring (reach past |d|), the sliding pull (reach short of
+    // it), and no bound (reach 0).
+    const double reach = trial % 3 == 0 ? 0.0 : (trial % 3 == 1 ? 2.0 * d0.norm() : 0.5 * d0.norm());
+    auto f = [&](const Vx& d) { return GrabTerm<double>::eval(d, w, reach).energy; };
+    auto grad = [&](const Vx& d) -> Vx { return GrabTerm<double>::eval(d, w, reach).grad; };
+    EXPECT_LT(relErr(grad(d0), fdGradient(f, d0)), 1e-7) << "reach " << reach;
+    EXPECT_LT(relErr(GrabTerm<double>::eval(d0, w, reach).hess, fdJacobian(grad, d0)), 1e-6);
+    if (trial % 3 == 2) {
+      // Sliding: the pull is 2 w reach whatever the distance, and nothing resists along it.
+      const Eigen::Vector3d d3(d0[0], d0[1], d0[2]), u = d3.normalized();
+      const GrabTerm<double> t = GrabTerm<double>::eval(d3, w, reach);
+      EXPECT_NEAR(t.grad.norm(), 2 * w * reach, 1e-12);
+      EXPECT_NEAR(u.dot(t.hess * u), 0.0, 1e-12);
+    }
+  }
+  // Continuous at the reach (value and pull).
+  const Eigen::Vector3d d = Eigen::Vector3d::Constant(0.03);
+  const double r = d.norm();
+  const GrabTerm<double> in = GrabTerm<double>::eval(d * (1 - 1e-9), w, r);
+  const GrabTerm<double> out = GrabTerm<double>::eval(d * (1 + 1e-9), w, r);
+  EXPECT_NEAR(in.energy, out.energy, 1e-9);
+  EXPECT_NEAR(in.grad.norm(), out.grad.norm(), 1e-8);
+}
+
 TEST_F(TermsTest, GlueSide) {
   for (int trial = 0; trial < 10; ++trial) {
     Vx x0(8);
