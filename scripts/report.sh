@@ -11,14 +11,18 @@
 # counts under qemu-user, Cortex-A53/A9 estimates from llvm-mca, x86 callgrind) is added to
 # report/report.md and its summary to the README (after the report section).
 #   scripts/report.sh device     only the Device cost section (the rest of report/ stays as it is)
+# Before it, the "Seed preset" section (scripts/seed-preset.sh: the seed's own model against the
+# seed's stretch figures, ~1.5 min) and its summary in the README.
+#   scripts/report.sh seed       only the Seed preset section
 # Knobs: REPORT_DIR (default report), REPORT_SKIP_AARCH64=1, REPORT_SKIP_CALLGRIND=1,
-# REPORT_SKIP_DEVICE=1 (and scripts/device-cost.sh's own).
+# REPORT_SKIP_SEED=1, REPORT_SKIP_DEVICE=1 (and scripts/device-cost.sh's own).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 case "${1:-}" in
   device) exec scripts/device-cost.sh ;;
+  seed) exec scripts/seed-preset.sh ;;
   "") ;;
-  *) echo "usage: scripts/report.sh [device]" >&2; exit 2 ;;
+  *) echo "usage: scripts/report.sh [device | seed]" >&2; exit 2 ;;
 esac
 root=$PWD
 out=${REPORT_DIR:-report}
@@ -131,6 +135,10 @@ if grep -q '<!-- report:begin -->' README.md; then
   awk -v f="$section" '/<!-- report:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- report:end -->/ { skip = 0; next } !skip' README.md > README.md.new
   mv README.md.new README.md
   rm -f "$section"
+fi
+if [ "${REPORT_SKIP_SEED:-0}" != 1 ]; then
+  say "seed preset (scripts/seed-preset.sh)"
+  scripts/seed-preset.sh
 fi
 if [ "${REPORT_SKIP_DEVICE:-0}" != 1 ]; then
   say "device cost (scripts/device-cost.sh)"

@@ -30,13 +30,17 @@ struct Options {
   std::optional<double> dt;
   std::optional<int> newton;
   std::optional<folio::book::Precision> precision;
+  // Model knobs no book file sets (experiments such as the report's seed-preset section).
+  std::optional<double> gravity, air_damping;
+  bool exact_hessian = false;
   int screen_w = 1872, screen_h = 1404;
 };
 
 const char* kUsage =
     "usage: folio-sim --scene FILE [--gesture FILE] [--frames N | --settle] [--dt S] [--newton K]\n"
     "                 [--precision float|double] [--screen WxH] [--dump-nodes FILE] [--json]\n"
-    "                 [--trace]   (one line a frame on stderr)\n";
+    "                 [--trace]   (one line a frame on stderr)\n"
+    "  experiments: [--gravity G] (m/s^2) [--air-damping D] (1/s) [--exact-hessian]\n";
 
 [[noreturn]] void usageError(const std::string& what) { folio::tools::usageError("folio-sim", what); }
 
@@ -58,6 +62,9 @@ Options parseArgs(int argc, char** argv) {
     else if (a == "--settle") o.settle = true;
     else if (a == "--dt") o.dt = number(a, value(), 0.0005, 0.2);
     else if (a == "--newton") o.newton = int(number(a, value(), 1, 50));
+    else if (a == "--gravity") o.gravity = number(a, value(), 0, 100);
+    else if (a == "--air-damping") o.air_damping = number(a, value(), 0, 100);
+    else if (a == "--exact-hessian") o.exact_hessian = true;
     else if (a == "--precision") {
       const std::string v = value();
       if (v == "float") o.precision = folio::book::Precision::Float;
@@ -110,7 +117,13 @@ int run(const Options& o) {
   std::vector<folio::input::TouchEvent> events;
   if (!o.gesture.empty()) events = folio::input::loadGestureFile(o.gesture);
 
-  auto sim = folio::sim::createSimulationProbe(spec);
+  folio::sim::SimParams params = folio::sim::deriveParams(spec);
+  if (o.gravity) params.gravity = *o.gravity;
+  if (o.air_damping) params.air_damping = *o.air_damping;
+  if (o.exact_hessian) params.project_hessian = false;
+  // The spec overload names the grid when it is not built in.
+  auto sim = folio::sim::createSimulationProbe(params);
+  if (!sim) sim = folio::sim::createSimulationProbe(spec);
   const auto camera =
       folio::input::GestureDriver::flatSpreadCamera(*sim, float(o.screen_w) / float(o.screen_h));
   folio::input::GestureDriver driver(*sim, camera);
@@ -125,6 +138,10 @@ int run(const Options& o) {
   const int left_before = sim->leftLeaves();
   double stretch_max = 0, stretch_max_sum = 0, stretch_rms_sum = 0, dog_max = 0, pen_max = 0;
   double cres_max = 0;
+  // The seed's wording ("when turning the active page") may mean only the frames the page is held
+  // and its RMSE may pool every edge of every frame: those variants too, to bound the comparison.
+  double held_max_sum = 0, held_rms_sum = 0, rms_sq_sum = 0;
+  long held_frames = 0;
   long page_frames = 0, nonfinite = 0, frames = 0, corrections = 0;
   bool settled = false;
   std::size_t next_event = 0;
@@ -156,11 +173,12 @@ int run(const Options& o) {
       }
       std::fprintf(stderr,
                    "frame %ld t %.3f solved %d rest %d newton %d halvings %d corrections %d "
-                   "kkt_res %.2e c_res %.2e stretch %.4f pen %.3f mm speed %.4f m/s %.3f ms "
+                   "kkt_res %.2e c_res %.2e stretch %.4f rms %.5f pen %.3f mm speed %.4f m/s %.3f ms "
                    "left %d page %d held %d lying %d merged %d fore %.1f %.1f mm\n",
                    f, t_ms * 1e-3, info.solved, info.at_rest, info.newton_iterations,
                    info.line_search_halvings, info.inertia_corrections, info.kkt_residual,
-                   info.constraint_residual, m.stretch_max, m.penetration * 1e3, info.max_speed, ms,
+                   info.constraint_residual, m.stretch_max, m.stretch_rms, m.penetration * 1e3,
+                   info.max_speed, ms,
                    sim->leftLeaves(), sim->hasActivePage(), sim->grabbed(), info.fore_edge_lying,
                    info.merged, fx, fy);
     }
@@ -169,6 +187,12 @@ int run(const Options& o) {
       stretch_max = std::max(stretch_max, m.stretch_max);
       stretch_max_sum += m.stretch_max;
       stretch_rms_sum += m.stretch_rms;
+      rms_sq_sum += m.stretch_rms * m.stretch_rms;
+      if (sim->grabbed()) {
+        ++held_frames;
+        held_max_sum += m.stretch_max;
+        held_rms_sum += m.stretch_rms;
+      }
       dog_max = std::max(dog_max, m.dog_residual);
       pen_max = std::max(pen_max, m.penetration);
     }
@@ -181,6 +205,9 @@ int run(const Options& o) {
   const double med = percentile(solved_ms, 0.5), p99 = percentile(solved_ms, 0.99);
   const double mean_max = page_frames ? stretch_max_sum / double(page_frames) : 0.0;
   const double mean_rms = page_frames ? stretch_rms_sum / double(page_frames) : 0.0;
+  const double pooled_rms = page_frames ? std::sqrt(rms_sq_sum / double(page_frames)) : 0.0;
+  const double held_max = held_frames ? held_max_sum / double(held_frames) : 0.0;
+  const double held_rms = held_frames ? held_rms_sum / double(held_frames) : 0.0;
   std::printf("frames %ld (solved %zu, at rest %zu), step median %.4f ms, p99 %.4f ms\n", frames,
               solved_ms.size(), rest_ms.size(), med, p99);
   std::printf("stretch max %.4f, per-frame max mean %.4f, rms %.5f; DOG residual max %.2e rad; "
@@ -192,13 +219,15 @@ int run(const Options& o) {
     std::printf(
         "{\"frames\": %ld, \"frames_solved\": %zu, \"step_ms_median\": %.6f, \"step_ms_p99\": %.6f, "
         "\"rest_step_ms_median\": %.6f, \"stretch_max\": %.6f, \"stretch_max_mean\": %.6f, "
-        "\"stretch_rmse\": %.6f, \"dog_residual_max\": %.6g, \"penetration_max_mm\": %.6f, "
+        "\"stretch_rmse\": %.6f, \"stretch_rmse_pooled\": %.6f, \"stretch_max_mean_held\": %.6f, "
+        "\"stretch_rmse_held\": %.6f, \"held_frames\": %ld, \"dog_residual_max\": %.6g, "
+        "\"penetration_max_mm\": %.6f, "
         "\"constraint_residual_max\": %.6g, \"nonfinite_frames\": %ld, \"inertia_corrections\": %ld, "
         "\"settled\": %s, \"left_leaves_before\": %d, \"left_leaves_after\": %d, "
         "\"grid\": \"%dx%d\", \"precision\": \"%s\", \"dt\": %.6g, \"newton\": %d, "
         "\"kkt_size\": %d, \"kkt_bandwidth\": %d, \"state_bytes\": %zu}\n",
         frames, solved_ms.size(), med, p99, percentile(rest_ms, 0.5), stretch_max, mean_max,
-        mean_rms, dog_max, pen_max * 1e3, cres_max, nonfinite, corrections,
+        mean_rms, pooled_rms, held_max, held_rms, held_frames, dog_max, pen_max * 1e3, cres_max, nonfinite, corrections,
         settled ? "true" : "false", left_before, sim->leftLeaves(), sim->gridX(), sim->gridY(),
         spec.sim.precision == folio::book::Precision::Double ? "double" : "float", dt,
         spec.sim.newton_iterations, sim->kktSize(), sim->kktBandwidth(), sim->stateBytes());
