@@ -17,11 +17,10 @@ constexpr double kRestSpeed = 2e-4;   // m/s: below this for kRestFrames the sce
 constexpr int kRestFrames = 5;
 constexpr int kMaxHalvings = 10;
 // One Newton iteration a step is the default; a step whose DOG rows are still off by more than
-// kCorrectDog after its iterations and the collisions gets up to kMaxCorrections more (a light
-// page dragged onto the left block: the collision projection of single nodes left the cosine rows
-// 0.29 off).
+// kCorrectDog after its iterations and the collisions gets up to SimParams::max_corrections more
+// (a light page dragged onto the left block: the collision projection of single nodes left the
+// cosine rows 0.29 off).
 constexpr double kCorrectDog = 0.05;
-constexpr int kMaxCorrections = 3;
 // A released page whose fore-edge lies on a block is also iterated on (the same corrections)
 // until no node moves more than this in an iteration: one Newton step a frame against the
 // contacts can fall into a small limit cycle near the binding (0.05-0.15 mm a frame, period two
@@ -52,7 +51,7 @@ StepInfo BookSim<S, QX, QY>::step() {
   findContacts();
   const bool settling = page_active_ && !p_.sheet && !grabbed() && foreEdgeLying();
   S step_max = 0;  // largest node move of the last iteration
-  for (int it = 0; it < p_.newton_iterations + detail::kMaxCorrections; ++it) {
+  for (int it = 0; it < p_.newton_iterations + p_.max_corrections; ++it) {
     if (it >= p_.newton_iterations) {  // a correction: only while the DOG rows are far off
       // after the collisions (their projection moves single nodes: the rows it breaks are the
       // ones a correction must restore, with the contacts where the projection put them).

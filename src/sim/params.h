@@ -46,6 +46,9 @@ struct SimParams {
   // Integrator.
   double dt = 1.0 / 60.0;
   int newton_iterations = 1;
+  // Newton iterations a step may add when the collisions leave the DOG rows far off, or while a
+  // released page settles on a block (book_sim_step.h). The seed has none: 0 is its scheme.
+  int max_corrections = 3;
   bool constraint_hessian = false;
   book::Contact contact = book::Contact::Auto;
   // Newton matrix with the indefinite parts of the isometry and glue Hessians dropped (positive

@@ -30,17 +30,20 @@ struct Options {
   std::optional<double> dt;
   std::optional<int> newton;
   std::optional<folio::book::Precision> precision;
+  std::optional<folio::book::Contact> contact;
   // Model knobs no book file sets (experiments such as the report's seed-preset section).
   std::optional<double> gravity, air_damping;
-  bool exact_hessian = false;
+  bool exact_hessian = false, no_corrections = false;
   int screen_w = 1872, screen_h = 1404;
 };
 
 const char* kUsage =
     "usage: folio-sim --scene FILE [--gesture FILE] [--frames N | --settle] [--dt S] [--newton K]\n"
-    "                 [--precision float|double] [--screen WxH] [--dump-nodes FILE] [--json]\n"
+    "                 [--precision float|double] [--contact auto|project|step] [--screen WxH]\n"
+    "                 [--dump-nodes FILE] [--json]\n"
     "                 [--trace]   (one line a frame on stderr)\n"
-    "  experiments: [--gravity G] (m/s^2) [--air-damping D] (1/s) [--exact-hessian]\n";
+    "  experiments: [--gravity G] (m/s^2) [--air-damping D] (1/s) [--exact-hessian]\n"
+    "               [--no-corrections] (no Newton iterations after the collisions)\n";
 
 [[noreturn]] void usageError(const std::string& what) { folio::tools::usageError("folio-sim", what); }
 
@@ -65,11 +68,18 @@ Options parseArgs(int argc, char** argv) {
     else if (a == "--gravity") o.gravity = number(a, value(), 0, 100);
     else if (a == "--air-damping") o.air_damping = number(a, value(), 0, 100);
     else if (a == "--exact-hessian") o.exact_hessian = true;
+    else if (a == "--no-corrections") o.no_corrections = true;
     else if (a == "--precision") {
       const std::string v = value();
       if (v == "float") o.precision = folio::book::Precision::Float;
       else if (v == "double") o.precision = folio::book::Precision::Double;
       else usageError("--precision: expected float or double, got '" + v + "'");
+    } else if (a == "--contact") {
+      const std::string v = value();
+      if (v == "auto") o.contact = folio::book::Contact::Auto;
+      else if (v == "project") o.contact = folio::book::Contact::Project;
+      else if (v == "step") o.contact = folio::book::Contact::Step;
+      else usageError("--contact: expected auto, project or step, got '" + v + "'");
     } else if (a == "--screen") {
       const std::string v = value();
       const auto x = v.find('x');
@@ -114,6 +124,7 @@ int run(const Options& o) {
   if (o.dt) spec.sim.dt = *o.dt;
   if (o.newton) spec.sim.newton_iterations = *o.newton;
   if (o.precision) spec.sim.precision = *o.precision;
+  if (o.contact) spec.sim.contact = *o.contact;
   std::vector<folio::input::TouchEvent> events;
   if (!o.gesture.empty()) events = folio::input::loadGestureFile(o.gesture);
 
@@ -121,6 +132,7 @@ int run(const Options& o) {
   if (o.gravity) params.gravity = *o.gravity;
   if (o.air_damping) params.air_damping = *o.air_damping;
   if (o.exact_hessian) params.project_hessian = false;
+  if (o.no_corrections) params.max_corrections = 0;
   // The spec overload names the grid when it is not built in.
   auto sim = folio::sim::createSimulationProbe(params);
   if (!sim) sim = folio::sim::createSimulationProbe(spec);

@@ -17,10 +17,11 @@ check "one step: no non-finite frame" "$nonfinite == 0"
 check "one step: stretch_max_mean $smean within 3x of the seed's 0.11" "$smean >= 0.11 / 3 && $smean <= 0.11 * 3"
 check "one step: stretch_rmse $srms within 3x of the seed's 0.018" "$srms >= 0.018 / 3 && $srms <= 0.018 * 3"
 
-# Converged (30 Newton steps), the stretch is the isometry weight's equilibrium against the hand,
-# which the one-step figures hardly see (w_iso3D x0.1 or x10 stays within 3x there). Measured
-# 0.0057 and 0.0014; x0.1: 0.032 and 0.0085, x10: 0.0026 and 0.00053. A factor 2 each way.
-out=$(sim --scene "$book" --gesture "$gesture" --frames 20 --newton 30 --json) || { echo "FAIL converged: exit $?"; exit 1; }
+# Converged (30 Newton steps) with the contacts inside the step, the stretch is the isometry
+# weight's equilibrium against the hand, which the one-step figures (mostly the collision pass
+# after the step) hardly see: w_iso3D x0.1 or x10 stays within 3x there. Measured 0.0057 and
+# 0.0014; x0.1: 0.032 and 0.0085, x10: 0.0026 and 0.00053. A factor 2 each way.
+out=$(sim --scene "$book" --gesture "$gesture" --frames 20 --newton 30 --contact step --json) || { echo "FAIL converged: exit $?"; exit 1; }
 echo "converged: $(printf '%s\n' "$out" | tail -n 1)"
 smean=$(json stretch_max_mean); srms=$(json stretch_rmse)
 check "converged: stretch_max_mean $smean in [0.0029, 0.0114]" "$smean >= 0.0029 && $smean <= 0.0114"
