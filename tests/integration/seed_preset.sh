@@ -9,7 +9,8 @@ gesture=$FOLIO_SOURCE_DIR/tests/data/bench.gesture
 
 # One Newton step (the seed's Eq. 4): within a factor 3 of the seed's 0.11 mean maximal edge
 # stretch and 0.018 RMSE (measured 0.054 and 0.0097 here; the whole sequence 0.047 and 0.0084).
-# The physical model stretches half as much (0.025, 0.0049) and fails; w_iso3D = 0 blows up.
+# The physical model (paper = copy) stretches half as much (0.025, 0.0056) and fails; w_iso3D = 0
+# blows up.
 out=$(sim --scene "$book" --gesture "$gesture" --frames 370 --json) || { echo "FAIL one step: exit $?"; exit 1; }
 echo "one step: $(printf '%s\n' "$out" | tail -n 1)"
 smean=$(json stretch_max_mean); srms=$(json stretch_rmse); nonfinite=$(json nonfinite_frames)
