@@ -151,6 +151,8 @@ class BookSim final : public SimulationProbe {
   void updateMassesAndWeights();
   void placePageOnBlock(Side side);
   void presettle();
+  S glueTarget(int side) const;
+  bool rampGlue();
 
   void recordSlots(System& sys);  // after sys.ldlt.analyze
 
@@ -219,7 +221,8 @@ class BookSim final : public SimulationProbe {
   std::vector<Stencil> stencils_;
   std::array<S, 3> stencil_scale_{};  // stiffness of page, left block, right block
   std::vector<Edge> edges_;
-  std::array<S, 2> glue_w_{};         // left, right
+  std::array<S, 2> glue_w_{};         // left, right; ramped up to glueTarget (rampGlue)
+  bool glue_ramp_ = true;             // off while presettle ramps the glue itself
   std::vector<S> seg_l0_;             // midline and cover segment rest lengths
   std::array<Grab, kMaxGrabs> grabs_{};
   std::array<V3, kMaxGrabs> grab_target_{};

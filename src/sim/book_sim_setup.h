@@ -5,6 +5,11 @@
 
 namespace folio::sim {
 
+namespace detail {
+// s: a block's glue rises to a merged leaf's share over this long (presettle's ramp is 4 s).
+constexpr double kGlueRampSeconds = 0.5;
+}  // namespace detail
+
 template <class S, int QX, int QY>
 BookSim<S, QX, QY>::BookSim(const SimParams& params) : p_(params) {
   h_ = S(p_.dt);
@@ -260,7 +265,8 @@ void BookSim<S, QX, QY>::updateMassesAndWeights() {
     const double stiff = p_.seed_model ? p_.bend2d
                                        : p_.bend2d * eff + (soft ? p_.cover_bending_stiffness : 0.0);
     stencil_scale_[1 + s] = S(stiff);
-    glue_w_[s] = S(p_.seed_model ? p_.glue : p_.glue * eff);
+    // A lost leaf takes its glue at once; a gained one is ramped in by step() (rampGlue).
+    glue_w_[s] = std::min(glue_w_[s], glueTarget(s));
   }
   if (nc_ == 2) {
     const double board = p_.cover_areal_density * (p_.width + p_.cover_overhang) * p_.height;
@@ -393,7 +399,8 @@ template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::presettle() {
   // Let the blocks find their rest shape before the first frame (start-up work, not a frame).
   // The glue is ramped in so the flat start rises smoothly instead of flipping over.
-  const std::array<S, 2> glue = glue_w_;
+  const std::array<S, 2> glue = {glueTarget(0), glueTarget(1)};
+  glue_ramp_ = false;
   constexpr int kRamp = 240;
   for (int k = 0; k < 4000 && (k < kRamp || !resting_); ++k) {
     const S ramp = std::min(S(1), S(k + 1) / S(kRamp));
@@ -402,7 +409,33 @@ void BookSim<S, QX, QY>::presettle() {
     step();
   }
   glue_w_ = glue;
+  glue_ramp_ = true;
   for (int n = 0; n < kMaxNodes; ++n) vel_[n].setZero();
+}
+
+template <class S, int QX, int QY>
+S BookSim<S, QX, QY>::glueTarget(int side) const {
+  // Glue per leaf the block holds: an empty block is its cover alone, with no leaf glued to the
+  // spine (its token mass and stiffness only keep the midline well posed). A token glue made the
+  // empty cover of a 1-leaf book stand up at 1000x glue, and the hand pulled the page through it.
+  if (p_.seed_model) return S(p_.glue);
+  return S(p_.glue * double(side == 0 ? left_ : right_));
+}
+
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::rampGlue() {
+  // A leaf merged into a block brings its glue in over kGlueRampSeconds instead of at once:
+  // a 1-leaf block gains all of its glue in one merge, which at 1000x glue threw the block up
+  // from the table in one Newton step (its segment rows 9.7 mm off).
+  if (!glue_ramp_) return false;
+  bool ramping = false;
+  for (int s = 0; s < 2; ++s) {
+    const S target = glueTarget(s);
+    if (!(glue_w_[s] < target)) continue;
+    glue_w_[s] = std::min(target, glue_w_[s] + target * h_ / S(detail::kGlueRampSeconds));
+    ramping = true;
+  }
+  return ramping;
 }
 
 }  // namespace folio::sim

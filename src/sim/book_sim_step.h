@@ -21,6 +21,10 @@ constexpr int kMaxHalvings = 10;
 // page dragged onto the left block: the collision projection of single nodes left the cosine rows
 // 0.29 off).
 constexpr double kCorrectDog = 0.05;
+// The same for the metric rows (binding, fix, block segments; m): a light block swung up by its
+// glue (a 1-leaf block at 1000x glue after a merge) rotates so far in one step that its segment
+// rows were 1 mm off after the one linearized step. Ten times what a 200-leaf turn leaves.
+constexpr double kCorrectMetric = 2e-4;  // m
 constexpr int kMaxCorrections = 3;
 // A released page whose fore-edge lies on a block is also iterated on (the same corrections)
 // until no node moves more than this in an iteration: one Newton step a frame against the
@@ -40,6 +44,7 @@ StepInfo BookSim<S, QX, QY>::step() {
     return info;
   }
   info.solved = true;
+  const bool glue_ramping = rampGlue();
   System& sys = cur();
   const int np = sys.nprimal, nr = int(sys.rows.size());
   for (std::int16_t n : sys.free_nodes) {
@@ -58,10 +63,17 @@ StepInfo BookSim<S, QX, QY>::step() {
       // ones a correction must restore, with the contacts where the projection put them).
       if (!p_.sheet) collide();
       constraintValuesAt(x_.data(), sys, scratch_.data());
-      S dres = 0;
-      for (int r = 0; r < nr; ++r)
-        if (sys.rows[r].kind == RowKind::Dog) dres = std::max(dres, std::abs(scratch_[r]));
-      if (!(dres > S(detail::kCorrectDog)) && !(settling && step_max > S(detail::kSettleStep)))
+      S dres = 0, mres = 0;
+      for (int r = 0; r < nr; ++r) {
+        const Row& row = sys.rows[r];
+        const S v = std::abs(scratch_[r]);
+        if (row.kind == RowKind::Dog)
+          dres = std::max(dres, v);
+        else
+          mres = std::max(mres, row.kind == RowKind::Iso2D ? v / (2 * row.l0) : v);
+      }
+      if (!(dres > S(detail::kCorrectDog)) && !(mres > S(detail::kCorrectMetric)) &&
+          !(settling && step_max > S(detail::kSettleStep)))
         break;
       ++info.corrections;
     }
@@ -169,7 +181,7 @@ StepInfo BookSim<S, QX, QY>::step() {
     info.page_speed = double(vpage);
     info.fore_edge_lying = !grabbed() && foreEdgeLying();
   } else if (!grabbed()) {
-    rest_frames_ = vmax < S(detail::kRestSpeed) ? rest_frames_ + 1 : 0;
+    rest_frames_ = vmax < S(detail::kRestSpeed) && !glue_ramping ? rest_frames_ + 1 : 0;
     if (rest_frames_ >= detail::kRestFrames) resting_ = true;
   }
   info.at_rest = resting_;

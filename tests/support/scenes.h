@@ -26,6 +26,22 @@ inline sim::SimParams sceneFromText(const std::string& text) {
   return sim::deriveParams(book::parseSceneText(text, "test-scene.ini"));
 }
 
+#ifdef FOLIO_SOURCE_DIR
+// The bundled sample book (assets/sample/book.ini, 24 leaves) read as folio reads it.
+inline sim::SimParams sampleBookFile() {
+  return sim::deriveParams(book::loadSceneFile(FOLIO_SOURCE_DIR "/assets/sample/book.ini"));
+}
+#endif
+
+// The reference paperback with another leaf count, opened in the middle (the file's default):
+// the book file's range is 1..5000 leaves.
+inline sim::SimParams paperbackWithLeaves(int leaves) {
+  return sceneFromText("[book]\nleaves = " + std::to_string(leaves) +
+                       "\nwidth_mm = 148\nheight_mm = 210\npaper = book\n[cover]\ntype = soft\n"
+                       "[sim]\ngrid = 11x8\nmidline_nodes = 15\ndt = 0.0166667\n"
+                       "newton_iterations = 1\nprecision = float\n");
+}
+
 // A hand that turns the page right to left: the grabbed node follows an arc over the binding,
 // s in [0, 1] from the right block (s = 0) to the left one (s = 1).
 inline Eigen::Vector3d turnArc(const sim::SimParams& p, double s, double z) {

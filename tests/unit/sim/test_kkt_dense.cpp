@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 #include <cstdio>
+#include <ostream>
+#include <string>
 
 #include "sim/book_sim.h"
 #include "support/scenes.h"
@@ -12,8 +14,7 @@ namespace folio::sim {
 namespace {
 
 template <class S>
-void checkTurnFrames(double float_bound, double target, int refinements) {
-  const SimParams p = test::sampleBook();
+void checkTurnFrames(const SimParams& p, double float_bound, double target, int refinements) {
   BookSim<S, 11, 8> sim(p);
   ASSERT_TRUE(sim.beginActivePage(Side::Right));
   const int node = BookSim<S, 11, 8>::pageIndex(10, 4);
@@ -76,10 +77,38 @@ void checkTurnFrames(double float_bound, double target, int refinements) {
 }
 
 // Float with the refinement settings of the step itself.
-TEST(KktDense, FloatSkylineMatchesDenseDoubleOnTurnFrames) { checkTurnFrames<float>(1e-4, 1e-6, 2); }
-TEST(KktDense, DoubleSkylineMatchesDenseDoubleOnTurnFrames) {
-  checkTurnFrames<double>(1e-7, 1e-12, 4);
+TEST(KktDense, FloatSkylineMatchesDenseDoubleOnTurnFrames) {
+  checkTurnFrames<float>(test::sampleBook(), 1e-4, 1e-6, 2);
 }
+TEST(KktDense, DoubleSkylineMatchesDenseDoubleOnTurnFrames) {
+  checkTurnFrames<double>(test::sampleBook(), 1e-7, 1e-12, 4);
+}
+
+// Books over the book file's range of leaves: a 1-leaf book's blocks are a midline 0.1 mm thick,
+// a 5000-leaf one's 0.48 m (the sample book: 24 leaves).
+struct Book {
+  const char* name;
+  SimParams (*params)();
+};
+void PrintTo(const Book& b, std::ostream* os) { *os << b.name; }
+
+class KktDenseBooks : public ::testing::TestWithParam<Book> {};
+
+TEST_P(KktDenseBooks, FloatSkylineMatchesDenseDouble) {
+  checkTurnFrames<float>(GetParam().params(), 1e-4, 1e-6, 2);
+}
+TEST_P(KktDenseBooks, DoubleSkylineMatchesDenseDouble) {
+  checkTurnFrames<double>(GetParam().params(), 1e-9, 1e-12, 4);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Leaves, KktDenseBooks,
+    ::testing::Values(Book{"Leaves1", [] { return test::paperbackWithLeaves(1); }},
+                      Book{"Leaves2", [] { return test::paperbackWithLeaves(2); }},
+                      Book{"SampleBook24", [] { return test::sampleBookFile(); }},
+                      Book{"Leaves200", [] { return test::paperbackWithLeaves(200); }},
+                      Book{"Leaves5000", [] { return test::paperbackWithLeaves(5000); }}),
+    [](const ::testing::TestParamInfo<Book>& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
 }  // namespace folio::sim

@@ -74,6 +74,8 @@ struct Case {
   // Non-empty: a known open defect. The checks it names are printed, not asserted either way;
   // everything else is asserted as for any case.
   std::string known_issue = {};
+  // The book before the tweak; empty: the 200-leaf reference paperback (test::sampleBook).
+  std::function<SimParams()> book = {};
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
@@ -149,7 +151,7 @@ int dragFrames(const SimParams& p, Script script) {
 
 Result run(const Case& c) {
   const auto t0 = std::chrono::steady_clock::now();
-  SimParams p = test::sampleBook();
+  SimParams p = c.book ? c.book() : test::sampleBook();
   c.tweak(p);
   Result r;
   r.name = c.name;
@@ -183,9 +185,9 @@ Result run(const Case& c) {
     if (trace) {
       const FrameMetrics m = sim.metrics();
       const Eigen::Vector3d e = sim.pageNode(11, 4);
-      std::printf("trace %4d %s res %.3e stretch %.3e dog %.3e pen %.2e newton %d ls %d inertia %d "
+      std::printf("trace %4d %s res %.3e metric %.2e stretch %.3e dog %.3e pen %.2e newton %d ls %d inertia %d "
                   "kkt %.1e corr %d merged %d rest %d edge (%.4f %.4f %.4f)\n",
-                  frame, sim.grabbed() ? "drag" : "free", info.constraint_residual, m.stretch_max,
+                  frame, sim.grabbed() ? "drag" : "free", info.constraint_residual, info.metric_residual, m.stretch_max,
                   m.dog_residual, m.penetration, info.newton_iterations,
                   info.line_search_halvings, info.inertia_corrections, info.kkt_residual, info.corrections,
                   int(info.merged), int(info.at_rest), e.x(), e.y(), e.z());
@@ -375,6 +377,22 @@ std::vector<Case> cases() {
       p.leaves = n;
       p.left_leaves = n / 2;
     }));
+  // Books over the book file's range (1..5000 leaves) and the bundled 24-leaf sample book, read
+  // through the book file reader: the default turn and the 1000x glue.
+  const std::pair<const char*, std::function<SimParams()>> books[] = {
+      {"Book1Leaf", [] { return test::paperbackWithLeaves(1); }},
+      {"Book2Leaves", [] { return test::paperbackWithLeaves(2); }},
+      {"SampleBook", [] { return test::sampleBookFile(); }},
+      {"Book5000Leaves", [] { return test::paperbackWithLeaves(5000); }},
+  };
+  for (const auto& [name, book] : books) {
+    Case base = turn(std::string(name) + "Baseline", [](SimParams&) {});
+    base.book = book;
+    v.push_back(base);
+    Case glue = turn(std::string(name) + "GlueX1000", [](SimParams& p) { p.glue *= 1e3; });
+    glue.book = book;
+    v.push_back(glue);
+  }
   v.push_back(turn("Aspect0_3", [](SimParams& p) { p.height = 0.3 * p.width; }));
   v.push_back(turn("Aspect3", [](SimParams& p) { p.height = 3.0 * p.width; }));
   // Open defects (float, one Newton step plus the corrections); each note names the checks it
