@@ -377,11 +377,12 @@ std::vector<Case> cases() {
       p.leaves = n;
       p.left_leaves = n / 2;
     }));
-  // Books over the book file's range (1..5000 leaves) and the bundled 24-leaf sample book, read
-  // through the book file reader: the default turn and the 1000x glue.
+  // Books over the book file's range (1..5000 leaves; Leaves2 above is the 2-leaf one) and the
+  // bundled 24-leaf sample book read through the book file reader: the default turn and the 1000x
+  // glue. (Book1LeafGlueX1000 was dog residual 0.48, stretch 4.2, 29 mm deep: the empty cover
+  // stood up on a token glue and the hand pulled the page through it.)
   const std::pair<const char*, std::function<SimParams()>> books[] = {
       {"Book1Leaf", [] { return test::paperbackWithLeaves(1); }},
-      {"Book2Leaves", [] { return test::paperbackWithLeaves(2); }},
       {"SampleBook", [] { return test::sampleBookFile(); }},
       {"Book5000Leaves", [] { return test::paperbackWithLeaves(5000); }},
   };
@@ -423,6 +424,12 @@ std::vector<Case> cases() {
       {"MassX100", "not turned: the hand's spring is not scaled with the mass here, a 100x "
                    "heavier page sags back (MassX100WithHand turns)"},
       {"Dt1_15", "not turned: 11 frames of drag at 1/15 s, the page falls back"},
+      {"Book5000LeavesGlueX1000", "merged only by the 4 s time-out (no time-out check): the "
+                                  "1000x glue stands each block's first midline segment up, so "
+                                  "the top surface 0.24 m off it rises from the gutter at 78 "
+                                  "degrees (45 at 1x) and the released page leans on it upright "
+                                  "(in double too; in float the line search also halves 6 times "
+                                  "a frame there)"},
   };
   for (const auto& [name, note] : open)
     for (Case& c : v)
