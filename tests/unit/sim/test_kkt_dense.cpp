@@ -16,14 +16,14 @@ namespace {
 
 // How a book's frames are checked. The reference paperback's tests assert every check on every
 // sampled frame. The other books (KktDenseBooks) sample fewer frames (the dense solves are most of
-// the cost under emulation) and assert the dense reference's floor and the primal difference in
-// double only: in float the 5000-leaf book's rounded matrix is nearly singular where the exact one
-// is singular (the DOG rows), and the dense LU then takes a step 0.6 m long along that direction
-// (frame 12: residual 6.5e-9, primal difference 0.98) while the skyline's regularized step stays
-// 0.03 m; the skyline residual is what the float check is about.
+// the cost under emulation), and their float variant checks the skyline's residual alone, with no
+// dense solve: in float the 5000-leaf book's rounded matrix is nearly singular where the exact one
+// is singular (the DOG rows), and the dense LU then took a step 0.6 m long along that direction
+// (frame 12: dense residual 6.5e-9, primal difference 0.98) while the skyline's regularized step
+// stayed 0.03 m.
 struct Checks {
   int stride = 6;                  // every stride-th of the 60 frames
-  bool reference = true;           // assert the dense floor and the primal difference
+  bool reference = true;           // solve densely too: its floor and the primal difference
   double frame0_dense = 1e-8;      // the dense floor's bound on the singular frame 0
   bool frame0_relative = false;    // frame 0: the skyline within 2x the dense floor instead
 };
@@ -59,6 +59,14 @@ void checkTurnFrames(const SimParams& p, double float_bound, double target, int 
       Eigen::VectorXd xs(n);
       for (int i = 0; i < n; ++i) xs[i] = double(x[i]);
       const double res = (a * xs - bv).norm() / bv.norm();
+      if (!checks.reference) {  // the skyline's residual alone (no dense solve: its cost)
+        EXPECT_LE(res, float_bound) << "frame " << f;
+        std::printf("frame %2d n %d residual %.2e\n", f, n, res);
+        ++sampled;
+        const StepInfo info = sim.step();
+        ASSERT_TRUE(info.finite) << "frame " << f;
+        continue;
+      }
       // Dense reference in double (one refinement step): its residual is the floor any solver
       // can reach here. On frame 0 the page is flat and the DOG rows around a vertex are
       // dependent, so the matrix is singular up to round-off and the floor is how consistent the
@@ -79,17 +87,13 @@ void checkTurnFrames(const SimParams& p, double float_bound, double target, int 
       const double bound =
           f == 0 && checks.frame0_relative ? std::max(float_bound, 2 * res_dense) : float_bound;
       EXPECT_LE(res, bound) << "frame " << f;
-      if (checks.reference) {
-        EXPECT_LE(res_dense, f == 0 ? checks.frame0_dense : 1e-9) << "frame " << f;
-      }
+      EXPECT_LE(res_dense, f == 0 ? checks.frame0_dense : 1e-9) << "frame " << f;
       // The primal step itself: the KKT matrix is nearly singular where DOG rows are nearly
       // dependent (a flat page), so the residual above is the sharp test; this one only catches
       // a grossly wrong step.
       const int np = ldlt.numPrimal();
       const double dx = (xs.head(np) - xd.head(np)).norm() / std::max(1e-30, xd.head(np).norm());
-      if (checks.reference) {
-        EXPECT_LE(dx, 0.1) << "frame " << f;
-      }
+      EXPECT_LE(dx, 0.1) << "frame " << f;
       std::printf("frame %2d n %d residual %.2e (dense %.2e) primal difference %.2e\n", f, n, res,
                   res_dense, dx);
       ++sampled;
