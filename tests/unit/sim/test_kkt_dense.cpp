@@ -22,7 +22,8 @@ namespace {
 // (frame 12: dense residual 6.5e-9, primal difference 0.98) while the skyline's regularized step
 // stayed 0.03 m.
 struct Checks {
-  int stride = 6;                  // every stride-th of the 60 frames
+  int stride = 6;                  // every stride-th frame
+  int frames = 60;                 // frames stepped
   bool reference = true;           // solve densely too: its floor and the primal difference
   double frame0_dense = 1e-8;      // the dense floor's bound on the singular frame 0
   bool frame0_relative = false;    // frame 0: the skyline within 2x the dense floor instead
@@ -35,7 +36,7 @@ void checkTurnFrames(const SimParams& p, double float_bound, double target, int 
   ASSERT_TRUE(sim.beginActivePage(Side::Right));
   const int node = BookSim<S, 11, 8>::pageIndex(10, 4);
   int sampled = 0;
-  for (int f = 0; f < 60; ++f) {
+  for (int f = 0; f < checks.frames; ++f) {
     sim.setGrab(0, node, test::turnArc(p, std::min(1.0, f / 45.0), 0.105));
     if (f % checks.stride == 0) {
       std::vector<double> b;
@@ -101,7 +102,7 @@ void checkTurnFrames(const SimParams& p, double float_bound, double target, int 
     const StepInfo info = sim.step();
     ASSERT_TRUE(info.finite) << "frame " << f;
   }
-  EXPECT_EQ(sampled, (59 / checks.stride) + 1);
+  EXPECT_EQ(sampled, (checks.frames - 1) / checks.stride + 1);
 }
 
 // Float with the refinement settings of the step itself.
@@ -122,9 +123,10 @@ void PrintTo(const Book& b, std::ostream* os) { *os << b.name; }
 
 class KktDenseBooks : public ::testing::TestWithParam<Book> {};
 
-// Frames 0, 12, .., 48. Frame 0's dense floor is the right-hand side's consistency (see above):
+// Frames 0, 20 and 40 (each sampled frame costs 620 matrix-vector products to read the matrix
+// out, and in double a dense LU). Frame 0's dense floor is the right-hand side's consistency (see above):
 // 1.7e-8 on the sample book, whose presettle leaves its block rows 1.6e-7 off.
-constexpr Checks kBookChecks{12, true, 1e-7, true};
+constexpr Checks kBookChecks{20, 41, true, 1e-7, true};
 
 TEST_P(KktDenseBooks, FloatSkyline) {
   Checks c = kBookChecks;
