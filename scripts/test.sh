@@ -59,7 +59,13 @@
 #                               and BenchGestures.PageDroppedOnItsBlockRestsWithTheContactsInTheStep
 #                               (turns and a drop with 3-30 Newton iterations a step: each is a few
 #                               host CPU-s' worth of emulation; the contact terms they rely on run
-#                               on ARM as SimDerivatives.PagePressedIntoItsBlockWithContactsInTheStep).
+#                               on ARM as SimDerivatives.PagePressedIntoItsBlockWithContactsInTheStep),
+#                               KktDenseBooks (1, 24 and 5000 leaves against a dense LU: 17.5 s under
+#                               qemu-aarch64; the skyline against the dense solve on ARM is
+#                               test_sim's KktDense on the 200-leaf book, and the thin and thick
+#                               books' steps run there in the stability suite) and seed_preset (the
+#                               seed preset's stretch figures: the model's, the same code on every
+#                               architecture; its step runs on ARM in the other integration scripts).
 #                               armhf runs what aarch64 runs but ARMHF_EXCLUDE
 #                               (below).
 #                               qemu-arm needs a /proc/cpuinfo for the
@@ -102,7 +108,7 @@ AARCH64_INTEGRATION=${AARCH64_INTEGRATION:-1}
 ARMHF_TESTS=${ARMHF_TESTS:-1}
 ARMHF_NEON=${ARMHF_NEON:-1}
 ARMHF_NEON_EXCLUDE=${ARMHF_NEON_EXCLUDE:-'^ClampedSheet\.'}
-CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|SharpText|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$|Reader\.JumpAcrossTheBookTurnsALeaf$|GrayPages|PageInHand|ContactInTheStep|BenchGestures\.PageDroppedOnItsBlockRestsWithTheContactsInTheStep)'}
+CROSS_EXCLUDE=${CROSS_EXCLUDE:-'^(Sizes/BookSizes|Translucency|Shadows|Levels/EinkLevels|Damage\.CoversWhatChanged|Reading|SharpText|kill_state$|idle_measure$|reader_replay$|Reader\.RightToLeftMirrorsDragsAndTapZones$|Reader\.JumpAcrossTheBookTurnsALeaf$|GrayPages|PageInHand|ContactInTheStep|BenchGestures\.PageDroppedOnItsBlockRestsWithTheContactsInTheStep|KktDenseBooks|seed_preset$)'}
 cross_filter=()
 [ -z "$CROSS_EXCLUDE" ] || cross_filter=(-E "$CROSS_EXCLUDE")
 ARMHF_EXCLUDE=${ARMHF_EXCLUDE:-'^(folio_headless|bench_smoke|idle)$|^Screens/PageOnScreen\.|^RightToLeft\.'}

@@ -139,14 +139,24 @@ S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* he
       addH(e.i, e.j, neg, 3);
     }
     // The reader's grab: w |x_i - p|^2, a pull no stronger than a finger's friction beyond
-    // grab_reach_ (GrabTerm).
+    // grab_reach_ (GrabTerm). Within the reach the spring is written out here: GrabTerm's spring
+    // is the same sum, but aarch64 fuses its multiply-adds differently, and two stability cases
+    // near a bound (JumpingTarget, SampleBookGlueX1000: dog residual 0.02-0.04) moved to 0.28.
     for (int s = 0; s < kMaxGrabs; ++s) {
       const int n = grabs_[s].node;
       if (n < 0) continue;
-      const auto t = GrabTerm<S>::eval(x[n] - grab_target_[s], pos_w_, grab_reach_);
+      const V3 d = x[n] - grab_target_[s];
+      if (!(grab_reach_ > S(0)) || d.squaredNorm() <= grab_reach_ * grab_reach_) {
+        energy += pos_w_ * d.squaredNorm();
+        for (int c = 0; c < 3; ++c) addG(n, c, 2 * pos_w_ * d[c]);
+        const M3 hh = 2 * pos_w_ * M3::Identity();
+        addH(n, n, hh, 3, /*moving=*/true);  // the grab moves between nodes: not in the slot lists
+        continue;
+      }
+      const auto t = GrabTerm<S>::eval(d, pos_w_, grab_reach_);
       energy += t.energy;
       for (int c = 0; c < 3; ++c) addG(n, c, t.grad[c]);
-      addH(n, n, t.hess, 3, /*moving=*/true);  // the grab moves between nodes: not in the slot lists
+      addH(n, n, t.hess, 3, /*moving=*/true);
     }
   }
   if (nm_ > 0) {

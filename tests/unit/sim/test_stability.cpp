@@ -425,11 +425,6 @@ std::vector<Case> cases() {
                    "2e3) pulls its node out of the page at the end of the drag (too close to "
                    "the bound to assert)"},
       {"PosX1e4", "stretch 0.32 / 0.46: as PosX1000"},
-      {"JumpingTarget", "dog residual 0.015 / 0.29, stretch 0.11 / 0.54: a hand teleporting "
-                        "20 cm a frame crushes the page against its block toward the binding, "
-                        "and whether the corrections undo it is a knife's edge: a rounding "
-                        "change flips it (with the hand's bound at 10, 15, 20, 25 weights "
-                        "qemu-aarch64 gave 0.94, 0.026, 0.022, 0.29; x86-64 fails at 20)"},
       {"MassX0_1WithHand", "not turned, merged only by the 4 s time-out (no time-out check): "
                            "the light page (gravity number 1.1, near kStandsBelow) stays up "
                            "after the release"},
