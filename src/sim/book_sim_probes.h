@@ -53,7 +53,7 @@ std::size_t BookSim<S, QX, QY>::stateBytes() const {
   for (const System& s : sys_) {
     bytes += s.rows.capacity() * sizeof(Row) + s.free_nodes.capacity() * sizeof(std::int16_t);
     bytes += (s.rhs.capacity() + s.grad.capacity() + s.cval.capacity() + s.mu.capacity()) * sizeof(S);
-    bytes += std::size_t(s.ldlt.envelopeSize()) * 2 * sizeof(S) + std::size_t(s.ldlt.size()) * 48;
+    bytes += s.ldlt.storageBytes();
     bytes += (s.hessian_slots.capacity() + s.constraint_slots.capacity() + s.contact_slots.capacity()) *
              sizeof(std::int32_t);
   }

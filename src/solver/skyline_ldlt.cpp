@@ -422,6 +422,16 @@ void SkylineLdlt<Scalar>::solve(Scalar* b, double target_residual, int max_refin
 }
 
 template <class Scalar>
+std::size_t SkylineLdlt<Scalar>::storageBytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(perm_) + bytes(iperm_) + bytes(block_first_) + bytes(panel_start_) +
+         bytes(is_constraint_) + bytes(in_pattern_) + bytes(nz_cols_) + bytes(nz_start_) +
+         bytes(values_) + bytes(factor_) + bytes(inv_pivot_) + bytes(scale_) + bytes(panel_w_) +
+         bytes(norm_bits_) + bytes(work_) + bytes(x_) + bytes(x_prev_) + bytes(rhs_) +
+         bytes(residual_);
+}
+
+template <class Scalar>
 void SkylineLdlt<Scalar>::multiply(const Scalar* x, double* y) const {
   std::fill(y, y + n_, 0.0);
   for (int b = 0; b < num_blocks_; ++b) {

@@ -99,6 +99,8 @@ class SkylineLdlt {
   // equilibration; profileFlops() is the textbook count of the exact (unblocked) envelope:
   // sum over rows i, columns j of 2 (j - max(first_i, first_j)) + 1, plus 2 (i - first_i) + 1.
   double factorFlops() const { return factor_flops_; }
+  // Bytes the solver holds (every array it allocated in analyze; nothing grows after it).
+  std::size_t storageBytes() const;
   double profileFlops() const { return profile_flops_; }
   const std::vector<int>& permutation() const { return perm_; }  // perm[old] = new
 
