@@ -69,8 +69,8 @@ class GestureDriver {
   // Lets go: the page keeps the hand's velocity. A flick is thrown instead: lifted at t_ms while
   // its target crossed the book toward the binding at kFlickSpeed page widths a second or more
   // (over the last kFlickWindowMs), the hand follows through. follow() carries the target on at
-  // that speed along the tent and lets go once the node has passed the binding by kThrowPast
-  // page widths, the target has reached the far side, or after kThrowMs. One implicit step a frame
+  // that speed along the tent (no farther than the page reaches) and lets go once the node has
+  // passed the binding by kThrowPast page widths, or after kThrowMs. One implicit step a frame
   // lags a fast hand (a 150 ms flick: the hand crossed at 1.6 m/s, the fore-edge followed at
   // 0.6 m/s and fell back), so without the follow-through a flick would never turn a page.
   void lift(int slot, double t_ms = kNoTime);
@@ -87,8 +87,9 @@ class GestureDriver {
     float reach = -1.0f;  // the grabbed node's distance from its binding node when grabbed
     Eigen::Vector3f goal = Eigen::Vector3f::Zero();  // where the finger wants the node
     Eigen::Vector3f hand = Eigen::Vector3f::Zero();  // the target the simulation has
-    // The goal's last positions across the book (X) and their times, for the flick's speed.
-    static constexpr int kSamples = 8;
+    // The goal's last positions across the book (X) and their times, for the flick's speed
+    // (16: kFlickWindowMs of a 120-240 Hz panel's reports).
+    static constexpr int kSamples = 16;
     std::array<float, kSamples> sample_x{};
     std::array<double, kSamples> sample_t{};
     int samples = 0;  // recorded so far (the ring's newest is (samples - 1) % kSamples)
