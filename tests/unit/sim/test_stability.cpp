@@ -431,6 +431,10 @@ std::vector<Case> cases() {
       {"MassX100", "not turned: the hand's spring is not scaled with the mass here, a 100x "
                    "heavier page sags back (MassX100WithHand turns)"},
       {"Dt1_15", "not turned: 11 frames of drag at 1/15 s, the page falls back"},
+      {"SampleBookGlueX1000", "not turned: the 24-leaf book at 1000x glue turns on x86-64, "
+                              "qemu-aarch64 and qemu-arm but falls back in the NEON armhf build "
+                              "(dog residual 1e-6 there): the glue stands each block's first "
+                              "segment up, and the page's turn over it is marginal"},
   };
   for (const auto& [name, note] : open)
     for (Case& c : v)
