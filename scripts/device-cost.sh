@@ -19,6 +19,7 @@
 # The plugin's own test (a loop of known length): tests/device_cost/ (ctest -R insn_count, host build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/report-sections.bash
 out=${REPORT_DIR:-report}
 N=${DEVICE_COST_N:-40}
 work=build/device-cost
@@ -245,25 +246,19 @@ readme_md=$work/device-cost-readme.md
   echo "<!-- device-cost-summary:end -->"
 } > $readme_md
 if [ "$out" = report ] && grep -q '<!-- device-cost-summary:begin -->' README.md; then
-  awk -v f="$readme_md" '/<!-- device-cost-summary:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- device-cost-summary:end -->/ { skip = 0; next } !skip' \
-    README.md > README.md.new
-  mv README.md.new README.md
+  replace_section README.md device-cost-summary "$readme_md"
 fi
 
 # The render side's table into the README's Render cost section (between its own markers).
 if [ "$out" = report ] && [ -f $work/render-cpu.md ] && [ "${DEVICE_COST_SKIP_RENDER:-0}" != 1 ] \
    && grep -q '<!-- render-cpu:begin -->' README.md; then
   { echo "<!-- render-cpu:begin -->"; cat $work/render-cpu.md; echo "<!-- render-cpu:end -->"; } > $work/render-cpu-readme.md
-  awk -v f="$work/render-cpu-readme.md" '/<!-- render-cpu:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- render-cpu:end -->/ { skip = 0; next } !skip' \
-    README.md > README.md.new
-  mv README.md.new README.md
+  replace_section README.md render-cpu "$work/render-cpu-readme.md"
 fi
 
 # Into report/report.md: replace the section between its markers, or append it.
 if [ -f "$out/report.md" ] && grep -q '<!-- device-cost:begin -->' "$out/report.md"; then
-  awk -v f="$md" '/<!-- device-cost:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- device-cost:end -->/ { skip = 0; next } !skip' \
-    "$out/report.md" > "$out/report.md.new"
-  mv "$out/report.md.new" "$out/report.md"
+  replace_section "$out/report.md" device-cost "$md"
 else
   { [ -f "$out/report.md" ] && echo; cat $md; } >> "$out/report.md"
 fi

@@ -18,6 +18,7 @@
 # REPORT_SKIP_SEED=1, REPORT_SKIP_DEVICE=1 (and scripts/device-cost.sh's own).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/report-sections.bash
 case "${1:-}" in
   device) exec scripts/device-cost.sh ;;
   seed) exec scripts/seed-preset.sh ;;
@@ -132,8 +133,7 @@ if grep -q '<!-- report:begin -->' README.md; then
     grep -m1 'Pareto front' "$out/bench.md" || true
     echo '<!-- report:end -->'
   } > "$section"
-  awk -v f="$section" '/<!-- report:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- report:end -->/ { skip = 0; next } !skip' README.md > README.md.new
-  mv README.md.new README.md
+  replace_section README.md report "$section"
   rm -f "$section"
 fi
 if [ "${REPORT_SKIP_SEED:-0}" != 1 ]; then

@@ -14,6 +14,7 @@
 # summary between the README's seed-preset-summary markers (only when REPORT_DIR is report).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/report-sections.bash
 out=${REPORT_DIR:-report}
 start=$(date +%s)
 say() { printf 'seed-preset: [%4ss] %s\n' "$(( $(date +%s) - start ))" "$*" >&2; }
@@ -178,14 +179,10 @@ readme_md=$work/seed-preset-readme.md
 } >"$readme_md"
 
 if [ "$out" = report ] && grep -q '<!-- seed-preset-summary:begin -->' README.md; then
-  awk -v f="$readme_md" '/<!-- seed-preset-summary:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- seed-preset-summary:end -->/ { skip = 0; next } !skip' \
-    README.md >README.md.new
-  mv README.md.new README.md
+  replace_section README.md seed-preset-summary "$readme_md"
 fi
 if [ -f "$out/report.md" ] && grep -q '<!-- seed-preset:begin -->' "$out/report.md"; then
-  awk -v f="$md" '/<!-- seed-preset:begin -->/ { while ((getline l < f) > 0) print l; skip = 1 } /<!-- seed-preset:end -->/ { skip = 0; next } !skip' \
-    "$out/report.md" >"$out/report.md.new"
-  mv "$out/report.md.new" "$out/report.md"
+  replace_section "$out/report.md" seed-preset "$md"
 elif [ -f "$out/report.md" ] && grep -q '<!-- device-cost:begin -->' "$out/report.md"; then
   # Before the Device cost section, where scripts/report.sh puts it.
   awk -v f="$md" '/<!-- device-cost:begin -->/ { while ((getline l < f) > 0) print l; print "" } { print }' \

@@ -153,6 +153,11 @@ float GestureDriver::flickSpeed(const Finger& f, double t_ms) const {
   return float((f.sample_x[std::size_t(newest)] - f.sample_x[std::size_t(oldest)]) / span_s);
 }
 
+float GestureDriver::nodeX(const Finger& f) const {
+  const int ny = sim_.gridY() + 1;
+  return float(sim_.pageNode(f.node / ny, f.node % ny).x());
+}
+
 Eigen::Vector3f GestureDriver::bindingNode(const Finger& f) const {
   return sim_.pageNode(0, f.node % (sim_.gridY() + 1)).cast<float>();  // node (0, j) of its row
 }
@@ -166,14 +171,13 @@ void GestureDriver::follow() {
   const TentParams tent = defaultTent(footprint());
   const float width = float(sim_.params().width);
   const double dt_ms = sim_.params().dt * 1e3;
-  const int ny = sim_.gridY() + 1;
   for (Finger& f : fingers_) {
     if (!f.down || f.grab < 0) continue;
     if (!page) {  // merged: the simulation's grabs have ended, and with them any throw
       if (f.thrown) f = Finger{};
       continue;
     }
-    const float node_x = float(sim_.pageNode(f.node / ny, f.node % ny).x());
+    const float node_x = nodeX(f);
     if (f.thrown) {
       f.throw_left_ms -= dt_ms;
       const float dir = f.throw_speed > 0.0f ? 1.0f : -1.0f;
@@ -211,9 +215,7 @@ void GestureDriver::lift(int slot, double t_ms) {
   if (f.down && f.grab >= 0 && !f.thrown && sim_.hasActivePage()) {
     // A flick toward the binding from the side the page is still on: follow through.
     const float speed = flickSpeed(f, t_ms);
-    const int ny = sim_.gridY() + 1;
-    const float node_x = float(sim_.pageNode(f.node / ny, f.node % ny).x());
-    if (std::abs(speed) >= kFlickSpeed * float(sim_.params().width) && node_x * speed < 0.0f) {
+    if (std::abs(speed) >= kFlickSpeed * float(sim_.params().width) && nodeX(f) * speed < 0.0f) {
       f.thrown = true;
       f.throw_speed = speed;
       f.throw_left_ms = kThrowMs;

@@ -103,6 +103,7 @@ class GestureDriver {
   float flickSpeed(const Finger& f, double t_ms) const;  // m/s across the book, 0 if none
   void moveHand(Finger& f, const Eigen::Vector3f& hand);
   int freeGrabSlot() const;
+  float nodeX(const Finger& f) const;                 // X of the node the finger holds
   Eigen::Vector3f bindingNode(const Finger& f) const;  // the binding node of the grabbed row
 
   sim::Simulation& sim_;

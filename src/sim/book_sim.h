@@ -174,6 +174,11 @@ class BookSim final : public SimulationProbe {
                        const S* lambda, Sink* hess) const;
   // Row values alone (evalConstraints without derivatives) into cval.
   void constraintValuesAt(const V3* x, const System& sys, S* cval) const;
+  // The largest |C| over all rows, over the DOG rows (cosines) and over the metric rows (m).
+  struct RowResiduals {
+    S all = 0, dog = 0, metric = 0;
+  };
+  RowResiduals rowResiduals(const System& sys, const S* cval) const;
   S meritPenalty(const V3* x, const System& sys);  // uses scratch_
   void collide();
   void findContacts();  // contact_ from the nodes at the start of a step

@@ -62,16 +62,8 @@ StepInfo BookSim<S, QX, QY>::step() {
       // ones a correction must restore, with the contacts where the projection put them).
       if (!p_.sheet) collide();
       constraintValuesAt(x_.data(), sys, scratch_.data());
-      S dres = 0, mres = 0;
-      for (int r = 0; r < nr; ++r) {
-        const Row& row = sys.rows[r];
-        const S v = std::abs(scratch_[r]);
-        if (row.kind == RowKind::Dog)
-          dres = std::max(dres, v);
-        else
-          mres = std::max(mres, row.kind == RowKind::Iso2D ? v / (2 * row.l0) : v);
-      }
-      if (!(dres > S(detail::kCorrectDog)) && !(mres > S(detail::kCorrectMetric)) &&
+      const RowResiduals res = rowResiduals(sys, scratch_.data());
+      if (!(res.dog > S(detail::kCorrectDog)) && !(res.metric > S(detail::kCorrectMetric)) &&
           !(settling && step_max > S(detail::kSettleStep)))
         break;
       ++info.corrections;
@@ -156,21 +148,11 @@ StepInfo BookSim<S, QX, QY>::step() {
     vmax = std::max(vmax, v);
     if (isPage(n)) vpage = std::max(vpage, v);
   }
-  S cres = 0;
   constraintValuesAt(x_.data(), sys, scratch_.data());
-  S dres = 0, mres = 0;
-  for (int r = 0; r < nr; ++r) {
-    const S v = std::abs(scratch_[r]);
-    cres = std::max(cres, v);
-    const Row& row = sys.rows[r];
-    if (row.kind == RowKind::Dog)
-      dres = std::max(dres, v);
-    else  // Iso2D holds |e|^2 - l0^2: its length defect is about that over 2 l0
-      mres = std::max(mres, row.kind == RowKind::Iso2D ? v / (2 * row.l0) : v);
-  }
-  info.constraint_residual = double(cres);
-  info.dog_residual = double(dres);
-  info.metric_residual = double(mres);
+  const RowResiduals res = rowResiduals(sys, scratch_.data());
+  info.constraint_residual = double(res.all);
+  info.dog_residual = double(res.dog);
+  info.metric_residual = double(res.metric);
   info.max_speed = double(vmax);
 
   if (page_active_ && !p_.sheet) {
@@ -185,6 +167,22 @@ StepInfo BookSim<S, QX, QY>::step() {
   }
   info.at_rest = resting_;
   return info;
+}
+
+template <class S, int QX, int QY>
+typename BookSim<S, QX, QY>::RowResiduals BookSim<S, QX, QY>::rowResiduals(const System& sys,
+                                                                            const S* cval) const {
+  RowResiduals out;
+  for (int r = 0; r < int(sys.rows.size()); ++r) {
+    const S v = std::abs(cval[r]);
+    out.all = std::max(out.all, v);
+    const Row& row = sys.rows[r];
+    if (row.kind == RowKind::Dog)
+      out.dog = std::max(out.dog, v);
+    else  // Iso2D holds |e|^2 - l0^2: its length defect is about that over 2 l0
+      out.metric = std::max(out.metric, row.kind == RowKind::Iso2D ? v / (2 * row.l0) : v);
+  }
+  return out;
 }
 
 template <class S, int QX, int QY>
