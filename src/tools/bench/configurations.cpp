@@ -1,6 +1,7 @@
 // The benchmark's configurations: see configurations.h.
 #include "tools/bench/configurations.h"
 
+#include <array>
 #include <cstdio>
 #include <sstream>
 
@@ -77,6 +78,13 @@ std::vector<Config> configurations(bool tiny) {
     c.precision = Precision::Double, c.newton = kConverged;
     add(c);
   }
+  // The grid's own error: converged at the reference's time step, only the grid differs from it.
+  for (const auto& g : {std::array{11, 8}, std::array{16, 12}}) {
+    Config c;
+    c.qx = g[0], c.qy = g[1], c.precision = Precision::Double, c.newton = kConverged;
+    c.dt = kFrame / 4, c.max_frames = kReferenceFrames;
+    add(c);
+  }
   for (int n : {1, 2}) {
     Config c;
     c.constraint_hessian = true, c.newton = n;
@@ -98,7 +106,7 @@ std::vector<Config> configurations(bool tiny) {
     add(c);
   }
   Config ref;
-  ref.qx = 22, ref.qy = 16, ref.precision = Precision::Double, ref.newton = 4;
+  ref.qx = 22, ref.qy = 16, ref.precision = Precision::Double, ref.newton = kConverged;
   ref.dt = kFrame / 4, ref.reference = true, ref.max_frames = kReferenceFrames;
   ref.name = "reference " + describe(ref);
   v.push_back(ref);
