@@ -68,6 +68,72 @@ int pickPageNode(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int
   return i * (ny + 1) + j;
 }
 
+namespace {
+
+// Ray parameter and barycentric coordinates (of q1, q2) of the ray's hit with triangle q0 q1 q2
+// (Moller-Trumbore, both faces); t = +inf if none.
+struct TriangleHit {
+  double t, s1, s2;
+};
+TriangleHit hitTriangle(const Vec3d& o, const Vec3d& d, const Vec3d& q0, const Vec3d& q1,
+                        const Vec3d& q2) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const Vec3d e1 = q1 - q0, e2 = q2 - q0, p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (!(std::abs(det) > 1e-18)) return {inf, 0, 0};
+  const Vec3d s = o - q0;
+  const double s1 = s.dot(p) / det;
+  const Vec3d q = s.cross(e1);
+  const double s2 = d.dot(q) / det;
+  const double t = e2.dot(q) / det;
+  if (!(s1 >= 0.0 && s2 >= 0.0 && s1 + s2 <= 1.0 && t > 0.0)) return {inf, 0, 0};
+  return {t, s1, s2};
+}
+
+}  // namespace
+
+PagePoint pickPagePoint(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny) {
+  PagePoint out;
+  out.node = pickPageNode(ray, nodes, nx, ny);
+  if (out.node < 0 || nx < 3 || ny < 3) return out;
+  // The unclamped nearest node: pickPageNode's search again (its cells hold the hit).
+  const Vec3d o = ray.origin.cast<double>();
+  const Vec3d d = ray.dir.cast<double>().normalized();
+  int best = -1;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < (nx + 1) * (ny + 1); ++k) {
+    if (!nodes[k].allFinite()) continue;
+    const Vec3d v = nodes[k].cast<double>() - o;
+    const double d2 = (v - std::max(0.0, v.dot(d)) * d).squaredNorm();
+    if (d2 < best_d2) best_d2 = d2, best = k;
+  }
+  const int bi = best / (ny + 1), bj = best % (ny + 1);
+  double u = bi, v = bj, t_best = std::numeric_limits<double>::infinity();
+  auto node = [&](int i, int j) { return nodes[i * (ny + 1) + j].cast<double>(); };
+  for (int ci = std::max(0, bi - 1); ci <= std::min(nx - 1, bi); ++ci)
+    for (int cj = std::max(0, bj - 1); cj <= std::min(ny - 1, bj); ++cj) {
+      const Vec3d p00 = node(ci, cj), p10 = node(ci + 1, cj), p01 = node(ci, cj + 1),
+                  p11 = node(ci + 1, cj + 1);
+      if (!(p00.allFinite() && p10.allFinite() && p01.allFinite() && p11.allFinite())) continue;
+      // Triangles (p00, p10, p11): (a, b) = (s1 + s2, s2); (p00, p11, p01): (s1, s1 + s2).
+      const TriangleHit h1 = hitTriangle(o, d, p00, p10, p11);
+      if (h1.t < t_best) t_best = h1.t, u = ci + h1.s1 + h1.s2, v = cj + h1.s2;
+      const TriangleHit h2 = hitTriangle(o, d, p00, p11, p01);
+      if (h2.t < t_best) t_best = h2.t, u = ci + h2.s1, v = cj + h2.s1 + h2.s2;
+    }
+  const double mu = std::max(1.0, nx * double(kHeldMarginAcross));
+  const double mv = std::max(1.0, ny * double(kHeldMarginAlong));
+  u = std::clamp(u, mu, nx - mu);
+  v = std::clamp(v, mv, ny - mv);
+  // The cell of interior corners that holds (u, v): i in [1, nx - 2], a = u - i in [0, 1].
+  const int i = std::clamp(int(std::floor(u)), 1, nx - 2);
+  const int j = std::clamp(int(std::floor(v)), 1, ny - 2);
+  out.node = i * (ny + 1) + j;
+  out.a = float(std::clamp(u - i, 0.0, 1.0));
+  out.b = float(std::clamp(v - j, 0.0, 1.0));
+  return out;
+}
+
 TentParams defaultTent(const BookFootprint& book) {
   const float top = std::max(book.left_top_y, book.right_top_y);
   TentParams t;

@@ -42,6 +42,27 @@ BlockSide pickBlock(const view::Ray& ray, const BookFootprint& book, float reach
 // or -1 if nodes is null, nx < 2, ny < 2, the ray is non-finite or no node is finite.
 int pickPageNode(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny);
 
+// A point of the page: the cell from node `node` = (i, j) to (i + 1, j + 1) and the bilinear
+// coordinates a (across), b (along the binding) in [0, 1] inside it (Simulation::setGrabPoint).
+struct PagePoint {
+  int node = -1;
+  float a = 0.0f, b = 0.0f;
+};
+
+// How far in from the border the held point stays, as a fraction of the page (width, height):
+// one cell of the default 11x8 grid, so every grid holds the same point for the same touch (a
+// finer grid's node row one cell in is nearer the edge), and never less than one cell.
+constexpr float kHeldMarginAcross = 1.0f / 11.0f;
+constexpr float kHeldMarginAlong = 1.0f / 8.0f;
+
+// The point of the page under the ray: the front-most hit of the ray with the cells around the
+// node pickPageNode's search finds nearest (each cell as its two triangles), in grid coordinates
+// (u, v) = (i + a, j + b), clamped to [m, n - m] with m = max(1, n * kHeldMargin*) and given as
+// the cell of interior corners holding it. A ray that misses those cells holds the nearest point
+// of the same clamped range to that node. node -1 as pickPageNode; nx, ny < 3: pickPageNode's
+// node itself (a = b = 0).
+PagePoint pickPagePoint(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny);
+
 // Tent over the book onto which drag targets are projected (Fig. 7, dotted gray line):
 // tent(x) = base_height + (apex_height - base_height) * max(0, 1 - |x| / half_span).
 // Heights are absolute world Y.

@@ -47,6 +47,7 @@ class BookSim final : public SimulationProbe {
   int leftLeaves() const override { return left_; }
   int rightLeaves() const override { return right_; }
   void setGrab(int slot, int node, const Eigen::Vector3d& target) override;
+  void setGrabPoint(int slot, int node, double a, double b, const Eigen::Vector3d& target) override;
   void releaseGrab(int slot) override;
   void cancelGrab(int slot) override;
   bool grabbed() const override;

@@ -145,6 +145,24 @@ S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* he
     for (int s = 0; s < kMaxGrabs; ++s) {
       const int n = grabs_[s].node;
       if (n < 0) continue;
+      if (grabs_[s].a != 0.0 || grabs_[s].b != 0.0) {
+        // A point of a cell (the finger's, on any grid): the same term on the bilinear point
+        // P = sum_k w_k x_k, so node k gets w_k of its gradient and w_k w_l of its Hessian.
+        const S a = S(grabs_[s].a), b = S(grabs_[s].b);
+        const int corner[4] = {n, n + kNy, n + 1, n + kNy + 1};
+        const S w[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
+        V3 point = V3::Zero();
+        for (int k = 0; k < 4; ++k) point += w[k] * x[corner[k]];
+        const auto t = GrabTerm<S>::eval(point - grab_target_[s], pos_w_, grab_reach_);
+        energy += t.energy;
+        for (int k = 0; k < 4; ++k) {
+          if (w[k] == S(0)) continue;
+          for (int c = 0; c < 3; ++c) addG(corner[k], c, w[k] * t.grad[c]);
+          for (int l = k; l < 4; ++l)
+            if (w[l] != S(0)) addH(corner[k], corner[l], M3(w[k] * w[l] * t.hess), 3, /*moving=*/true);
+        }
+        continue;
+      }
       const V3 d = x[n] - grab_target_[s];
       if (!(grab_reach_ > S(0)) || d.squaredNorm() <= grab_reach_ * grab_reach_) {
         energy += pos_w_ * d.squaredNorm();

@@ -83,12 +83,25 @@ void BookSim<S, QX, QY>::placePageOnBlock(Side side) {
 
 template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::setGrab(int slot, int node, const Eigen::Vector3d& target) {
+  setGrabPoint(slot, node, 0.0, 0.0, target);
+}
+
+template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::setGrabPoint(int slot, int node, double a, double b,
+                                      const Eigen::Vector3d& target) {
   if (slot < 0 || slot >= kMaxGrabs) return;
-  if (!page_active_ || node < 0 || node >= kPage || !target.allFinite()) {
+  const bool in_cell = a >= 0.0 && a <= 1.0 && b >= 0.0 && b <= 1.0;  // false for NaN
+  const bool point = in_cell && (a > 0.0 || b > 0.0);
+  const int i = node / kNy, j = node % kNy;
+  const bool interior_cell = i >= 1 && i + 1 <= QX - 1 && j >= 1 && j + 1 <= QY - 1;
+  if (!page_active_ || node < 0 || node >= kPage || !target.allFinite() || !in_cell ||
+      (point && !interior_cell)) {
     grabs_[slot].node = -1;  // an unusable grab is no grab: the page stays safe
     return;
   }
   grabs_[slot].node = node;
+  grabs_[slot].a = a;
+  grabs_[slot].b = b;
   grabs_[slot].target = target;
   grab_target_[slot] = target.cast<S>();
   wake();

@@ -388,6 +388,21 @@ void BookSim<S, QX, QY>::buildSystem(System& sys, bool with_page) {
   evalPotentials(x_.data(), &sys, scratch_grad.data(), &sink);
   evalConstraints(x_.data(), sys, scratch_c.data(), &sink, p_.constraint_hessian, zero_l.data(),
                   &sink);
+  if (with_page) {
+    // A grab on a point of a cell (setGrabPoint) couples the cell's four corners: every interior
+    // cell's, wherever a finger lands later (the bending's stars hold these pairs already).
+    for (int i = 1; i + 1 <= QX - 1; ++i)
+      for (int j = 1; j + 1 <= QY - 1; ++j) {
+        const int corner[4] = {pageIndex(i, j), pageIndex(i + 1, j), pageIndex(i, j + 1),
+                               pageIndex(i + 1, j + 1)};
+        for (int k = 0; k < 4; ++k)
+          for (int l = k + 1; l < 4; ++l)
+            for (int r = 0; r < 3; ++r)
+              for (int c = 0; c < 3; ++c)
+                if (sys.dof[corner[k]][r] >= 0 && sys.dof[corner[l]][c] >= 0)
+                  pattern.entries.emplace_back(sys.dof[corner[k]][r], sys.dof[corner[l]][c]);
+      }
+  }
   sys.ldlt.analyze(pattern);
   recordSlots(sys);
   sys.rhs.assign(pattern.n, 0);

@@ -27,6 +27,8 @@ void BookSim<S, QX, QY>::saveState(std::vector<double>& out) const {
     out.push_back(double(v));
   for (int g = 0; g < kMaxGrabs; ++g) {
     out.push_back(double(grabs_[g].node));
+    out.push_back(grabs_[g].a);
+    out.push_back(grabs_[g].b);
     for (int c = 0; c < 3; ++c) out.push_back(grabs_[g].target[c]);
     for (int c = 0; c < 3; ++c) out.push_back(double(grab_target_[g][c]));
   }
@@ -35,7 +37,7 @@ void BookSim<S, QX, QY>::saveState(std::vector<double>& out) const {
 template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::loadState(const std::vector<double>& in) {
   const std::size_t need =
-      5 + 3 * 3 * std::size_t(kMaxNodes) + lambda_.size() + kMaxNodes + 3 + 2 + 1 + 7 + 7 * kMaxGrabs;
+      5 + 3 * 3 * std::size_t(kMaxNodes) + lambda_.size() + kMaxNodes + 3 + 2 + 1 + 7 + 9 * kMaxGrabs;
   if (in.size() != need || in[0] != QX || in[1] != QY || in[2] != nm_ || in[3] != nc_ ||
       in[4] != double(lambda_.size()))
     throw std::invalid_argument("BookSim::loadState: the state is of another scene or grid");
@@ -57,6 +59,8 @@ void BookSim<S, QX, QY>::loadState(const std::vector<double>& in) {
   source_ = in[k++] != 0 ? Side::Right : Side::Left;
   for (int g = 0; g < kMaxGrabs; ++g) {
     grabs_[g].node = int(in[k++]);
+    grabs_[g].a = in[k++];
+    grabs_[g].b = in[k++];
     for (int c = 0; c < 3; ++c) grabs_[g].target[c] = in[k++];
     for (int c = 0; c < 3; ++c) grab_target_[g][c] = S(in[k++]);
   }

@@ -53,6 +53,9 @@ struct BlockSurface {
 
 struct Grab {
   int node = -1;               // page node index i * (grid_y + 1) + j; -1 = none
+  // The held point inside the cell from node (i, j) to (i + 1, j + 1), bilinear: a across, b
+  // along the binding, in [0, 1]; 0, 0 holds the node itself.
+  double a = 0.0, b = 0.0;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
 };
 
@@ -85,6 +88,10 @@ class Simulation {
   virtual int rightLeaves() const = 0;
   static constexpr int kMaxGrabs = 2;
   virtual void setGrab(int slot, int node, const Eigen::Vector3d& target) = 0;
+  // Holds a point of a cell instead of a node (Grab::a, b: the finger's point, on any grid). The
+  // cell's four corners must be interior nodes (i, j in [1, grid - 1]: the paper puts no
+  // positional objective on the DOG's boundary); otherwise, or for a, b outside [0, 1], no grab.
+  virtual void setGrabPoint(int slot, int node, double a, double b, const Eigen::Vector3d& target) = 0;
   virtual void releaseGrab(int slot) = 0;
   // Ends a grab without the hand's velocity (the touch was cancelled: unplug, revoke, resync):
   // the page stops and then falls where gravity takes it, never flicked by accident.

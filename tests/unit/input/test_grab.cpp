@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -173,6 +174,80 @@ TEST(PickPageNode, CurledPageAndInvalidInput) {
   const int got = pickPageNode(rayTo(c, nodes[k]), with_nan.data(), nx, ny);
   EXPECT_NE(got, k);
   EXPECT_GE(got, 0);
+}
+
+// The material point (u, v) in [0, 1]^2 that a PagePoint holds on an nx x ny grid.
+Eigen::Vector2f materialPoint(const PagePoint& p, int nx, int ny) {
+  return {(p.node / (ny + 1) + p.a) / nx, (p.node % (ny + 1) + p.b) / ny};
+}
+
+TEST(PickPagePoint, HoldsThePointUnderTheRayOnEveryGrid) {
+  // The same touches on the 11x8, 16x12 and 22x16 grids of one flat page hold the same point of
+  // the paper: where the ray meets it, or, near the border, the margin's edge (a default cell in:
+  // 1/11 of the width, 1/8 of the height). pickPageNode's node differs between the grids.
+  const Camera c = cam();
+  const float touches[][2] = {{0.5f, 0.5f},   {0.37f, 0.61f}, {0.93f, 0.55f}, {0.99f, 0.97f},
+                              {0.02f, 0.04f}, {0.6f, 0.1f},   {0.8f, 0.9f}};
+  const int grids[][2] = {{11, 8}, {16, 12}, {22, 16}};
+  for (const auto& t : touches) {
+    const Eigen::Vector2f expect(std::clamp(t[0], kHeldMarginAcross, 1 - kHeldMarginAcross),
+                                 std::clamp(t[1], kHeldMarginAlong, 1 - kHeldMarginAlong));
+    for (const auto& g : grids) {
+      const int nx = g[0], ny = g[1];
+      const std::vector<Eigen::Vector3f> nodes = flatPage(nx, ny, 0.02f);
+      const PagePoint p = pickPagePoint(rayTo(c, {t[0] * kW, 0.02f, t[1] * kH}), nodes.data(), nx, ny);
+      ASSERT_GE(p.node, 0);
+      const int i = p.node / (ny + 1), j = p.node % (ny + 1);
+      EXPECT_TRUE(i >= 1 && i + 1 <= nx - 1 && j >= 1 && j + 1 <= ny - 1) << "not an interior cell";
+      EXPECT_TRUE(p.a >= 0 && p.a <= 1 && p.b >= 0 && p.b <= 1);
+      const Eigen::Vector2f got = materialPoint(p, nx, ny);
+      EXPECT_NEAR(got.x(), expect.x(), 2e-4f) << nx << "x" << ny << " touch " << t[0] << "," << t[1];
+      EXPECT_NEAR(got.y(), expect.y(), 2e-4f) << nx << "x" << ny << " touch " << t[0] << "," << t[1];
+    }
+  }
+}
+
+TEST(PickPagePoint, CoarseGridKeepsOneCellIn) {
+  // On a grid coarser than the default the margin is one of its own cells (its row one in).
+  const int nx = 5, ny = 4;
+  const std::vector<Eigen::Vector3f> nodes = flatPage(nx, ny, 0.02f);
+  const PagePoint p = pickPagePoint(rayTo(cam(), {0.99f * kW, 0.02f, 0.01f * kH}), nodes.data(), nx, ny);
+  const Eigen::Vector2f got = materialPoint(p, nx, ny);
+  EXPECT_NEAR(got.x(), 4.0f / 5, 1e-5f);
+  EXPECT_NEAR(got.y(), 1.0f / 4, 1e-5f);
+}
+
+TEST(PickPagePoint, CurledPageAndInvalidInput) {
+  // A page lifted into a half cylinder: the ray through a point between raised nodes holds it,
+  // not the page lying under it on the same screen line.
+  const int nx = 10, ny = 10;
+  std::vector<Eigen::Vector3f> nodes((nx + 1) * (ny + 1));
+  auto at = [&](float u, float v) {
+    const float a = 3.14159265f * u;
+    return Eigen::Vector3f(0.5f * kW * (1 - std::cos(a)) / 2, 0.02f + 0.3f * kW * std::sin(a), kH * v);
+  };
+  for (int i = 0; i <= nx; ++i)
+    for (int j = 0; j <= ny; ++j) nodes[i * (ny + 1) + j] = at(float(i) / nx, float(j) / ny);
+  const Camera c = cam();
+  // Midway between nodes (5, 4) and (6, 5): the cell's bilinear point, on the chord of the arc.
+  const Eigen::Vector3f mid = 0.25f * (nodes[5 * 11 + 4] + nodes[6 * 11 + 4] + nodes[5 * 11 + 5] +
+                                       nodes[6 * 11 + 5]);
+  const PagePoint p = pickPagePoint(rayTo(c, mid), nodes.data(), nx, ny);
+  EXPECT_EQ(p.node, 5 * 11 + 4);
+  EXPECT_NEAR(p.a, 0.5f, 0.02f);
+  EXPECT_NEAR(p.b, 0.5f, 0.02f);
+
+  EXPECT_EQ(pickPagePoint(c.rayThrough(0.5f, 0.5f), nullptr, nx, ny).node, -1);
+  EXPECT_EQ(pickPagePoint(c.rayThrough(0.5f, 0.5f), nodes.data(), 1, ny).node, -1);
+  Ray bad = c.rayThrough(0.5f, 0.5f);
+  bad.dir.y() = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(pickPagePoint(bad, nodes.data(), nx, ny).node, -1);
+  // A NaN node: its cells are skipped, the point stays finite and inside.
+  std::vector<Eigen::Vector3f> with_nan = nodes;
+  with_nan[5 * 11 + 4] = Eigen::Vector3f::Constant(std::nanf(""));
+  const PagePoint q = pickPagePoint(rayTo(c, mid), with_nan.data(), nx, ny);
+  ASSERT_GE(q.node, 0);
+  EXPECT_TRUE(std::isfinite(q.a) && std::isfinite(q.b));
 }
 
 TEST(Tent, DefaultShape) {

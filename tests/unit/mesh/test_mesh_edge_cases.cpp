@@ -97,6 +97,9 @@ class FaultySim final : public sim::Simulation {
   int leftLeaves() const override { return s_.leftLeaves(); }
   int rightLeaves() const override { return s_.rightLeaves(); }
   void setGrab(int slot, int node, const Eigen::Vector3d& t) override { s_.setGrab(slot, node, t); }
+  void setGrabPoint(int slot, int node, double a, double b, const Eigen::Vector3d& t) override {
+    s_.setGrabPoint(slot, node, a, b, t);
+  }
   void releaseGrab(int slot) override { s_.releaseGrab(slot); }
   void cancelGrab(int slot) override { s_.cancelGrab(slot); }
   bool grabbed() const override { return s_.grabbed(); }

@@ -157,6 +157,27 @@ TEST(SimDerivatives, BookWithASlidingGrab) {
   }
 }
 
+// A grab on a point of a cell (the reader's finger): the four corners share the term by their
+// bilinear weights, within the spring's reach and sliding beyond it.
+TEST(SimDerivatives, BookWithAPointGrab) {
+  for (double weights : {0.0, 0.5}) {  // 0: the spring at any distance; 0.5: it slides
+    SimParams p = bookParams(book::CoverType::Soft, false);
+    p.grab_weights = weights;
+    p.pos = 1e4;  // as stiff as the membrane: the whole-system norms see the grab's blocks
+    Sim sim(p);
+    ASSERT_TRUE(sim.beginActivePage(Side::Right));
+    sim.setGrabPoint(0, Sim::pageIndex(2, 1), 0.35, 0.8, Eigen::Vector3d(0.05, 0.08, 0.1));
+    ASSERT_TRUE(sim.grabbed());
+    for (unsigned trial = 0; trial < 3; ++trial) {
+      perturb(sim, 0.004, 500 + trial);
+      sim.freezeVelocities();
+      perturb(sim, 0.002, 600 + trial);
+      SCOPED_TRACE(testing::Message() << "grab weights " << weights << " trial " << trial);
+      expectMatches(check(sim));
+    }
+  }
+}
+
 TEST(SimDerivatives, PagePressedIntoItsBlockWithContactsInTheStep) {
   // The page lies on the right block; the contacts are found there, then the nodes are moved up
   // to 2 mm either way, so some press into their planes (node and corner contacts) and some not.
