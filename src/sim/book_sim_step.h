@@ -142,8 +142,19 @@ StepInfo BookSim<S, QX, QY>::step() {
   info.t_collisions = detail::seconds(tc, clock::now());
 
   S vmax = 0, vpage = 0;
+  const bool contacts = contactsInStep();
   for (std::int16_t n : sys.free_nodes) {
     vel_[n] = (x_[n] - xprev_[n]) / h_;
+    if (contacts && isPage(n)) {
+      // Paper does not bounce: a node the contact's penalty still presses (inside its skin) keeps
+      // no velocity away from the surface, or the stiff spring's push-back of an unconverged
+      // step becomes a rebound, and a landed page's free edges flap on the block.
+      const Contact& ct = contact_[n];
+      if (ct.active && ct.normal.dot(x_[n].template head<2>() - ct.point) < S(0)) {
+        const S vn = ct.normal.dot(vel_[n].template head<2>());
+        if (vn > S(0)) vel_[n].template head<2>() -= vn * ct.normal;
+      }
+    }
     const S v = vel_[n].norm();
     vmax = std::max(vmax, v);
     if (isPage(n)) vpage = std::max(vpage, v);
