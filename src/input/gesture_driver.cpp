@@ -91,17 +91,15 @@ bool GestureDriver::press(int slot, float sx, float sy, double t_ms) {
   const int nx = sim_.gridX(), ny = sim_.gridY();
   for (int i = 0; i <= nx; ++i)
     for (int j = 0; j <= ny; ++j) nodes_[i * (ny + 1) + j] = sim_.pageNode(i, j).cast<float>();
-  const PagePoint held = pickPagePoint(ray, nodes_.data(), nx, ny);
-  if (held.node < 0) return false;
+  const int node = pickPageNode(ray, nodes_.data(), nx, ny);
+  if (node < 0) return false;
   f.grab = grab;
-  f.node = held.node;
-  f.a = held.a;
-  f.b = held.b;
-  f.origin = heldPoint(f);
-  f.reach = (f.origin - bindingNode(f)).norm();
+  f.node = node;
+  f.origin = nodes_[node];
+  f.reach = (f.origin - nodes_[node % (ny + 1)]).norm();  // node (0, j): its row's binding node
   f.goal = f.hand = f.origin;
   record(f, t_ms);
-  sim_.setGrabPoint(grab, f.node, f.a, f.b, f.origin.cast<double>());
+  sim_.setGrab(grab, node, f.origin.cast<double>());
   return true;
 }
 
@@ -127,7 +125,7 @@ void GestureDriver::drag(int slot, float sx, float sy, double t_ms) {
 
 void GestureDriver::moveHand(Finger& f, const Eigen::Vector3f& hand) {
   f.hand = hand;
-  sim_.setGrabPoint(f.grab, f.node, f.a, f.b, f.hand.cast<double>());
+  sim_.setGrab(f.grab, f.node, f.hand.cast<double>());
 }
 
 void GestureDriver::record(Finger& f, double t_ms) {
@@ -155,25 +153,13 @@ float GestureDriver::flickSpeed(const Finger& f, double t_ms) const {
   return float((f.sample_x[std::size_t(newest)] - f.sample_x[std::size_t(oldest)]) / span_s);
 }
 
-Eigen::Vector3f GestureDriver::heldPoint(const Finger& f) const {
-  const int ny = sim_.gridY() + 1, i = f.node / ny, j = f.node % ny;
-  Eigen::Vector3d p = sim_.pageNode(i, j);  // a = b = 0: the node (any node, the cell may not exist)
-  if (f.a != 0.0f || f.b != 0.0f) {
-    const double a = f.a, b = f.b;
-    p = (1 - a) * (1 - b) * p + a * (1 - b) * sim_.pageNode(i + 1, j) +
-        (1 - a) * b * sim_.pageNode(i, j + 1) + a * b * sim_.pageNode(i + 1, j + 1);
-  }
-  return p.cast<float>();
+float GestureDriver::nodeX(const Finger& f) const {
+  const int ny = sim_.gridY() + 1;
+  return float(sim_.pageNode(f.node / ny, f.node % ny).x());
 }
 
-float GestureDriver::nodeX(const Finger& f) const { return heldPoint(f).x(); }
-
 Eigen::Vector3f GestureDriver::bindingNode(const Finger& f) const {
-  // The binding at the held point's place along it: between nodes (0, j) and (0, j + 1).
-  const int j = f.node % (sim_.gridY() + 1);
-  Eigen::Vector3d p = sim_.pageNode(0, j);
-  if (f.b != 0.0f) p = (1.0 - f.b) * p + double(f.b) * sim_.pageNode(0, j + 1);
-  return p.cast<float>();
+  return sim_.pageNode(0, f.node % (sim_.gridY() + 1)).cast<float>();  // node (0, j) of its row
 }
 
 void GestureDriver::setLead(float metres) {
