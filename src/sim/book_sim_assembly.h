@@ -159,7 +159,8 @@ S BookSim<S, QX, QY>::evalPotentials(const V3* x, System* sys, S* grad, Sink* he
           if (w[k] == S(0)) continue;
           for (int c = 0; c < 3; ++c) addG(corner[k], c, w[k] * t.grad[c]);
           for (int l = k; l < 4; ++l)
-            if (w[l] != S(0)) addH(corner[k], corner[l], M3(w[k] * w[l] * t.hess), 3, /*moving=*/true);
+            if (w[l] != S(0))
+              addH(corner[k], corner[l], M3(w[k] * w[l] * t.hess), 3, /*moving=*/true);
         }
         continue;
       }

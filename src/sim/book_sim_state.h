@@ -37,7 +37,8 @@ void BookSim<S, QX, QY>::saveState(std::vector<double>& out) const {
 template <class S, int QX, int QY>
 void BookSim<S, QX, QY>::loadState(const std::vector<double>& in) {
   const std::size_t need =
-      5 + 3 * 3 * std::size_t(kMaxNodes) + lambda_.size() + kMaxNodes + 3 + 2 + 1 + 7 + 9 * kMaxGrabs;
+      5 + 3 * 3 * std::size_t(kMaxNodes) + lambda_.size() + kMaxNodes + 3 + 2 + 1 + 7 +
+      9 * kMaxGrabs;
   if (in.size() != need || in[0] != QX || in[1] != QY || in[2] != nm_ || in[3] != nc_ ||
       in[4] != double(lambda_.size()))
     throw std::invalid_argument("BookSim::loadState: the state is of another scene or grid");

@@ -91,7 +91,8 @@ class Simulation {
   // Holds a point of a cell instead of a node (Grab::a, b: the finger's point, on any grid). The
   // cell's four corners must be interior nodes (i, j in [1, grid - 1]: the paper puts no
   // positional objective on the DOG's boundary); otherwise, or for a, b outside [0, 1], no grab.
-  virtual void setGrabPoint(int slot, int node, double a, double b, const Eigen::Vector3d& target) = 0;
+  virtual void setGrabPoint(int slot, int node, double a, double b,
+                            const Eigen::Vector3d& target) = 0;
   virtual void releaseGrab(int slot) = 0;
   // Ends a grab without the hand's velocity (the touch was cancelled: unplug, revoke, resync):
   // the page stops and then falls where gravity takes it, never flicked by accident.

@@ -9,7 +9,8 @@
 //   - the page merges and the scene comes to rest within kRestLimitSeconds after the release;
 //   - a turn script turns the page: it ends one leaf further left, merged lying on the block, not
 //     by the simulation's 4 s time-out; unless the page is too stiff for its weight to bend it
-//     (gravity number below kStandsBelow), which must not turn: it stands, as a card would;
+//     (gravity number below kStandsBelow), which must not turn: it stands, as a card would; or
+//     the hand too weak to lift it (hand number below kHandLiftsAbove), which must not turn either;
 //   - no leaf is lost; the presettled blocks each stay on their side of the binding and the new page
 //     starts above the table.
 // The knobs are swept alone from the default (weights x0.1 .. x1e4, mass x0.01 .. x100, dt 1/240 ..
@@ -65,6 +66,12 @@ constexpr int kWarmupFrames = 3;            // frames after beginActivePage not 
 // number q W^3 / B (areal weight q, width W, bending stiffness B; the clamped sheet's alpha) below
 // this, a turn case is asserted not to turn. Today's cases are 0.0011 .. 1110, the default 11.
 constexpr double kStandsBelow = 0.5;
+// A hand too weak to lift the page: the grab's spring (2 pos held, N/m) pulls at a lag of a page
+// width W with this many of the held leaves' weights at most (the hand number 2 pos W / (m g)),
+// and a rigid page held near its fore-edge already needs about 0.55 of its weight to rise about
+// the binding (half its weight at half the width, held at 0.9 W). Below this a turn case is
+// asserted not to turn. Today's cases are 0.12 .. 1.2e5, the default 12.
+constexpr double kHandLiftsAbove = 0.5;
 constexpr double kPi = 3.14159265358979323846;
 
 enum class Script { Turn, Far, Jump, Shake };
@@ -105,6 +112,7 @@ struct Result {
   double dt = 0, wall = 0;
   int max_halvings = 0;
   double gravity_number = 0;  // q W^3 / B of the case's page (kStandsBelow)
+  double hand_number = 0;     // 2 pos W / (m g) of the case's hand and leaf (kHandLiftsAbove)
 };
 
 std::vector<Result>& table() {
@@ -165,6 +173,7 @@ Result run(const Case& c) {
   r.dt = p.dt;
   r.leaves = p.leaves;
   r.gravity_number = p.areal_density * p.gravity * p.width * p.width * p.width / p.bend3d;
+  r.hand_number = 2 * p.pos * p.width / (p.areal_density * p.width * p.height * p.gravity);
   Sim sim(p);
   EXPECT_TRUE(nodesFinite(sim)) << c.name << ": presettle left a non-finite node";
   // The presettled blocks: the left block's midline (first half of the nodes) lies left of the
@@ -304,6 +313,7 @@ TEST_P(StabilityTurn, TurnStaysFiniteBoundedAndComesToRest) {
   // Each check a case can break; a known issue prints the ones its note names and asserts the
   // rest.
   const bool stands = r.gravity_number < kStandsBelow;
+  const bool weak = r.hand_number < kHandLiftsAbove;
   struct Check {
     const char* what;
     bool ok;
@@ -313,9 +323,10 @@ TEST_P(StabilityTurn, TurnStaysFiniteBoundedAndComesToRest) {
       {"dog residual", r.dog_max < kDogBound, r.dog_max, kDogBound},
       {"metric residual (m)", r.metric_max < kMetricBound, r.metric_max, kMetricBound},
       {"stretch", r.stretch_max < kStretchBound, r.stretch_max, kStretchBound},
-      {"not turned", !c.turns || stands || r.turned, double(r.left), double(r.left)},
+      {"not turned", !c.turns || stands || weak || r.turned, double(r.left), double(r.left)},
       {"no time-out", !c.turns || stands || !r.merge_timeout, double(r.merge_frame), 4.0 / r.dt},
       {"stands", !c.turns || !stands || !r.turned, r.gravity_number, kStandsBelow},
+      {"hand too weak", !c.turns || !weak || !r.turned, r.hand_number, kHandLiftsAbove},
   };
   for (const Check& k : checks) {
     const bool known = !c.known_issue.empty() && c.known_issue.find(k.what) != std::string::npos;
@@ -428,13 +439,11 @@ std::vector<Case> cases() {
       {"MassX0_1WithHand", "not turned, merged only by the 4 s time-out (no time-out check): "
                            "the light page (gravity number 1.1, near kStandsBelow) stays up "
                            "after the release"},
-      {"MassX100", "not turned: the hand's spring is not scaled with the mass here, a 100x "
-                   "heavier page sags back (MassX100WithHand turns)"},
       {"Dt1_15", "not turned: 11 frames of drag at 1/15 s, the page falls back"},
       {"SampleBookGlueX1000", "not turned: the 24-leaf book at 1000x glue turns on x86-64, "
                               "qemu-aarch64 and qemu-arm but falls back in the NEON armhf build "
-                              "(dog residual 1e-6 there): the glue stands each block's first "
-                              "segment up, and the page's turn over it is marginal"},
+                              "(its DOG rows 1e-6 off there): the glue raises each block's first "
+                              "segment upright, and the page's turn over it is marginal"},
   };
   for (const auto& [name, note] : open)
     for (Case& c : v)
