@@ -91,22 +91,24 @@ bool GestureDriver::press(int slot, float sx, float sy, double t_ms) {
   const int nx = sim_.gridX(), ny = sim_.gridY();
   for (int i = 0; i <= nx; ++i)
     for (int j = 0; j <= ny; ++j) nodes_[i * (ny + 1) + j] = sim_.pageNode(i, j).cast<float>();
-  const int node = pickPageNode(ray, nodes_.data(), nx, ny);
-  if (node < 0) return false;
+  const PagePoint held = pickPagePoint(ray, nodes_.data(), nx, ny);
+  if (held.node < 0) return false;
   f.grab = grab;
-  f.node = node;
-  f.origin = nodes_[node];
-  f.reach = (f.origin - nodes_[node % (ny + 1)]).norm();  // node (0, j): its row's binding node
+  f.node = held.node;
+  f.a = held.a;
+  f.b = held.b;
+  f.origin = heldPoint(f);
+  f.reach = (f.origin - bindingNode(f)).norm();
   f.goal = f.hand = f.origin;
   record(f, t_ms);
-  sim_.setGrab(grab, node, f.origin.cast<double>());
+  sim_.setGrabPoint(grab, f.node, f.a, f.b, f.origin.cast<double>());
   return true;
 }
 
 void GestureDriver::drag(int slot, float sx, float sy, double t_ms) {
   if (slot < 0 || slot >= kSlots || !std::isfinite(sx) || !std::isfinite(sy)) return;
   Finger& f = fingers_[slot];
-  if (!f.down || f.grab < 0 || f.thrown || !sim_.hasActivePage()) return;
+  if (!f.down || f.grab < 0 || f.thrown || f.carried || !sim_.hasActivePage()) return;
   const BookFootprint book = footprint();
   // The page view shows one page: a swipe across it carries the page across both.
   const float gain = camera_.kind() == view::CameraView::Page ? kPageDragGain : 1.0f;
@@ -125,7 +127,7 @@ void GestureDriver::drag(int slot, float sx, float sy, double t_ms) {
 
 void GestureDriver::moveHand(Finger& f, const Eigen::Vector3f& hand) {
   f.hand = hand;
-  sim_.setGrab(f.grab, f.node, f.hand.cast<double>());
+  sim_.setGrabPoint(f.grab, f.node, f.a, f.b, f.hand.cast<double>());
 }
 
 void GestureDriver::record(Finger& f, double t_ms) {
@@ -153,13 +155,25 @@ float GestureDriver::flickSpeed(const Finger& f, double t_ms) const {
   return float((f.sample_x[std::size_t(newest)] - f.sample_x[std::size_t(oldest)]) / span_s);
 }
 
-float GestureDriver::nodeX(const Finger& f) const {
-  const int ny = sim_.gridY() + 1;
-  return float(sim_.pageNode(f.node / ny, f.node % ny).x());
+Eigen::Vector3f GestureDriver::heldPoint(const Finger& f) const {
+  const int ny = sim_.gridY() + 1, i = f.node / ny, j = f.node % ny;
+  Eigen::Vector3d p = sim_.pageNode(i, j);  // a = b = 0: the node (any node, the cell may not exist)
+  if (f.a != 0.0f || f.b != 0.0f) {
+    const double a = f.a, b = f.b;
+    p = (1 - a) * (1 - b) * p + a * (1 - b) * sim_.pageNode(i + 1, j) +
+        (1 - a) * b * sim_.pageNode(i, j + 1) + a * b * sim_.pageNode(i + 1, j + 1);
+  }
+  return p.cast<float>();
 }
 
+float GestureDriver::nodeX(const Finger& f) const { return heldPoint(f).x(); }
+
 Eigen::Vector3f GestureDriver::bindingNode(const Finger& f) const {
-  return sim_.pageNode(0, f.node % (sim_.gridY() + 1)).cast<float>();  // node (0, j) of its row
+  // The binding at the held point's place along it: between nodes (0, j) and (0, j + 1).
+  const int j = f.node % (sim_.gridY() + 1);
+  Eigen::Vector3d p = sim_.pageNode(0, j);
+  if (f.b != 0.0f) p = (1.0 - f.b) * p + double(f.b) * sim_.pageNode(0, j + 1);
+  return p.cast<float>();
 }
 
 void GestureDriver::setLead(float metres) {
@@ -178,6 +192,14 @@ void GestureDriver::follow() {
       continue;
     }
     const float node_x = nodeX(f);
+    if (f.carried) {
+      f.throw_left_ms -= dt_ms;
+      if (std::abs(f.goal.x() - node_x) <= kCarryMin || f.throw_left_ms <= 0.0) {
+        sim_.releaseGrab(f.grab);
+        f = Finger{};
+        continue;
+      }
+    }
     if (f.thrown) {
       f.throw_left_ms -= dt_ms;
       const float dir = f.throw_speed > 0.0f ? 1.0f : -1.0f;
@@ -212,12 +234,19 @@ void GestureDriver::follow() {
 void GestureDriver::lift(int slot, double t_ms) {
   if (slot < 0 || slot >= kSlots) return;
   Finger& f = fingers_[slot];
-  if (f.down && f.grab >= 0 && !f.thrown && sim_.hasActivePage()) {
+  if (f.down && f.grab >= 0 && !f.thrown && !f.carried && sim_.hasActivePage()) {
     // A flick toward the binding from the side the page is still on: follow through.
     const float speed = flickSpeed(f, t_ms);
     if (std::abs(speed) >= kFlickSpeed * float(sim_.params().width) && nodeX(f) * speed < 0.0f) {
       f.thrown = true;
       f.throw_speed = speed;
+      f.throw_left_ms = kThrowMs;
+      return;
+    }
+    // The page lags the hand (one implicit step a frame): a finger lets go of the page where the
+    // finger is, so the hand holds on at the goal until the held point has caught up.
+    if (lead_ > 0.0f && std::abs(f.goal.x() - nodeX(f)) > kCarryMin) {
+      f.carried = true;
       f.throw_left_ms = kThrowMs;
       return;
     }

@@ -1,7 +1,7 @@
 #pragma once
 // The hand on the simulation (seed Sec. 3.3, 4.1): a finger down on a block makes an active page
-// of its top leaf and grabs the page node one row in from the border nearest the finger; moving
-// drags it along the tent over the book; lifting lets go. apply() replays raw scripted events
+// of its top leaf and holds the point of the page under the finger (pickPagePoint: at least a
+// default cell in from the border); moving drags it along the tent over the book; lifting lets go. apply() replays raw scripted events
 // (folio-sim, folio-bench: every finger grabs at once, a second finger holds a second grab); the
 // reader (src/reader) calls press/drag/lift/cancel itself after gesture recognition.
 // Allocation-free per event.
@@ -30,10 +30,11 @@ class GestureDriver {
   static constexpr double kFlickWindowMs = 100.0;  // the lift's speed is measured over this
   static constexpr double kThrowMs = 500.0;
   static constexpr float kThrowPast = 0.25f;       // page widths past the binding
+  static constexpr float kCarryMin = 0.005f;       // m: a page this near the goal is let go
 
   GestureDriver(sim::Simulation& sim, const view::Camera& camera);
 
-  // How far across the book (X, metres) a finger's target may run ahead of the node it holds;
+  // How far across the book (X, metres) a finger's target may run ahead of the point it holds;
   // 0 = no limit: the target follows each event at once (folio-sim's and folio-bench's dense
   // scripts). With a lead the target moves only in follow(), along the tent: a hand carries a
   // page over, it does not run ahead of it. A slow device that stalls a frame delivers a drag
@@ -69,10 +70,14 @@ class GestureDriver {
   // Lets go: the page keeps the hand's velocity. A flick is thrown instead: lifted at t_ms while
   // its target crossed the book toward the binding at kFlickSpeed page widths a second or more
   // (over the last kFlickWindowMs), the hand follows through. follow() carries the target on at
-  // that speed along the tent (no farther than the page reaches) and lets go once the node has
+  // that speed along the tent (no farther than the page reaches) and lets go once the held point has
   // passed the binding by kThrowPast page widths, or after kThrowMs. One implicit step a frame
   // lags a fast hand (a 150 ms flick: the hand crossed at 1.6 m/s, the fore-edge followed at
   // 0.6 m/s and fell back), so without the follow-through a flick would never turn a page.
+  // With a lead (setLead), a finger lifted while the held point is still more than kCarryMin
+  // behind its goal is held at the goal until the point has caught up (at most kThrowMs): the
+  // page lags a hand it would follow (the page view's swipe let it go 4-5 cm past the binding,
+  // standing up, and whether it fell over came down to rounding).
   void lift(int slot, double t_ms = kNoTime);
   void cancel(int slot);  // lets go without the velocity (sim::Simulation::cancelGrab)
   // The block under a screen point (its top face, or within kFingerReach of its outer edges).
@@ -82,10 +87,11 @@ class GestureDriver {
   struct Finger {
     bool down = false;
     int grab = -1;  // simulation grab slot, -1 = this finger holds nothing
-    int node = -1;
+    int node = -1;          // the held point: cell from this node, bilinear a, b (PagePoint)
+    float a = 0.0f, b = 0.0f;
     Eigen::Vector3f origin = Eigen::Vector3f::Zero();
-    float reach = -1.0f;  // the grabbed node's distance from its binding node when grabbed
-    Eigen::Vector3f goal = Eigen::Vector3f::Zero();  // where the finger wants the node
+    float reach = -1.0f;  // the held point's distance from the binding when grabbed
+    Eigen::Vector3f goal = Eigen::Vector3f::Zero();  // where the finger wants the held point
     Eigen::Vector3f hand = Eigen::Vector3f::Zero();  // the target the simulation has
     // The goal's last positions across the book (X) and their times, for the flick's speed
     // (16: kFlickWindowMs of a 120-240 Hz panel's reports).
@@ -96,6 +102,7 @@ class GestureDriver {
     // A throw (lift's flick): the goal runs on at throw_speed (m/s across the book) until
     // throw_left_ms has passed.
     bool thrown = false;
+    bool carried = false;  // lifted before the page caught up: held at the goal until it has
     float throw_speed = 0.0f;
     double throw_left_ms = 0.0;
   };
@@ -103,8 +110,9 @@ class GestureDriver {
   float flickSpeed(const Finger& f, double t_ms) const;  // m/s across the book, 0 if none
   void moveHand(Finger& f, const Eigen::Vector3f& hand);
   int freeGrabSlot() const;
-  float nodeX(const Finger& f) const;                 // X of the node the finger holds
-  Eigen::Vector3f bindingNode(const Finger& f) const;  // the binding node of the grabbed row
+  Eigen::Vector3f heldPoint(const Finger& f) const;   // the point of the page the finger holds
+  float nodeX(const Finger& f) const;                 // X of that point
+  Eigen::Vector3f bindingNode(const Finger& f) const;  // the binding at that point's place along it
 
   sim::Simulation& sim_;
   view::Camera camera_;
