@@ -166,7 +166,7 @@ Eigen::Vector3f GestureDriver::heldPoint(const Finger& f) const {
   return p.cast<float>();
 }
 
-float GestureDriver::nodeX(const Finger& f) const { return heldPoint(f).x(); }
+float GestureDriver::heldX(const Finger& f) const { return heldPoint(f).x(); }
 
 Eigen::Vector3f GestureDriver::bindingNode(const Finger& f) const {
   // The binding at the held point's place along it: between nodes (0, j) and (0, j + 1).
@@ -191,10 +191,10 @@ void GestureDriver::follow() {
       if (f.thrown) f = Finger{};
       continue;
     }
-    const float node_x = nodeX(f);
+    const float held_x = heldX(f);
     if (f.carried) {
       f.throw_left_ms -= dt_ms;
-      if (std::abs(f.goal.x() - node_x) <= kCarryMin || f.throw_left_ms <= 0.0) {
+      if (std::abs(f.goal.x() - held_x) <= kCarryMin || f.throw_left_ms <= 0.0) {
         sim_.releaseGrab(f.grab);
         f = Finger{};
         continue;
@@ -203,7 +203,7 @@ void GestureDriver::follow() {
     if (f.thrown) {
       f.throw_left_ms -= dt_ms;
       const float dir = f.throw_speed > 0.0f ? 1.0f : -1.0f;
-      if (node_x * dir >= kThrowPast * width || f.throw_left_ms <= 0.0) {
+      if (held_x * dir >= kThrowPast * width || f.throw_left_ms <= 0.0) {
         sim_.releaseGrab(f.grab);
         f = Finger{};
         continue;
@@ -217,7 +217,7 @@ void GestureDriver::follow() {
     }
     if (!(lead_ > 0.0f)) continue;
     Eigen::Vector3f next = f.goal;
-    const float x = std::clamp(f.goal.x(), node_x - lead_, node_x + lead_);
+    const float x = std::clamp(f.goal.x(), held_x - lead_, held_x + lead_);
     if (x != f.goal.x()) {
       // Short of the goal, on the tent; along the binding in proportion, so both arrive at once
       // (and no farther along it: back toward a node that fell behind, Z stays where it is).
@@ -237,7 +237,8 @@ void GestureDriver::lift(int slot, double t_ms) {
   if (f.down && f.grab >= 0 && !f.thrown && !f.carried && sim_.hasActivePage()) {
     // A flick toward the binding from the side the page is still on: follow through.
     const float speed = flickSpeed(f, t_ms);
-    if (std::abs(speed) >= kFlickSpeed * float(sim_.params().width) && nodeX(f) * speed < 0.0f) {
+    const float held_x = heldX(f);
+    if (std::abs(speed) >= kFlickSpeed * float(sim_.params().width) && held_x * speed < 0.0f) {
       f.thrown = true;
       f.throw_speed = speed;
       f.throw_left_ms = kThrowMs;
@@ -245,7 +246,7 @@ void GestureDriver::lift(int slot, double t_ms) {
     }
     // The page lags the hand (one implicit step a frame): a finger lets go of the page where the
     // finger is, so the hand holds on at the goal until the held point has caught up.
-    if (lead_ > 0.0f && std::abs(f.goal.x() - nodeX(f)) > kCarryMin) {
+    if (lead_ > 0.0f && std::abs(f.goal.x() - held_x) > kCarryMin) {
       f.carried = true;
       f.throw_left_ms = kThrowMs;
       return;

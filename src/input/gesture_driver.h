@@ -1,9 +1,10 @@
 #pragma once
 // The hand on the simulation (seed Sec. 3.3, 4.1): a finger down on a block makes an active page
 // of its top leaf and holds the point of the page under the finger (pickPagePoint: at least a
-// default cell in from the border); moving drags it along the tent over the book; lifting lets go. apply() replays raw scripted events
-// (folio-sim, folio-bench: every finger grabs at once, a second finger holds a second grab); the
-// reader (src/reader) calls press/drag/lift/cancel itself after gesture recognition.
+// default cell in from the border); moving drags it along the tent over the book; lifting lets
+// go. apply() replays raw scripted events (folio-sim, folio-bench: every finger grabs at once, a
+// second finger holds a second grab); the reader (src/reader) calls press/drag/lift/cancel itself
+// after gesture recognition.
 // Allocation-free per event.
 #include <array>
 #include <optional>
@@ -70,8 +71,8 @@ class GestureDriver {
   // Lets go: the page keeps the hand's velocity. A flick is thrown instead: lifted at t_ms while
   // its target crossed the book toward the binding at kFlickSpeed page widths a second or more
   // (over the last kFlickWindowMs), the hand follows through. follow() carries the target on at
-  // that speed along the tent (no farther than the page reaches) and lets go once the held point has
-  // passed the binding by kThrowPast page widths, or after kThrowMs. One implicit step a frame
+  // that speed along the tent (no farther than the page reaches) and lets go once the held point
+  // has passed the binding by kThrowPast page widths, or after kThrowMs. One implicit step a frame
   // lags a fast hand (a 150 ms flick: the hand crossed at 1.6 m/s, the fore-edge followed at
   // 0.6 m/s and fell back), so without the follow-through a flick would never turn a page.
   // With a lead (setLead), a finger lifted while the held point is still more than kCarryMin
@@ -100,7 +101,7 @@ class GestureDriver {
     std::array<double, kSamples> sample_t{};
     int samples = 0;  // recorded so far (the ring's newest is (samples - 1) % kSamples)
     // A throw (lift's flick): the goal runs on at throw_speed (m/s across the book) until
-    // throw_left_ms has passed.
+    // throw_left_ms has passed (a carried finger's time-out too).
     bool thrown = false;
     bool carried = false;  // lifted before the page caught up: held at the goal until it has
     float throw_speed = 0.0f;
@@ -111,7 +112,7 @@ class GestureDriver {
   void moveHand(Finger& f, const Eigen::Vector3f& hand);
   int freeGrabSlot() const;
   Eigen::Vector3f heldPoint(const Finger& f) const;   // the point of the page the finger holds
-  float nodeX(const Finger& f) const;                 // X of that point
+  float heldX(const Finger& f) const;                 // X of that point
   Eigen::Vector3f bindingNode(const Finger& f) const;  // the binding at that point's place along it
 
   sim::Simulation& sim_;

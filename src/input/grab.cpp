@@ -42,7 +42,10 @@ BlockSide pickBlock(const view::Ray& ray, const BookFootprint& book, float reach
   return tl <= tr ? BlockSide::Left : BlockSide::Right;
 }
 
-int pickPageNode(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny) {
+namespace {
+
+// The node closest to the ray (pickPageNode's search, before the clamp), -1 as pickPageNode.
+int nearestNode(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny) {
   if (nodes == nullptr || nx < 2 || ny < 2 || !finiteRay(ray)) return -1;
   const Vec3d o = ray.origin.cast<double>();
   Vec3d d = ray.dir.cast<double>();
@@ -62,13 +65,8 @@ int pickPageNode(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int
       best = k;
     }
   }
-  if (best < 0) return -1;
-  const int i = std::clamp(best / (ny + 1), 1, nx - 1);
-  const int j = std::clamp(best % (ny + 1), 1, ny - 1);
-  return i * (ny + 1) + j;
+  return best;
 }
-
-namespace {
 
 // Ray parameter and barycentric coordinates (of q1, q2) of the ray's hit with triangle q0 q1 q2
 // (Moller-Trumbore, both faces); t = +inf if none.
@@ -92,21 +90,21 @@ TriangleHit hitTriangle(const Vec3d& o, const Vec3d& d, const Vec3d& q0, const V
 
 }  // namespace
 
+int pickPageNode(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny) {
+  const int best = nearestNode(ray, nodes, nx, ny);
+  if (best < 0) return -1;
+  const int i = std::clamp(best / (ny + 1), 1, nx - 1);
+  const int j = std::clamp(best % (ny + 1), 1, ny - 1);
+  return i * (ny + 1) + j;
+}
+
 PagePoint pickPagePoint(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny) {
   PagePoint out;
   out.node = pickPageNode(ray, nodes, nx, ny);
   if (out.node < 0 || nx < 3 || ny < 3) return out;
-  // The unclamped nearest node: pickPageNode's search again (its cells hold the hit).
+  const int best = nearestNode(ray, nodes, nx, ny);  // unclamped: its cells hold the hit
   const Vec3d o = ray.origin.cast<double>();
   const Vec3d d = ray.dir.cast<double>().normalized();
-  int best = -1;
-  double best_d2 = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < (nx + 1) * (ny + 1); ++k) {
-    if (!nodes[k].allFinite()) continue;
-    const Vec3d v = nodes[k].cast<double>() - o;
-    const double d2 = (v - std::max(0.0, v.dot(d)) * d).squaredNorm();
-    if (d2 < best_d2) best_d2 = d2, best = k;
-  }
   const int bi = best / (ny + 1), bj = best % (ny + 1);
   double u = bi, v = bj, t_best = std::numeric_limits<double>::infinity();
   auto node = [&](int i, int j) { return nodes[i * (ny + 1) + j].cast<double>(); };
