@@ -207,7 +207,19 @@ class BookSim final : public SimulationProbe {
   // and where the line from a corner along it crosses a page edge (false: parallel).
   static bool cornerNormal(Side side, const Surface& top, int k, V2& n);
   static bool edgeOverCorner(const V2& q, const V2& n, const V2& a, const V2& e, S& lambda, S& mu);
-  bool pushOutOfBlocks(V2& p, const Surface* tops, const int* counts, S need) const;
+  // Both blocks' top segments as the push-out tests them, worked out once a collision pass
+  // (the page's ~100 nodes each test every segment of both blocks, up to three passes a step).
+  struct TopSegments {
+    struct Segment {
+      V2 a, ab, normal;  // start, b - a, sideNormal of (b - a) normalized
+      S len2;            // |b - a|^2
+    };
+    std::array<Segment, 2 * kMaxMidline> seg;
+    int count[2] = {0, 0};  // side s holds seg[s * kMaxMidline .. + count[s])
+    S depth[2] = {0, 0};    // how far below each block's top a node is still pushed out
+  };
+  void topSegments(const Surface* tops, const int* counts, TopSegments& out) const;
+  static bool pushOutOfBlocks(V2& p, const TopSegments& segs, S need);
   int topSurface(Side side, Surface& pts) const;
   S surfaceGap(const V2& p, const Surface* tops, const int* counts) const;
   bool foreEdgeLying() const;

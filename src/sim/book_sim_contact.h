@@ -113,17 +113,37 @@ bool BookSim<S, QX, QY>::pushOut(V2& p, const V2& a, const V2& b, const V2& n, S
 }
 
 template <class S, int QX, int QY>
-bool BookSim<S, QX, QY>::pushOutOfBlocks(V2& p, const Surface* tops, const int* counts, S need) const {
-  // Lifts p to `need` above both blocks' top surfaces, down to kSlabMargin below a block.
-  bool moved = false;
+void BookSim<S, QX, QY>::topSegments(const Surface* tops, const int* counts, TopSegments& out) const {
   for (int s = 0; s < 2; ++s) {
-    const S depth = blockT(s == 0 ? Side::Left : Side::Right) + S(detail::kSlabMargin);
-    for (int k = 0; k + 1 < counts[s]; ++k) {
-      const V2 a = tops[s][k], b = tops[s][k + 1];
-      const V2 d = (b - a).normalized();
-      moved |= pushOut(p, a, b, sideNormal(s == 0 ? Side::Left : Side::Right, d), need, depth);
+    const Side side = s == 0 ? Side::Left : Side::Right;
+    out.depth[s] = blockT(side) + S(detail::kSlabMargin);
+    out.count[s] = std::max(counts[s] - 1, 0);
+    for (int k = 0; k < out.count[s]; ++k) {
+      typename TopSegments::Segment& g = out.seg[s * kMaxMidline + k];
+      g.a = tops[s][k];
+      g.ab = tops[s][k + 1] - g.a;
+      g.len2 = g.ab.squaredNorm();
+      g.normal = sideNormal(side, g.ab.normalized());
     }
   }
+}
+
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::pushOutOfBlocks(V2& p, const TopSegments& segs, S need) {
+  // Lifts p to `need` above both blocks' top surfaces, down to kSlabMargin below a block: as
+  // pushOut, segment by segment, only where p projects onto the segment.
+  bool moved = false;
+  for (int s = 0; s < 2; ++s)
+    for (int k = 0; k < segs.count[s]; ++k) {
+      const typename TopSegments::Segment& g = segs.seg[s * kMaxMidline + k];
+      if (g.len2 <= S(0)) continue;
+      const S t = (p - g.a).dot(g.ab) / g.len2;
+      if (t < 0 || t > 1) continue;
+      const S d = (p - g.a).dot(g.normal);
+      if (d >= need || d < -segs.depth[s]) continue;
+      p += (need - d) * g.normal;
+      moved = true;
+    }
   return moved;
 }
 
@@ -307,11 +327,13 @@ void BookSim<S, QX, QY>::collide() {
     if (page_active_) {
       Surface tops[2];
       const int counts[2] = {topSurface(Side::Left, tops[0]), topSurface(Side::Right, tops[1])};
+      TopSegments segments;
+      topSegments(tops, counts, segments);
       for (int i = 1; i < kNx; ++i)
         for (int j = 0; j < kNy; ++j) {
           V3& x = x_[pageIndex(i, j)];
           V2 p = x.template head<2>();
-          moved |= pushOutOfBlocks(p, tops, counts, half_page);
+          moved |= pushOutOfBlocks(p, segments, half_page);
           if (p[1] < base_ + half_page) {
             p[1] = base_ + half_page;
             moved = true;
@@ -396,10 +418,12 @@ void BookSim<S, QX, QY>::keepGrabTargetsOutOfBlocks() {
   Surface tops[2];
   const int counts[2] = {topSurface(Side::Left, tops[0]), topSurface(Side::Right, tops[1])};
   const S clearance = S(0.5) * S(held_) * thick_ + S(0.002);
+  TopSegments segments;
+  topSegments(tops, counts, segments);
   for (int g = 0; g < kMaxGrabs; ++g) {
     if (grabs_[g].node < 0) continue;
     V2 p = grab_target_[g].template head<2>();
-    for (int pass = 0; pass < 2; ++pass) pushOutOfBlocks(p, tops, counts, clearance);
+    for (int pass = 0; pass < 2; ++pass) pushOutOfBlocks(p, segments, clearance);
     p[1] = std::max(p[1], base_ + clearance);
     grab_target_[g].template head<2>() = p;
   }
