@@ -137,20 +137,8 @@ bool SkylineLdlt<Scalar>::equilibrate() {
       }
     }
     int largest_step = 0;
-    for (int r = 0; r < n_; ++r) {
-      const Scalar nr = std::bit_cast<Scalar>(norm[r]);
-      if (!(nr > Scalar(0))) continue;
-      // 2^k with k ~ -log2(norm)/2: norms in [1/2, 2) are left alone.
-      const int e = std::ilogb(nr);
-      const int k = -((e + 1) >> 1);
-      if (k != 0) {
-        int current = 0;
-        std::frexp(scale_[r], &current);
-        if (current + k < -60 || current + k > 60) continue;  // keep S A S far from over/underflow
-        scale_[r] = std::ldexp(scale_[r], k);
-        largest_step = std::max(largest_step, std::abs(k));
-      }
-    }
+    for (int r = 0; r < n_; ++r)
+      largest_step = std::max(largest_step, tile::ruizUpdate(scale_[r], std::bit_cast<Scalar>(norm[r])));
     if (largest_step <= 2) break;
   }
   return true;

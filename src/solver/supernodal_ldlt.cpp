@@ -11,6 +11,8 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/tile_kernels.h"
+
 namespace folio::solver {
 namespace {
 
@@ -97,19 +99,8 @@ bool SupernodalLdlt<Scalar>::equilibrate() {
       norm_[c] = std::max(norm_[c], v);
     }
     int largest_step = 0;
-    for (int r = 0; r < n_; ++r) {
-      const Scalar nr = norm_[r];
-      if (!(nr > Scalar(0))) continue;
-      const int e = std::ilogb(nr);
-      const int k = -((e + 1) >> 1);
-      if (k != 0) {
-        int current = 0;
-        std::frexp(scale_[r], &current);
-        if (current + k < -60 || current + k > 60) continue;
-        scale_[r] = std::ldexp(scale_[r], k);
-        largest_step = std::max(largest_step, std::abs(k));
-      }
-    }
+    for (int r = 0; r < n_; ++r)
+      largest_step = std::max(largest_step, tile::ruizUpdate(scale_[r], norm_[r]));
     if (largest_step <= 2) break;
   }
   return true;

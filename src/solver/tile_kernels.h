@@ -27,7 +27,10 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <bit>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 namespace folio::solver::tile {
@@ -37,6 +40,31 @@ constexpr int kB = 8;
 // Floats as integers of their size: for maxima of non-negative values on their bit patterns.
 template <class T>
 using Bits = std::conditional_t<sizeof(T) == 4, std::int32_t, std::int64_t>;
+
+// One Ruiz update of a power-of-two scale from the largest |S A S| of its row: scale *= 2^k with
+// k ~ -log2(norm) / 2 (norms in [1/2, 2) leave it alone), unless that would take the scale out of
+// [2^-61, 2^59] (S A S far from over- and underflow). Returns |k| applied. Exponent arithmetic on
+// the bit patterns, the same results as ilogb / frexp / ldexp (the scale is an exact power of two,
+// a normal number; a subnormal norm takes ilogb, an infinite one is skipped as ilogb's INT_MAX
+// was) without their library calls: ~2 % of the step (callgrind, x86-64).
+template <class T>
+inline int ruizUpdate(T& scale, T norm) {
+  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+  constexpr int kMantissa = std::numeric_limits<T>::digits - 1;
+  constexpr int kBias = std::numeric_limits<T>::max_exponent - 1;
+  constexpr U kExpMask = (U(1) << (sizeof(T) * 8 - 1 - kMantissa)) - 1;
+  if (!(norm > T(0))) return 0;
+  const int biased = int((std::bit_cast<U>(norm) >> kMantissa) & kExpMask);
+  if (biased == int(kExpMask)) return 0;
+  const int e = biased == 0 ? std::ilogb(norm) : biased - kBias;
+  const int k = -((e + 1) >> 1);
+  if (k == 0) return 0;
+  const int exponent = int((std::bit_cast<U>(scale) >> kMantissa) & kExpMask) - kBias;
+  const int current = exponent + 1;  // frexp's exponent of 2^exponent
+  if (current + k < -60 || current + k > 60) return 0;
+  scale = std::bit_cast<T>(U(exponent + k + kBias) << kMantissa);
+  return k < 0 ? -k : k;
+}
 
 namespace portable {
 

@@ -10,6 +10,7 @@
 
 #include <bit>
 #include <cfloat>
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -310,6 +311,51 @@ void checkSolveProducts() {
 TEST(TileKernels, SolveProducts) {
   checkSolveProducts<float>();
   checkSolveProducts<double>();
+}
+
+// The Ruiz update against the library calls it replaces (ilogb, frexp, ldexp): every scale the
+// equilibration can hold (2^-61 .. 2^59) against norms over the whole range, subnormal, zero,
+// infinite and NaN included; the scale and the step must match exactly.
+template <class T>
+void checkRuizUpdate() {
+  auto reference = [](T& scale, T norm) {
+    if (!(norm > T(0))) return 0;
+    const int e = std::ilogb(norm);
+    if (e == FP_ILOGBNAN || e == INT_MAX) return 0;  // NaN / inf: no finite step
+    const int k = -((e + 1) >> 1);
+    if (k == 0) return 0;
+    int current = 0;
+    std::frexp(scale, &current);
+    if (current + k < -60 || current + k > 60) return 0;
+    scale = std::ldexp(scale, k);
+    return std::abs(k);
+  };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> mantissa(1.0, 2.0);
+  std::vector<T> norms = {T(0), -T(0), T(1), T(0.5), T(2), std::numeric_limits<T>::min(),
+                          std::numeric_limits<T>::denorm_min(), std::numeric_limits<T>::max(),
+                          std::numeric_limits<T>::infinity(), std::numeric_limits<T>::quiet_NaN(),
+                          -T(3)};
+  const int lo = std::numeric_limits<T>::min_exponent - std::numeric_limits<T>::digits - 1;
+  for (int e = lo; e <= std::numeric_limits<T>::max_exponent; ++e)
+    norms.push_back(static_cast<T>(std::ldexp(mantissa(rng), e)));
+  int changed = 0;
+  for (int se = -61; se <= 59; ++se)
+    for (const T norm : norms) {
+      T got = std::ldexp(T(1), se), want = got;
+      const int step = tile::ruizUpdate(got, norm);
+      const int want_step = reference(want, norm);
+      ASSERT_EQ(std::bit_cast<tile::Bits<T>>(got), std::bit_cast<tile::Bits<T>>(want))
+          << "scale 2^" << se << ", norm " << norm;
+      ASSERT_EQ(step, want_step) << "scale 2^" << se << ", norm " << norm;
+      changed += step > 0;
+    }
+  EXPECT_GT(changed, 1000);  // the sweep above moves scales, not only leaves them
+}
+
+TEST(TileKernels, RuizUpdateMatchesTheLibraryCalls) {
+  checkRuizUpdate<float>();
+  checkRuizUpdate<double>();
 }
 
 }  // namespace
