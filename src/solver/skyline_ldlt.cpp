@@ -161,16 +161,24 @@ bool SkylineLdlt<Scalar>::factorAttempt(double delta) {
   Scalar* F = factor_.data();
   Scalar* W = panel_w_.data();
 
-  // K = S A S + diag(shift on primal, -eps on constraint rows, 1 on the padding rows): zeros,
-  // then the scaled columns with a structural nonzero (S 0 S = +0: the same K as scaling all).
-  std::fill(factor_.begin(), factor_.end(), Scalar(0));
+  // K = S A S + diag(shift on primal, -eps on constraint rows, 1 on the padding rows): zeros in
+  // the columns without a structural nonzero (the last factorization's L is there), the scaled
+  // columns with one (S 0 S = +0: the same K as scaling all).
   for (int b = 0; b < num_blocks_; ++b) {
     const int f = block_first_[b], i0 = b * kB;
     const Scalar* a = values_.data() + panel_start_[b];
     Scalar* k = F + panel_start_[b];
+    const std::int32_t* cols = nz_cols_.data() + nz_start_[b];
+    const int count = nz_start_[b + 1] - nz_start_[b];
+    std::int32_t next = 0;  // first column not yet written
+    for (int i = 0; i < count; ++i) {
+      std::fill(k + static_cast<std::ptrdiff_t>(next) * kB,
+                k + static_cast<std::ptrdiff_t>(cols[i]) * kB, Scalar(0));
+      next = cols[i] + 1;
+    }
+    std::fill(k + static_cast<std::ptrdiff_t>(next) * kB, F + panel_start_[b + 1], Scalar(0));
     const Scalar* sr = scale_.data() + i0;
-    tile::scalePanelAt(a, sr, scale_.data() + f, nz_cols_.data() + nz_start_[b],
-                       nz_start_[b + 1] - nz_start_[b], k);
+    tile::scalePanelAt(a, sr, scale_.data() + f, cols, count, k);
     for (int r = 0; r < kB; ++r) {
       Scalar& d = k[(i0 + r - f) * kB + r];
       if (i0 + r >= n_)

@@ -131,7 +131,13 @@ void SkylineLdlt<Scalar>::analyze(const KktPattern& pattern, const std::vector<i
 
 template <class Scalar>
 void SkylineLdlt<Scalar>::setZero() {
-  std::fill(values_.begin(), values_.end(), Scalar(0));
+  // Only the columns with a structural nonzero: add() writes nothing else, and the rest of the
+  // envelope keeps the zeros analyze() left (a third of the envelope is structural on the page).
+  for (int b = 0; b < num_blocks_; ++b) {
+    Scalar* panel = values_.data() + panel_start_[b];
+    for (std::int32_t i = nz_start_[b]; i < nz_start_[b + 1]; ++i)
+      std::fill_n(panel + static_cast<std::ptrdiff_t>(nz_cols_[i]) * kB, kB, Scalar(0));
+  }
 }
 
 template <class Scalar>

@@ -249,6 +249,38 @@ TYPED_TEST(LdltTyped, RefactorAccumulateMultiply) {
   }
 }
 
+// A factorization on the same pattern forgets the one before: setZero clears what was added, and
+// the fill left of the structural columns starts from zero again, not from the last L. The grid
+// KKT (fill between its structural columns) factored with other values first must solve bit for
+// bit as a fresh solver does.
+TYPED_TEST(LdltTyped, RefactorIsAFreshFactorization) {
+  using Solver = TypeParam;
+  using Scalar = typename Solver::scalar_type;
+  const test::GridKkt g = test::gridKkt();
+  test::KktSystem other = g.system;
+  for (auto& e : other.entries) e.v *= (e.i == e.j ? 3.0 : -0.7);
+  Solver reused, fresh;
+  reused.analyze(g.system.pattern);
+  fresh.analyze(g.system.pattern);
+  other.load(reused);
+  ASSERT_TRUE(reused.factor());
+  g.system.load(reused);
+  g.system.load(fresh);
+  std::vector<KktEntry> a, b;
+  reused.exportLower(a);
+  fresh.exportLower(b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k].value, b[k].value) << k;
+  ASSERT_TRUE(reused.factor());
+  ASSERT_TRUE(fresh.factor());
+  const Eigen::VectorXd rhs = consistentRhs(g.system.dense(), 5);
+  std::vector<Scalar> x(rhs.size()), y(rhs.size());
+  for (int i = 0; i < rhs.size(); ++i) x[i] = y[i] = static_cast<Scalar>(rhs[i]);
+  reused.solve(x.data(), 0.0, 0);  // no refinement: it would hide a wrong factor
+  fresh.solve(y.data(), 0.0, 0);
+  for (int i = 0; i < rhs.size(); ++i) ASSERT_EQ(x[i], y[i]) << "unknown " << i;
+}
+
 // addAt(slot(i, j), v) is add(i, j, v): the same values bit for bit, in either triangle, on the
 // grid-shaped KKT system; and slot() refuses what add() may not be given.
 TYPED_TEST(LdltTyped, SlotsAddLikeLookups) {
