@@ -206,9 +206,11 @@ inline void diagonalSize(const T* __restrict w, const T* __restrict p, int len,
 // sc[k], col_norm[k]; the ones that hold a structural nonzero, the maxima of the others are 0):
 // row_max[r] and col_norm[k] are max-accumulated with |panel(k, r)| sr[r] sc[k]. The maxima are
 // taken on the bit patterns (for non-negative finite floats they order as the integers do), so
-// that the loops vectorize without -ffinite-math-only.
+// that the loops vectorize without -ffinite-math-only. Not inlined: inlined into equilibrate(),
+// GCC 12 left its products scalar on x86-64 (12 % of the step's time, AVX-512); on its own it
+// vectorizes them.
 template <class T>
-inline void panelNormsAt(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
+[[gnu::noinline]] void panelNormsAt(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
                          const std::int32_t* __restrict cols, int count,
                          Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
   using I = Bits<T>;
