@@ -131,6 +131,7 @@ class BookSim final : public SimulationProbe {
     // Hessian) / the contacts pass writes in ldlt, in the order of the pass: recorded once by
     // recordSlots.
     std::vector<std::int32_t> hessian_slots, constraint_slots, contact_slots;
+    std::vector<S> slot_values;  // a pass's values before they go in (as long as its list)
   };
   static constexpr int kBlocksOnly = 0, kWithPage = 1;
 

@@ -37,11 +37,25 @@ struct SlotSink {
   solver::SkylineLdlt<S>* ldlt;
   const std::int32_t* next;
   const std::int32_t* end;
+  S* buffer;  // the values of the adds since the last flush, as long as the slot list
+  const std::int32_t* flushed = next;
+  S* out = buffer;
   void add(int, int, S v) {
     assert(next < end && "SlotSink: more adds than recorded");
-    ldlt->addAt(*next++, v);
+    ++next;
+    *out++ = v;
   }
-  void addLookedUp(int i, int j, S v) { ldlt->add(i, j, v); }
+  // A looked-up add lands after the buffered ones, as it did when each add went straight in.
+  void addLookedUp(int i, int j, S v) {
+    flush();
+    ldlt->add(i, j, v);
+  }
+  // The buffered adds into the matrix in their order (one call instead of one an add).
+  void flush() {
+    ldlt->addAt(flushed, buffer, int(next - flushed));
+    flushed = next;
+    out = buffer;
+  }
 };
 
 // Records the structure (values ignored) at start-up.
@@ -318,6 +332,9 @@ void BookSim<S, QX, QY>::recordSlots(System& sys) {
   detail::SlotRecorder<S> constraints{&sys.ldlt, &sys.constraint_slots};
   evalConstraints(x_.data(), sys, cval.data(), &constraints, p_.constraint_hessian, lambda.data(),
                   &constraints);
+  sys.slot_values.assign(std::max({sys.hessian_slots.size(), sys.contact_slots.size(),
+                                   sys.constraint_slots.size()}),
+                         S(0));
 }
 
 template <class S, int QX, int QY>
@@ -333,19 +350,23 @@ S BookSim<S, QX, QY>::assembleNewtonSystem(System& sys, Assembly how, bool with_
     evalConstraints(x_.data(), sys, sys.cval.data(), &sink, ch, lam, &sink);
     return e;
   }
+  S* buffer = sys.slot_values.data();
   const auto& hs = sys.hessian_slots;
-  detail::SlotSink<S> potentials{&sys.ldlt, hs.data(), hs.data() + hs.size()};
+  detail::SlotSink<S> potentials{&sys.ldlt, hs.data(), hs.data() + hs.size(), buffer};
   S e = evalPotentials(x_.data(), &sys, sys.grad.data(), &potentials);
+  potentials.flush();
   assert(potentials.next == potentials.end && "SlotSink: fewer adds than recorded");
   if (contactsInStep()) {
     const auto& ks = sys.contact_slots;
-    detail::SlotSink<S> contacts{&sys.ldlt, ks.data(), ks.data() + ks.size()};
+    detail::SlotSink<S> contacts{&sys.ldlt, ks.data(), ks.data() + ks.size(), buffer};
     e += evalContacts(x_.data(), sys, sys.grad.data(), &contacts);
+    contacts.flush();
     assert(contacts.next == contacts.end && "SlotSink: fewer adds than recorded");
   }
   const auto& cs = sys.constraint_slots;
-  detail::SlotSink<S> constraints{&sys.ldlt, cs.data(), cs.data() + cs.size()};
+  detail::SlotSink<S> constraints{&sys.ldlt, cs.data(), cs.data() + cs.size(), buffer};
   evalConstraints(x_.data(), sys, sys.cval.data(), &constraints, ch, lam, &constraints);
+  constraints.flush();
   assert(constraints.next == constraints.end && "SlotSink: fewer adds than recorded");
   return e;
 }

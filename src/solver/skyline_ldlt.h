@@ -60,6 +60,8 @@ class SkylineLdlt {
   // into an FMA on FMA targets, and the sums no longer round as add()'s do.
   std::int32_t slot(int i, int j) const;
   void addAt(std::int32_t slot, Scalar v);
+  // addAt(slots[k], v[k]) for k = 0 .. count - 1, in that order: the same sums, one call.
+  void addAt(const std::int32_t* slots, const Scalar* v, int count);
 
   // Factors A + diag(0 on primal, -eps on constraint rows), equilibrated. Checks the inertia
   // (negative pivots must equal the number of constraint rows); when it is wrong or a pivot is

@@ -168,6 +168,12 @@ void SkylineLdlt<Scalar>::addAt(std::int32_t slot, Scalar v) {
 }
 
 template <class Scalar>
+void SkylineLdlt<Scalar>::addAt(const std::int32_t* slots, const Scalar* v, int count) {
+  Scalar* values = values_.data();
+  for (int k = 0; k < count; ++k) values[slots[k]] += v[k];
+}
+
+template <class Scalar>
 void SkylineLdlt<Scalar>::exportLower(std::vector<KktEntry>& out) const {
   for (int r = 0; r < n_; ++r)
     for (int c = block_first_[r / kB]; c <= r; ++c) {
@@ -187,6 +193,7 @@ void SkylineLdlt<Scalar>::exportLower(std::vector<KktEntry>& out) const {
   template void SkylineLdlt<S>::add(int, int, S);                                            \
   template std::int32_t SkylineLdlt<S>::slot(int, int) const;                                \
   template void SkylineLdlt<S>::addAt(std::int32_t, S);                                      \
+  template void SkylineLdlt<S>::addAt(const std::int32_t*, const S*, int);                   \
   template void SkylineLdlt<S>::exportLower(std::vector<KktEntry>&) const;
 FOLIO_SKYLINE_PATTERN_MEMBERS(float)
 FOLIO_SKYLINE_PATTERN_MEMBERS(double)
