@@ -243,6 +243,15 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
   const auto& dof = sys.dof;
   const int np = sys.nprimal;
   const S q = bindingQ();
+  // A vertex's DOG rows (consecutive, one star) share its angles: each cosine once per star.
+  struct Angle {
+    int a = -1, b = -1;
+    S value = 0;
+    VertexCosine<S, 3> cosine;
+  };
+  std::array<Angle, 6> angles;  // a star's four, and room for a row's two new ones
+  int angle_count = 0;
+  const std::int16_t* star_nodes = nullptr;
   for (int r = 0; r < int(sys.rows.size()); ++r) {
     const Row& row = sys.rows[r];
     auto J = [&](int n, int c, S v) {
@@ -256,11 +265,32 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
       case RowKind::Dog: {
         V3 star[5];
         for (int k = 0; k < 5; ++k) star[k] = x[row.node[k] >= 0 ? row.node[k] : row.node[0]];
-        if (!jac && !wh) {  // values only (the line search): no derivatives
-          cval[r] = DogRow<S>::valueOf(star, row.a, row.b, row.c, row.d);
+        if (star_nodes == nullptr || !std::equal(row.node, row.node + 5, star_nodes) ||
+            angle_count > 4) {
+          star_nodes = row.node;
+          angle_count = 0;
+        }
+        const bool values_only = !jac && !wh;  // the line search: no derivatives
+        auto angle = [&](int a, int b) -> const Angle& {
+          for (int k = 0; k < angle_count; ++k)
+            if (angles[k].a == a && angles[k].b == b) return angles[k];
+          Angle& n = angles[angle_count++];
+          n.a = a;
+          n.b = b;
+          if (values_only)
+            n.value = VertexCosine<S, 3>::valueOf(star[0], star[a], star[b]);
+          else
+            n.cosine = VertexCosine<S, 3>::eval(star[0], star[a], star[b], weighted);
+          return n;
+        };
+        const Angle& first = angle(row.a, row.b);
+        const Angle& second = angle(row.c, row.d);
+        if (values_only) {
+          cval[r] = first.value - second.value;
           break;
         }
-        const auto t = DogRow<S>::eval(star, row.a, row.b, row.c, row.d, weighted);
+        const auto t =
+            DogRow<S>::fromCosines(first.cosine, second.cosine, row.a, row.b, row.c, row.d, weighted);
         cval[r] = t.value;
         for (int k = 0; k < 5; ++k)
           if (row.node[k] >= 0)

@@ -45,6 +45,30 @@ struct UnitBilinear {
     }
     return r;
   }
+
+  // M = identity (the cosine): the same formulas without the products by M (for finite nonzero
+  // components M u = u exactly; only the sign of a zero can differ).
+  static S valueOf(const Vec<S, D>& e1, const Vec<S, D>& e2) {
+    const Vec<S, D> u1 = e1 / e1.norm(), u2 = e2 / e2.norm();
+    return u1.dot(u2);
+  }
+
+  static UnitBilinear eval(const Vec<S, D>& e1, const Vec<S, D>& e2, bool want_hessian) {
+    UnitBilinear r;
+    const S r1 = e1.norm(), r2 = e2.norm();
+    const Vec<S, D> u1 = e1 / r1, u2 = e2 / r2;
+    r.value = u1.dot(u2);
+    r.g1 = (u2 - r.value * u1) / r1;
+    r.g2 = (u1 - r.value * u2) / r2;
+    if (want_hessian) {
+      const Mat<S, D> id = Mat<S, D>::Identity();
+      const Mat<S, D> p1 = id - u1 * u1.transpose(), p2 = id - u2 * u2.transpose();
+      r.h11 = -(u1 * r.g1.transpose() + r.g1 * u1.transpose() + (r.value / r1) * p1) / r1;
+      r.h22 = -(u2 * r.g2.transpose() + r.g2 * u2.transpose() + (r.value / r2) * p2) / r2;
+      r.h12 = (p2 / r2 - u1 * r.g2.transpose()) / r1;
+    }
+    return r;
+  }
 };
 
 // Cosine of the angle at p between edges to a and b: c = unit(p - a) . unit(p - b), with its
@@ -56,13 +80,13 @@ struct VertexCosine {
   Mat<S, D> hess[3][3];  // [row point][col point]
 
   static S valueOf(const Vec<S, D>& p, const Vec<S, D>& a, const Vec<S, D>& b) {
-    return UnitBilinear<S, D>::valueOf(p - a, p - b, Mat<S, D>::Identity());
+    return UnitBilinear<S, D>::valueOf(p - a, p - b);
   }
 
   static VertexCosine eval(const Vec<S, D>& p, const Vec<S, D>& a, const Vec<S, D>& b,
                            bool want_hessian) {
     VertexCosine c;
-    const auto f = UnitBilinear<S, D>::eval(p - a, p - b, Mat<S, D>::Identity(), want_hessian);
+    const auto f = UnitBilinear<S, D>::eval(p - a, p - b, want_hessian);
     c.value = f.value;
     // e1 = p - a, e2 = p - b: d/dp = g1 + g2, d/da = -g1, d/db = -g2.
     c.grad[0] = f.g1 + f.g2;
@@ -100,14 +124,21 @@ struct DogRow {
 
   // star[0] is the centre. (a, b) and (c, d) index the neighbours of the two angles.
   static DogRow eval(const Vec<S, 3>* star, int a, int b, int c, int d, bool want_hessian) {
+    return fromCosines(VertexCosine<S, 3>::eval(star[0], star[a], star[b], want_hessian),
+                       VertexCosine<S, 3>::eval(star[0], star[c], star[d], want_hessian), a, b, c,
+                       d, want_hessian);
+  }
+
+  // The row from its two angles' cosines, c1 at (a, b) and c2 at (c, d) (a vertex's three rows
+  // share four angles: the assembly evaluates each once).
+  static DogRow fromCosines(const VertexCosine<S, 3>& c1, const VertexCosine<S, 3>& c2, int a,
+                            int b, int c, int d, bool want_hessian) {
     DogRow r;
     for (int i = 0; i < kStar; ++i) {
       r.grad[i].setZero();
       if (want_hessian)
         for (int j = 0; j < kStar; ++j) r.hess[i][j].setZero();
     }
-    const auto c1 = VertexCosine<S, 3>::eval(star[0], star[a], star[b], want_hessian);
-    const auto c2 = VertexCosine<S, 3>::eval(star[0], star[c], star[d], want_hessian);
     r.value = c1.value - c2.value;
     const int i1[3] = {0, a, b}, i2[3] = {0, c, d};
     for (int i = 0; i < 3; ++i) {

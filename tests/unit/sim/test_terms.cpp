@@ -70,6 +70,44 @@ TEST_F(TermsTest, UnitBilinear3DCosineAndGeneralMatrix) {
   }
 }
 
+// The identity overloads (the cosine, what VertexCosine uses) are the general term with M = I: the
+// same value, derivatives and Hessian bit for bit on edges with no zero component, float and
+// double.
+template <class S>
+void expectIdentityOverloadMatches(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.1, 2.0), sign(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Vec<S, 3> e1, e2;
+    for (int i = 0; i < 3; ++i) {
+      e1[i] = S(u(rng) * (sign(rng) < 0 ? -1 : 1));
+      e2[i] = S(u(rng) * (sign(rng) < 0 ? -1 : 1));
+    }
+    const auto g = UnitBilinear<S, 3>::eval(e1, e2, Mat<S, 3>::Identity(), true);
+    const auto i = UnitBilinear<S, 3>::eval(e1, e2, true);
+    ASSERT_EQ(g.value, i.value);
+    const Mat<S, 3> id = Mat<S, 3>::Identity();
+    const S general = UnitBilinear<S, 3>::valueOf(e1, e2, id);
+    const S identity = UnitBilinear<S, 3>::valueOf(e1, e2);
+    ASSERT_EQ(general, identity);
+    ASSERT_EQ(identity, i.value);
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(g.g1[k], i.g1[k]);
+      ASSERT_EQ(g.g2[k], i.g2[k]);
+      for (int l = 0; l < 3; ++l) {
+        ASSERT_EQ(g.h11(k, l), i.h11(k, l));
+        ASSERT_EQ(g.h12(k, l), i.h12(k, l));
+        ASSERT_EQ(g.h22(k, l), i.h22(k, l));
+      }
+    }
+  }
+}
+
+TEST_F(TermsTest, UnitBilinearIdentityOverloadIsTheGeneralTermWithTheIdentity) {
+  std::mt19937 gen(11);
+  expectIdentityOverloadMatches<float>(gen);
+  expectIdentityOverloadMatches<double>(gen);
+}
+
 TEST_F(TermsTest, DogRowInnerAndBoundary) {
   // Rows of both kinds: inner (2,1,3,2), (3,2,3,4), (3,4,1,4) and boundary (1,3,2,3).
   const int rows[4][4] = {{2, 1, 3, 2}, {3, 2, 3, 4}, {3, 4, 1, 4}, {1, 3, 2, 3}};
