@@ -112,8 +112,11 @@ bool SkylineLdlt<Scalar>::equilibrate() {
   // Symmetric Ruiz: scale_r <- scale_r / sqrt(max_c |S A S|_rc), rounded to a power of two so that
   // S A S is exact. Returns false if A holds an inf or NaN (found by the first sweep). Zero rows (a
   // constraint that touches nothing) keep scale 1. Stops after a sweep that moved no scale by more
-  // than a factor 4 (two sweeps on the KKT systems of folio; one more changes the residual of the
-  // unrefined float solve by < 5 %). Per block, the norms visit the diagonal block and the
+  // than a factor 4 (three sweeps on every factorization of the benchmark: 1063 of 1063 in its
+  // 750 frames, counted at 96ab00b).
+  // Not warm-started from the last factorization's scales: the results would then depend on the
+  // solver's history, and a restored state would no longer continue bit for bit (saveState /
+  // loadState, the bench's interleaved run). Per block, the norms visit the diagonal block and the
   // columns left of it with a structural nonzero (nz_cols_), not the envelope's zeros.
   std::fill(scale_.begin(), scale_.end(), Scalar(1));
   Bits<Scalar>* norm = norm_bits_.data();
