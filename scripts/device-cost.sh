@@ -13,7 +13,7 @@
 # forward turn) for N and for 2N frames, every frame solved, and the difference of the two
 # counts divided by N is one solved step (start-up, scene set-up and exit cancel out).
 # Scenes: tests/data/bench_book.ini (11x8, the report's default) and the same book at 22x16.
-# Knobs: REPORT_DIR (default report), DEVICE_COST_N (default 40), DEVICE_COST_SKIP_X86=1,
+# Knobs: REPORT_DIR (default report), DEVICE_COST_N (default 36), DEVICE_COST_SKIP_X86=1,
 # DEVICE_COST_SKIP_RENDER=1 (not the render side: scripts/device-cost/render_cpu.sh, ~1.5 min,
 # whose table also goes into the README's Render cost section between its render-cpu markers).
 # The plugin's own test (a loop of known length): tests/device_cost/ (ctest -R insn_count, host build).
@@ -21,7 +21,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/report-sections.bash
 out=${REPORT_DIR:-report}
-N=${DEVICE_COST_N:-40}
+# 36 (it was 40): since the finger holds the point under it (ed2025a), the aarch64 build's first
+# turn comes to rest within 80 frames of the benchmark (its 80th frame is not solved), and every one
+# of the 2N frames must be.
+N=${DEVICE_COST_N:-36}
 work=build/device-cost
 root=$PWD
 start=$(date +%s)
