@@ -289,8 +289,8 @@ void BookSim<S, QX, QY>::evalConstraints(const V3* x, const System& sys, S* cval
           cval[r] = first.value - second.value;
           break;
         }
-        const auto t =
-            DogRow<S>::fromCosines(first.cosine, second.cosine, row.a, row.b, row.c, row.d, weighted);
+        const auto t = DogRow<S>::fromCosines(first.cosine, second.cosine, row.a, row.b, row.c,
+                                              row.d, weighted);
         cval[r] = t.value;
         for (int k = 0; k < 5; ++k)
           if (row.node[k] >= 0)

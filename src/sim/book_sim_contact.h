@@ -113,7 +113,8 @@ bool BookSim<S, QX, QY>::pushOut(V2& p, const V2& a, const V2& b, const V2& n, S
 }
 
 template <class S, int QX, int QY>
-void BookSim<S, QX, QY>::topSegments(const Surface* tops, const int* counts, TopSegments& out) const {
+void BookSim<S, QX, QY>::topSegments(const Surface* tops, const int* counts,
+                                     TopSegments& out) const {
   for (int s = 0; s < 2; ++s) {
     const Side side = s == 0 ? Side::Left : Side::Right;
     out.depth[s] = blockT(side) + S(detail::kSlabMargin);

@@ -140,8 +140,10 @@ bool SkylineLdlt<Scalar>::equilibrate() {
       }
     }
     int largest_step = 0;
-    for (int r = 0; r < n_; ++r)
-      largest_step = std::max(largest_step, tile::ruizUpdate(scale_[r], std::bit_cast<Scalar>(norm[r])));
+    for (int r = 0; r < n_; ++r) {
+      const int step = tile::ruizUpdate(scale_[r], std::bit_cast<Scalar>(norm[r]));
+      largest_step = std::max(largest_step, step);
+    }
     if (largest_step <= 2) break;
   }
   return true;

@@ -27,8 +27,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <bit>
-#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -46,7 +44,8 @@ using Bits = std::conditional_t<sizeof(T) == 4, std::int32_t, std::int64_t>;
 // [2^-61, 2^59] (S A S far from over- and underflow). Returns |k| applied. Exponent arithmetic on
 // the bit patterns, the same results as ilogb / frexp / ldexp (the scale is an exact power of two,
 // a normal number; a subnormal norm takes ilogb, an infinite one is skipped as ilogb's INT_MAX
-// was) without their library calls: ~2 % of the step (callgrind, x86-64).
+// was) without their library calls (ldexp's scalbnf alone was 2 % of the step's time, perf,
+// x86-64).
 template <class T>
 inline int ruizUpdate(T& scale, T norm) {
   using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
@@ -210,9 +209,10 @@ inline void diagonalSize(const T* __restrict w, const T* __restrict p, int len,
 // GCC 12 left its products scalar on x86-64 (12 % of the step's time, AVX-512); on its own it
 // vectorizes them.
 template <class T>
-[[gnu::noinline]] void panelNormsAt(const T* __restrict panel, const T* __restrict sr, const T* __restrict sc,
-                         const std::int32_t* __restrict cols, int count,
-                         Bits<T>* __restrict row_max, Bits<T>* __restrict col_norm) {
+[[gnu::noinline]] void panelNormsAt(const T* __restrict panel, const T* __restrict sr,
+                                    const T* __restrict sc, const std::int32_t* __restrict cols,
+                                    int count, Bits<T>* __restrict row_max,
+                                    Bits<T>* __restrict col_norm) {
   using I = Bits<T>;
   I rm[kB] = {};
   for (int i = 0; i < count; ++i) {

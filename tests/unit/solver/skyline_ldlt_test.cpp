@@ -250,7 +250,7 @@ TYPED_TEST(LdltTyped, RefactorAccumulateMultiply) {
 }
 
 // A factorization on the same pattern forgets the one before: setZero clears what was added, and
-// the fill left of the structural columns starts from zero again, not from the last L. The grid
+// the fill between the structural columns starts from zero again, not from the last L. The grid
 // KKT (fill between its structural columns) factored with other values first must solve bit for
 // bit as a fresh solver does.
 TYPED_TEST(LdltTyped, RefactorIsAFreshFactorization) {
