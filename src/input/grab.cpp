@@ -88,21 +88,26 @@ TriangleHit hitTriangle(const Vec3d& o, const Vec3d& d, const Vec3d& q0, const V
   return {t, s1, s2};
 }
 
+// Node k moved to the nearest interior node (one row in from every border).
+int interiorNode(int k, int nx, int ny) {
+  const int i = std::clamp(k / (ny + 1), 1, nx - 1);
+  const int j = std::clamp(k % (ny + 1), 1, ny - 1);
+  return i * (ny + 1) + j;
+}
+
 }  // namespace
 
 int pickPageNode(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny) {
   const int best = nearestNode(ray, nodes, nx, ny);
-  if (best < 0) return -1;
-  const int i = std::clamp(best / (ny + 1), 1, nx - 1);
-  const int j = std::clamp(best % (ny + 1), 1, ny - 1);
-  return i * (ny + 1) + j;
+  return best < 0 ? -1 : interiorNode(best, nx, ny);
 }
 
 PagePoint pickPagePoint(const view::Ray& ray, const Eigen::Vector3f* nodes, int nx, int ny) {
   PagePoint out;
-  out.node = pickPageNode(ray, nodes, nx, ny);
-  if (out.node < 0 || nx < 3 || ny < 3) return out;
   const int best = nearestNode(ray, nodes, nx, ny);  // unclamped: its cells hold the hit
+  if (best < 0) return out;
+  out.node = interiorNode(best, nx, ny);
+  if (nx < 3 || ny < 3) return out;
   const Vec3d o = ray.origin.cast<double>();
   const Vec3d d = ray.dir.cast<double>().normalized();
   const int bi = best / (ny + 1), bj = best % (ny + 1);

@@ -38,12 +38,10 @@ struct SlotSink {
   const std::int32_t* next;
   const std::int32_t* end;
   S* buffer;  // the values of the adds since the last flush, as long as the slot list
-  const std::int32_t* flushed = next;
-  S* out = buffer;
+  const std::int32_t* flushed = next;  // buffer[k] goes to flushed[k]
   void add(int, int, S v) {
     assert(next < end && "SlotSink: more adds than recorded");
-    ++next;
-    *out++ = v;
+    buffer[next++ - flushed] = v;
   }
   // A looked-up add lands after the buffered ones, as it did when each add went straight in.
   void addLookedUp(int i, int j, S v) {
@@ -54,7 +52,6 @@ struct SlotSink {
   void flush() {
     ldlt->addAt(flushed, buffer, int(next - flushed));
     flushed = next;
-    out = buffer;
   }
 };
 
