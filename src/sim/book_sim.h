@@ -189,6 +189,9 @@ class BookSim final : public SimulationProbe {
            (p_.contact == book::Contact::Auto && p_.newton_iterations > 1);
   }
   bool solveOutside(System& sys, StepInfo& info);
+  // A correction that restores the rows alone (book_sim_step.h); false if it found no move that
+  // brings them closer.
+  bool projectOntoRows(System& sys, StepInfo& info, S& moved);
   void keepGrabTargetsOutOfBlocks();
   S blockT(Side side) const { return S(side == Side::Left ? left_ : right_) * thick_; }
   S bindingQ() const;

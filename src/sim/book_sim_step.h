@@ -63,10 +63,18 @@ StepInfo BookSim<S, QX, QY>::step() {
       if (!p_.sheet) collide();
       constraintValuesAt(x_.data(), sys, scratch_.data());
       const RowResiduals res = rowResiduals(sys, scratch_.data());
-      if (!(res.dog > S(detail::kCorrectDog)) && !(res.metric > S(detail::kCorrectMetric)) &&
-          !(settling && step_max > S(detail::kSettleStep)))
-        break;
+      const bool rows_off = res.dog > S(detail::kCorrectDog) || res.metric > S(detail::kCorrectMetric);
+      if (!rows_off && !(settling && step_max > S(detail::kSettleStep))) break;
       ++info.corrections;
+      if (rows_off && p_.project_corrections && !settling) {
+        // Rows far off restored by a projection, not another Newton iteration: with the hand,
+        // the inertia and gravity in it, a Newton correction also pulls the page on, and a page
+        // crushed by a jumping hand or the collisions stayed crushed for all three (JumpingTarget,
+        // SampleBookGlueX1000: DOG residual 0.5-0.9 at kkt_tolerance 1e-5, the same with 10
+        // corrections). A settling page keeps the Newton corrections that bring it to rest.
+        if (!projectOntoRows(sys, info, step_max)) break;
+        continue;
+      }
     }
     const auto t0 = clock::now();
     // The constraint Hessian from the second iteration on: the last step's multipliers belong
@@ -81,7 +89,7 @@ StepInfo BookSim<S, QX, QY>::step() {
     if (ext_ == nullptr) {
       ok = factorNewtonSystem(sys, info, with_multipliers);
       const auto t2 = clock::now();
-      sys.ldlt.solve(sys.rhs.data());
+      sys.ldlt.solve(sys.rhs.data(), p_.kkt_tolerance);
       info.t_factor += detail::seconds(t1, t2);
       info.t_solve += detail::seconds(t2, clock::now());
       info.inertia_corrections += sys.ldlt.stats().inertia_corrections;
@@ -194,6 +202,88 @@ typename BookSim<S, QX, QY>::RowResiduals BookSim<S, QX, QY>::rowResiduals(const
       out.metric = std::max(out.metric, row.kind == RowKind::Iso2D ? v / (2 * row.l0) : v);
   }
   return out;
+}
+
+// The fast projection of Goldenthal et al. (2007, "Efficient simulation of inextensible cloth"):
+// the smallest move in the mass metric, M / h^2, that satisfies the rows' linearization, here
+// with the page's soft isometry in it too (restoring the DOG rows alone stretched a soft page:
+// Bend3dX0_1's stretch 0.21 -> 0.57). The same KKT pattern and factorization as a Newton
+// iteration, assembled by looked-up adds (it runs only when rows are far off); the move is halved
+// until the rows' worst residual, in units of the bounds that ask for a correction, is lower than
+// before it.
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::projectOntoRows(System& sys, StepInfo& info, S& moved) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const int np = sys.nprimal, nr = int(sys.rows.size());
+  const auto& dof = sys.dof;
+  sys.ldlt.setZero();
+  for (int i = 0; i < np; ++i) sys.rhs[i] = 0;
+  const S inertia = S(1) / (h_ * h_);
+  for (std::int16_t n : sys.free_nodes)
+    for (int c = 0; c < 3; ++c)
+      if (dof[n][c] >= 0) sys.ldlt.add(dof[n][c], dof[n][c], mass_[n] * inertia);
+  if (sys.with_page)
+    for (const Edge& e : edges_) {
+      const auto t = IsoEdge<S>::eval(x_[e.i] - x_[e.j], e.l0, e.w * S(held_), p_.project_hessian);
+      for (int r = 0; r < 3; ++r) {
+        const int ir = dof[e.i][r], jr = dof[e.j][r];
+        if (ir >= 0) sys.rhs[ir] -= t.grad_e[r];
+        if (jr >= 0) sys.rhs[jr] += t.grad_e[r];
+        for (int c = 0; c < 3; ++c) {
+          const int ic = dof[e.i][c], jc = dof[e.j][c];
+          if (c >= r && ir >= 0 && ic >= 0) sys.ldlt.add(ir, ic, t.hess_e(r, c));
+          if (c >= r && jr >= 0 && jc >= 0) sys.ldlt.add(jr, jc, t.hess_e(r, c));
+          if (ir >= 0 && jc >= 0) sys.ldlt.add(ir, jc, -t.hess_e(r, c));
+        }
+      }
+    }
+  detail::SolverSink<S> sink{&sys.ldlt};
+  evalConstraints(x_.data(), sys, sys.cval.data(), &sink, false, nullptr, &sink);
+  for (int r = 0; r < nr; ++r) sys.rhs[np + r] = -sys.cval[r];
+  const auto t1 = clock::now();
+  info.t_assembly += detail::seconds(t0, t1);
+  bool ok = false;
+  if (ext_ == nullptr) {
+    ok = sys.ldlt.factor();
+    const auto t2 = clock::now();
+    sys.ldlt.solve(sys.rhs.data(), p_.kkt_tolerance);
+    info.t_factor += detail::seconds(t1, t2);
+    info.t_solve += detail::seconds(t2, clock::now());
+    info.inertia_corrections += sys.ldlt.stats().inertia_corrections;
+    info.kkt_residual = sys.ldlt.stats().relative_residual;
+  } else {
+    ok = solveOutside(sys, info);
+  }
+  ++info.newton_iterations;
+  for (int i = 0; i < np && ok; ++i) ok = std::isfinite(sys.rhs[i]);
+  if (!ok) return false;
+  const auto t3 = clock::now();
+  auto worst = [&](const S* cval) {
+    const RowResiduals r = rowResiduals(sys, cval);
+    return std::max(r.dog / S(detail::kCorrectDog), r.metric / S(detail::kCorrectMetric));
+  };
+  const S before = worst(sys.cval.data());
+  S alpha = 1;
+  for (int ls = 0;; ++ls) {
+    for (std::int16_t n : sys.free_nodes)
+      for (int c = 0; c < 3; ++c) {
+        const int d = dof[n][c];
+        xtrial_[n][c] = d >= 0 ? x_[n][c] + alpha * sys.rhs[d] : x_[n][c];
+      }
+    constraintValuesAt(xtrial_.data(), sys, scratch_.data());
+    if (worst(scratch_.data()) < before) break;
+    if (ls == detail::kMaxHalvings) return false;
+    alpha *= S(0.5);
+    ++info.line_search_halvings;
+  }
+  moved = 0;
+  for (std::int16_t n : sys.free_nodes) {
+    moved = std::max(moved, (xtrial_[n] - x_[n]).cwiseAbs().maxCoeff());
+    x_[n] = xtrial_[n];
+  }
+  info.t_line_search += detail::seconds(t3, clock::now());
+  return true;
 }
 
 template <class S, int QX, int QY>

@@ -53,6 +53,14 @@ struct SimParams {
   // Newton iterations a step may add when the collisions leave the DOG rows far off, or while a
   // released page settles on a block (book_sim_step.h). The seed has none: 0 is its scheme.
   int max_corrections = 3;
+  // A correction for rows far off restores them by a projection (the smallest mass-weighted move
+  // onto them, book_sim_step.h) instead of a Newton iteration that the hand pulls on. Off by
+  // default: it is robust where the Newton corrections are not (the stability suite's crushed-page
+  // cases under a perturbed solve), but the benchmark's dropped-page landing is a knife edge that
+  // any change of the drag before it moves past its bound (see test_frame_alloc.cpp).
+  bool project_corrections = false;
+  // Relative residual each Newton system is refined to (iterative refinement in double).
+  double kkt_tolerance = 1e-6;
   bool constraint_hessian = false;
   book::Contact contact = book::Contact::Auto;
   // Newton matrix with the indefinite parts of the isometry and glue Hessians dropped (positive

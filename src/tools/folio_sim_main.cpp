@@ -33,7 +33,8 @@ struct Options {
   std::optional<folio::book::Contact> contact;
   // Model knobs no book file sets (experiments such as the report's seed-preset section).
   std::optional<double> gravity, air_damping;
-  bool exact_hessian = false, no_corrections = false;
+  bool exact_hessian = false, no_corrections = false, project_corrections = false;
+  std::optional<double> kkt_tolerance;
   int screen_w = 1872, screen_h = 1404;
 };
 
@@ -43,7 +44,9 @@ const char* kUsage =
     "                 [--dump-nodes FILE] [--json]\n"
     "                 [--trace]   (one line a frame on stderr)\n"
     "  experiments: [--gravity G] (m/s^2) [--air-damping D] (1/s) [--exact-hessian]\n"
-    "               [--no-corrections] (no Newton iterations after the collisions)\n";
+    "               [--no-corrections] (no Newton iterations after the collisions)\n"
+    "               [--project-corrections] (rows far off restored by a projection)\n"
+    "               [--kkt-tolerance R] (relative residual the Newton systems are refined to)\n";
 
 [[noreturn]] void usageError(const std::string& what) { folio::tools::usageError("folio-sim", what); }
 
@@ -69,6 +72,8 @@ Options parseArgs(int argc, char** argv) {
     else if (a == "--air-damping") o.air_damping = number(a, value(), 0, 100);
     else if (a == "--exact-hessian") o.exact_hessian = true;
     else if (a == "--no-corrections") o.no_corrections = true;
+    else if (a == "--project-corrections") o.project_corrections = true;
+    else if (a == "--kkt-tolerance") o.kkt_tolerance = number(a, value(), 1e-15, 1);
     else if (a == "--precision") {
       const std::string v = value();
       if (v == "float") o.precision = folio::book::Precision::Float;
@@ -133,6 +138,8 @@ int run(const Options& o) {
   if (o.air_damping) params.air_damping = *o.air_damping;
   if (o.exact_hessian) params.project_hessian = false;
   if (o.no_corrections) params.max_corrections = 0;
+  if (o.project_corrections) params.project_corrections = true;
+  if (o.kkt_tolerance) params.kkt_tolerance = *o.kkt_tolerance;
   // The spec overload names the grid when it is not built in.
   auto sim = folio::sim::createSimulationProbe(params);
   if (!sim) sim = folio::sim::createSimulationProbe(spec);

@@ -419,6 +419,23 @@ std::vector<Case> cases() {
     glue.book = book;
     v.push_back(glue);
   }
+  // The projected corrections (SimParams::project_corrections) under a solve that is refined less
+  // than the default's 1e-6: the Newton corrections left these two cases crushed (DOG residual
+  // 0.48 and 0.90 at 1e-5, 0.9 at 1e-4; the default passes only by its rounding).
+  for (const auto& [tag, tol] : {std::pair<const char*, double>{"1e_5", 1e-5}, {"5e_5", 5e-5}, {"1e_4", 1e-4}}) {
+    const double tolerance = tol;
+    auto projected = [tolerance](SimParams& p) {
+      p.project_corrections = true;
+      p.kkt_tolerance = tolerance;
+    };
+    v.push_back(Case{std::string("JumpingTargetProjectedKkt") + tag, projected, Script::Jump});
+    Case glue = turn(std::string("SampleBookGlueX1000ProjectedKkt") + tag, [projected](SimParams& p) {
+      p.glue *= 1e3;
+      projected(p);
+    });
+    glue.book = [] { return test::sampleBookFile(); };
+    v.push_back(glue);
+  }
   v.push_back(turn("Aspect0_3", [](SimParams& p) { p.height = 0.3 * p.width; }));
   v.push_back(turn("Aspect3", [](SimParams& p) { p.height = 3.0 * p.width; }));
   // Open defects (float, one Newton step plus the corrections); each note names the checks it
@@ -447,7 +464,8 @@ std::vector<Case> cases() {
   };
   for (const auto& [name, note] : open)
     for (Case& c : v)
-      if (c.name == name) c.known_issue = note;
+      if (c.name.rfind(name, 0) == 0 && (c.name == name || c.name.find("Projected") != std::string::npos))
+        c.known_issue = note;  // a projected variant shares its case's note
   return v;
 }
 
