@@ -161,6 +161,10 @@ void expectDroppedPageRests(int newton_iterations, book::Contact contact, double
 }
 
 TEST(BenchGestures, PageDroppedOnItsBlockRestsWithoutJitter) {
+  // A knife edge (measured at a552d9c, x86-64): 0.0010 mm at the default solve, but 0.047 mm with
+  // SimParams::kkt_tolerance 2e-6 and 0.165 mm (last frame 0.056 mm) at 5e-6 .. 1e-4; the page
+  // still slides 0.2-0.4 mm a frame on the block when it merges. The settling corrections sink
+  // the lying page by about g h^2 in every iteration and the collisions lift it back.
   expectDroppedPageRests(1, book::Contact::Auto, 0.02e-3);
 }
 
