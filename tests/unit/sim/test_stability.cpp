@@ -167,6 +167,10 @@ Result run(const Case& c) {
   const auto t0 = std::chrono::steady_clock::now();
   SimParams p = c.book ? c.book() : test::sampleBook();
   c.tweak(p);
+  // For the knife-edge map (scripts/knife-edges.sh): every case with a perturbed solve, or the
+  // projected corrections. Unset in the test command.
+  if (const char* t = std::getenv("FOLIO_STABILITY_KKT_TOLERANCE")) p.kkt_tolerance = std::atof(t);
+  if (const char* v = std::getenv("FOLIO_STABILITY_PROJECT"); v && *v) p.project_corrections = true;
   Result r;
   r.name = c.name;
   int left0 = 0;
