@@ -185,7 +185,7 @@ class BookSim final : public SimulationProbe {
   void collide();
   void findContacts();  // contact_ from the nodes at the start of a step
   bool contactsInStep() const {  // SimParams::contact, resolved for the iterations in use
-    return p_.contact == book::Contact::Step ||
+    return p_.contact == book::Contact::Step || settle_contacts_ ||
            (p_.contact == book::Contact::Auto && p_.newton_iterations > 1);
   }
   bool solveOutside(System& sys, StepInfo& info);
@@ -244,6 +244,9 @@ class BookSim final : public SimulationProbe {
   std::array<S, 3> stencil_scale_{};  // stiffness of page, left block, right block
   std::vector<Edge> edges_;
   std::array<S, 2> glue_w_{};         // left, right; ramped up to glueTarget (rampGlue)
+  // This step settles a released page lying on a block (book_sim_step.h): its contacts are in
+  // the step whatever SimParams::contact says.
+  bool settle_contacts_ = false;
   bool glue_ramp_ = true;             // off while presettle ramps the glue itself
   std::vector<S> seg_l0_;             // midline and cover segment rest lengths
   std::array<Grab, kMaxGrabs> grabs_{};

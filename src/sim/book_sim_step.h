@@ -53,8 +53,14 @@ StepInfo BookSim<S, QX, QY>::step() {
   }
   xtrial_ = x_;  // fixed nodes (a clamp) take part in the trial energies as they are
   keepGrabTargetsOutOfBlocks();
-  findContacts();
   const bool settling = page_active_ && !p_.sheet && !grabbed() && foreEdgeLying();
+  // A settling page's iterations know the block under it. Without, every iteration sank the lying
+  // page by about g h^2 and the collisions lifted it back: the landing then depended on how many
+  // iterations ran (the benchmark's peek: 2 corrections 0.8-1.3 mm back and forth a frame, 3
+  // corrections 0.001 mm) and on the solve's rounding (3 corrections, solves refined to 5e-6
+  // instead of 1e-6: 0.165 mm); with the contacts 0.03-0.08 mm for all of them.
+  settle_contacts_ = settling && p_.max_corrections > 0;
+  findContacts();
   S step_max = 0;  // largest node move of the last iteration
   for (int it = 0; it < p_.newton_iterations + p_.max_corrections; ++it) {
     if (it >= p_.newton_iterations) {  // a correction: only while the DOG rows are far off
@@ -185,6 +191,7 @@ StepInfo BookSim<S, QX, QY>::step() {
     if (rest_frames_ >= detail::kRestFrames) resting_ = true;
   }
   info.at_rest = resting_;
+  settle_contacts_ = false;
   return info;
 }
 

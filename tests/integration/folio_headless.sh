@@ -57,6 +57,9 @@ expect_error "bad dpi" "--dpi" --book "$src/assets/sample" --headless --dpi 0
 # kiosk, until SIGTERM (then exit 0).
 run --book "$src/assets/sample" --headless --gesture "$g" --size 64x48 --quiet; rc=$?
 check "replay without --frames-out exits 0" "$rc == 0"
+# The work directory is kept between runs: a rest.err left by the last one read "at rest" before
+# the new process had truncated it (the poll below broke at once, then counted 0 lines).
+rm -f "$w/rest.err"
 ${FOLIO_EMULATOR:-} "$FOLIO" --book "$src/assets/sample" --headless --size 64x48 --state "$w/rest.pos" 2>"$w/rest.err" &
 pid=$!
 for _ in $(seq 600); do grep -q '^folio: at rest' "$w/rest.err" && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done

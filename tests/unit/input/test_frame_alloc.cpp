@@ -112,8 +112,7 @@ TEST(BenchGestures, FarCornerBackTurnTurnsOneLeaf) {
 // fore-edge has lain there a few frames (the landing), the page may still settle, but no node may
 // turn back on its way by more than max_reversal (jitter: one Newton step falling through the
 // block and the collisions pushing it back left nodes going 0.5-1 mm up and down every other
-// frame: 1.19 mm back without the settling iterations), and the settling must die out: the last
-// frame before the merge moves less than kLastMove.
+// frame: 1.19 mm back without the settling iterations), and the settling must die out: the last frame before the merge moves less than kLastMove.
 void expectDroppedPageRests(int newton_iterations, book::Contact contact, double max_reversal) {
   constexpr double kLastMove = 0.05e-3;  // m
   book::SceneSpec spec = book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini");
@@ -161,11 +160,14 @@ void expectDroppedPageRests(int newton_iterations, book::Contact contact, double
 }
 
 TEST(BenchGestures, PageDroppedOnItsBlockRestsWithoutJitter) {
-  // A knife edge (measured at a552d9c, x86-64): 0.0010 mm at the default solve, but 0.047 mm with
-  // SimParams::kkt_tolerance 2e-6 and 0.165 mm (last frame 0.056 mm) at 5e-6 .. 1e-4; the page
-  // still slides 0.2-0.4 mm a frame on the block when it merges. The settling corrections sink
-  // the lying page by about g h^2 in every iteration and the collisions lift it back.
-  expectDroppedPageRests(1, book::Contact::Auto, 0.02e-3);
+  // Above the model's own rebound (0.09-0.12 mm solved to convergence, the test below), far below
+  // the jitter (0.8-1.3 mm a frame). The bound was 0.02 mm while the settling iterations knew no
+  // block: they passed it only by their count and rounding (3 corrections 0.001 mm, 2 corrections
+  // 0.8-1.3 mm, 3 corrections with solves refined to 5e-6: 0.165 mm, last frame 0.056 mm). With
+  // the block in them: 0.034-0.082 mm, last frame 0.011-0.019 mm, over solves refined to
+  // 1e-6 .. 1e-4 (x86-64); with the block but without the settling iterations 0.153 mm, last
+  // frame 0.077 mm.
+  expectDroppedPageRests(1, book::Contact::Auto, 0.15e-3);
 }
 
 TEST(BenchGestures, PageDroppedOnItsBlockRestsWithTheContactsInTheStep) {
