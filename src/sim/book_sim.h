@@ -188,6 +188,10 @@ class BookSim final : public SimulationProbe {
     return p_.contact == book::Contact::Step || settle_contacts_ ||
            (p_.contact == book::Contact::Auto && p_.newton_iterations > 1);
   }
+  // Factors and solves sys in place (the built-in solver, or the outside one if set); timers from
+  // t1, the end of the assembly. False when the factorization failed.
+  bool solveNewtonSystem(System& sys, StepInfo& info, bool with_multipliers,
+                         std::chrono::steady_clock::time_point t1);
   bool solveOutside(System& sys, StepInfo& info);
   // A correction that restores the rows alone (book_sim_step.h); false if it found no move that
   // brings them closer.

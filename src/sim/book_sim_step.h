@@ -91,18 +91,7 @@ StepInfo BookSim<S, QX, QY>::step() {
     for (int r = 0; r < nr; ++r) sys.rhs[np + r] = -sys.cval[r];
     const auto t1 = clock::now();
     info.t_assembly += detail::seconds(t0, t1);
-    bool ok = false;
-    if (ext_ == nullptr) {
-      ok = factorNewtonSystem(sys, info, with_multipliers);
-      const auto t2 = clock::now();
-      sys.ldlt.solve(sys.rhs.data(), p_.kkt_tolerance);
-      info.t_factor += detail::seconds(t1, t2);
-      info.t_solve += detail::seconds(t2, clock::now());
-      info.inertia_corrections += sys.ldlt.stats().inertia_corrections;
-      info.kkt_residual = sys.ldlt.stats().relative_residual;
-    } else {
-      ok = solveOutside(sys, info);
-    }
+    const bool ok = solveNewtonSystem(sys, info, with_multipliers, t1);
     const auto t3 = clock::now();
     ++info.newton_iterations;
     bool finite = ok;
@@ -250,18 +239,7 @@ bool BookSim<S, QX, QY>::projectOntoRows(System& sys, StepInfo& info, S& moved) 
   for (int r = 0; r < nr; ++r) sys.rhs[np + r] = -sys.cval[r];
   const auto t1 = clock::now();
   info.t_assembly += detail::seconds(t0, t1);
-  bool ok = false;
-  if (ext_ == nullptr) {
-    ok = sys.ldlt.factor();
-    const auto t2 = clock::now();
-    sys.ldlt.solve(sys.rhs.data(), p_.kkt_tolerance);
-    info.t_factor += detail::seconds(t1, t2);
-    info.t_solve += detail::seconds(t2, clock::now());
-    info.inertia_corrections += sys.ldlt.stats().inertia_corrections;
-    info.kkt_residual = sys.ldlt.stats().relative_residual;
-  } else {
-    ok = solveOutside(sys, info);
-  }
+  bool ok = solveNewtonSystem(sys, info, false, t1);
   ++info.newton_iterations;
   for (int i = 0; i < np && ok; ++i) ok = std::isfinite(sys.rhs[i]);
   if (!ok) return false;
@@ -291,6 +269,20 @@ bool BookSim<S, QX, QY>::projectOntoRows(System& sys, StepInfo& info, S& moved) 
   }
   info.t_line_search += detail::seconds(t3, clock::now());
   return true;
+}
+
+template <class S, int QX, int QY>
+bool BookSim<S, QX, QY>::solveNewtonSystem(System& sys, StepInfo& info, bool with_multipliers,
+                                           std::chrono::steady_clock::time_point t1) {
+  if (ext_ != nullptr) return solveOutside(sys, info);
+  const bool ok = factorNewtonSystem(sys, info, with_multipliers);
+  const auto t2 = std::chrono::steady_clock::now();
+  sys.ldlt.solve(sys.rhs.data(), p_.kkt_tolerance);
+  info.t_factor += detail::seconds(t1, t2);
+  info.t_solve += detail::seconds(t2, std::chrono::steady_clock::now());
+  info.inertia_corrections += sys.ldlt.stats().inertia_corrections;
+  info.kkt_residual = sys.ldlt.stats().relative_residual;
+  return ok;
 }
 
 template <class S, int QX, int QY>
