@@ -56,8 +56,8 @@ struct SimParams {
   // A correction for rows far off restores them by a projection (the smallest mass-weighted move
   // onto them, book_sim_step.h) instead of a Newton iteration that the hand pulls on. Off by
   // default: it is robust where the Newton corrections are not (the stability suite's crushed-page
-  // cases under a perturbed solve), but the benchmark's dropped-page landing is a knife edge that
-  // any change of the drag before it moves past its bound (see test_frame_alloc.cpp).
+  // cases under a perturbed solve), but with it and solves refined to 1e-5 or less the benchmark's
+  // dropped page does not come to rest (0.1-0.2 mm a frame until it merges; test_frame_alloc.cpp).
   bool project_corrections = false;
   // Relative residual each Newton system is refined to (iterative refinement in double).
   double kkt_tolerance = 1e-6;

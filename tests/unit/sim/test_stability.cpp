@@ -468,8 +468,14 @@ std::vector<Case> cases() {
   };
   for (const auto& [name, note] : open)
     for (Case& c : v)
-      if (c.name.rfind(name, 0) == 0 && (c.name == name || c.name.find("Projected") != std::string::npos))
-        c.known_issue = note;  // a projected variant shares its case's note
+      if (c.name == name) c.known_issue = note;
+  // The projected variants assert the rows the projection restores; the lengths it does not.
+  for (Case& c : v)
+    if (c.name.rfind("SampleBookGlueX1000Projected", 0) == 0)
+      c.known_issue = "not turned, as SampleBookGlueX1000; stretch 0.504 at 1e-5 in the report's "
+                      "-march=native build (the page 7.6 mm into the thin left block; 0.049 on "
+                      "portable x86-64): the projection restores the rows, not the edge lengths "
+                      "after the collisions' push";
   return v;
 }
 
