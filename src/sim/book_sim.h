@@ -193,6 +193,10 @@ class BookSim final : public SimulationProbe {
   bool solveNewtonSystem(System& sys, StepInfo& info, bool with_multipliers,
                          std::chrono::steady_clock::time_point t1);
   bool solveOutside(System& sys, StepInfo& info);
+  // xtrial_ = x_ + alpha times the solved step (sys.rhs) on the free coordinates.
+  void setTrial(const System& sys, S alpha);
+  // x_ = xtrial_ on the free nodes; returns the largest coordinate move.
+  S acceptTrial(const System& sys);
   // A correction that restores the rows alone (book_sim_step.h); false if it found no move that
   // brings them closer.
   bool projectOntoRows(System& sys, StepInfo& info, S& moved);

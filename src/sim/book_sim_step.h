@@ -112,22 +112,14 @@ StepInfo BookSim<S, QX, QY>::step() {
     dphi -= pen0;
     const S phi0 = e0 + pen0;
     S alpha = 1;
-    step_max = 0;
     for (int ls = 0; ls <= detail::kMaxHalvings; ++ls) {
-      for (std::int16_t n : sys.free_nodes)
-        for (int c = 0; c < 3; ++c) {
-          const int d = sys.dof[n][c];
-          xtrial_[n][c] = d >= 0 ? x_[n][c] + alpha * sys.rhs[d] : x_[n][c];
-        }
+      setTrial(sys, alpha);
       const S phi = energy(xtrial_.data()) + meritPenalty(xtrial_.data(), sys);
       if (phi <= phi0 + S(1e-4) * alpha * std::min(dphi, S(0)) || ls == detail::kMaxHalvings) break;
       alpha *= S(0.5);
       ++info.line_search_halvings;
     }
-    for (std::int16_t n : sys.free_nodes) {
-      step_max = std::max(step_max, (xtrial_[n] - x_[n]).cwiseAbs().maxCoeff());
-      x_[n] = xtrial_[n];
-    }
+    step_max = acceptTrial(sys);
     info.t_line_search += detail::seconds(t3, clock::now());
     if (p_.newton_iterations > 1 && step_max < S(1e-7)) break;  // converged (0.1 um)
   }
@@ -251,24 +243,35 @@ bool BookSim<S, QX, QY>::projectOntoRows(System& sys, StepInfo& info, S& moved) 
   const S before = worst(sys.cval.data());
   S alpha = 1;
   for (int ls = 0;; ++ls) {
-    for (std::int16_t n : sys.free_nodes)
-      for (int c = 0; c < 3; ++c) {
-        const int d = dof[n][c];
-        xtrial_[n][c] = d >= 0 ? x_[n][c] + alpha * sys.rhs[d] : x_[n][c];
-      }
+    setTrial(sys, alpha);
     constraintValuesAt(xtrial_.data(), sys, scratch_.data());
     if (worst(scratch_.data()) < before) break;
     if (ls == detail::kMaxHalvings) return false;
     alpha *= S(0.5);
     ++info.line_search_halvings;
   }
-  moved = 0;
+  moved = acceptTrial(sys);
+  info.t_line_search += detail::seconds(t3, clock::now());
+  return true;
+}
+
+template <class S, int QX, int QY>
+void BookSim<S, QX, QY>::setTrial(const System& sys, S alpha) {
+  for (std::int16_t n : sys.free_nodes)
+    for (int c = 0; c < 3; ++c) {
+      const int d = sys.dof[n][c];
+      xtrial_[n][c] = d >= 0 ? x_[n][c] + alpha * sys.rhs[d] : x_[n][c];
+    }
+}
+
+template <class S, int QX, int QY>
+S BookSim<S, QX, QY>::acceptTrial(const System& sys) {
+  S moved = 0;
   for (std::int16_t n : sys.free_nodes) {
     moved = std::max(moved, (xtrial_[n] - x_[n]).cwiseAbs().maxCoeff());
     x_[n] = xtrial_[n];
   }
-  info.t_line_search += detail::seconds(t3, clock::now());
-  return true;
+  return moved;
 }
 
 template <class S, int QX, int QY>

@@ -112,7 +112,8 @@ TEST(BenchGestures, FarCornerBackTurnTurnsOneLeaf) {
 // fore-edge has lain there a few frames (the landing), the page may still settle, but no node may
 // turn back on its way by more than max_reversal (jitter: one Newton step falling through the
 // block and the collisions pushing it back left nodes going 0.5-1 mm up and down every other
-// frame: 1.19 mm back without the settling iterations), and the settling must die out: the last frame before the merge moves less than kLastMove.
+// frame: 1.19 mm back without the settling iterations), and the settling must die out: the last
+// frame before the merge moves less than kLastMove.
 void expectDroppedPageRests(int newton_iterations, book::Contact contact, double max_reversal) {
   constexpr double kLastMove = 0.05e-3;  // m
   book::SceneSpec spec = book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini");
