@@ -29,6 +29,12 @@ constexpr double kCorrectMetric = 2e-4;  // m
 // until no node moves more than this in an iteration: one Newton step a frame against the
 // contacts can fall into a small limit cycle near the binding (0.05-0.15 mm a frame, period two
 // or three, for the 15 frames until the merge); a few more iterations bring it to rest.
+// In practice no settling frame stops early: the collisions before each correction lift the
+// blocks' midline nodes, which fall 3.5 mm in every iteration (the table is not in it), and push
+// out the page nodes over the block's corner near the binding, which the next iteration's
+// penalty pulls 0.23 mm back in (the benchmark's landing). So settling frames run all
+// max_corrections (the device-cost window, frames 37-72 of the benchmark's turn: 57 Newton
+// iterations in 36 steps on x86-64, 28 of them in its 7 settling frames).
 constexpr double kSettleStep = 1e-5;  // m
 
 }  // namespace detail

@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "book/book_file.h"
 #include "input/gesture_driver.h"
 #include "reader/turn_lifecycle.h"
+#include "sim/params.h"
 #include "sim/simulation_probe.h"
 #include "support/alloc_counter.h"
 
@@ -64,7 +66,9 @@ struct BenchGesture {
       : BenchGesture(t0_ms, t1_ms,
                      book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini")) {}
   BenchGesture(double t0_ms, double t1_ms, const book::SceneSpec& spec)
-      : sim(sim::createSimulationProbe(spec)),
+      : BenchGesture(t0_ms, t1_ms, sim::deriveParams(spec)) {}
+  BenchGesture(double t0_ms, double t1_ms, const sim::SimParams& params)
+      : sim(sim::createSimulationProbe(params)),
         driver(*sim, input::GestureDriver::flatSpreadCamera(*sim, 1872.0f / 1404.0f)) {
     for (auto e : input::loadGestureFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench.gesture"))
       if (e.t_ms >= t0_ms && e.t_ms <= t1_ms) {
@@ -119,7 +123,12 @@ void expectDroppedPageRests(int newton_iterations, book::Contact contact, double
   book::SceneSpec spec = book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini");
   spec.sim.newton_iterations = newton_iterations;
   spec.sim.contact = contact;
-  BenchGesture g(4300, 5700, spec);
+  sim::SimParams params = sim::deriveParams(spec);
+  // For the knife-edge map (scripts/knife-edges.sh), as the stability suite: a perturbed solve, or
+  // the projected corrections. Unset in the test command.
+  if (const char* t = std::getenv("FOLIO_KNIFE_EDGE_KKT_TOLERANCE")) params.kkt_tolerance = std::atof(t);
+  if (const char* v = std::getenv("FOLIO_KNIFE_EDGE_PROJECT"); v && *v) params.project_corrections = true;
+  BenchGesture g(4300, 5700, params);
   auto& sim = g.sim;
   const double dt_ms = sim->params().dt * 1e3;
   const int nx = sim->gridX(), ny = sim->gridY(), nodes = (nx + 1) * (ny + 1);

@@ -169,8 +169,8 @@ Result run(const Case& c) {
   c.tweak(p);
   // For the knife-edge map (scripts/knife-edges.sh): every case with a perturbed solve, or the
   // projected corrections. Unset in the test command.
-  if (const char* t = std::getenv("FOLIO_STABILITY_KKT_TOLERANCE")) p.kkt_tolerance = std::atof(t);
-  if (const char* v = std::getenv("FOLIO_STABILITY_PROJECT"); v && *v) p.project_corrections = true;
+  if (const char* t = std::getenv("FOLIO_KNIFE_EDGE_KKT_TOLERANCE")) p.kkt_tolerance = std::atof(t);
+  if (const char* v = std::getenv("FOLIO_KNIFE_EDGE_PROJECT"); v && *v) p.project_corrections = true;
   Result r;
   r.name = c.name;
   int left0 = 0;
