@@ -93,6 +93,9 @@ emulator() {
 }
 
 solved_of() { grep -o '"frames_solved": [0-9]*' "$1" | grep -o '[0-9]*$'; }
+iterations_of() { grep -o '"newton_iterations": [0-9]*' "$1" | grep -o '[0-9]*$'; }
+# iterations_per_step FILE_N FILE_2N: Newton iterations (one factorization each) a step of the window
+iterations_per_step() { python3 -c "print(f'{($(iterations_of "$2") - $(iterations_of "$1")) / $N:.2f}')"; }
 
 # count ARCH SCENE_NAME SCENE: runs N and 2N frames under qemu-user; sets step_insns and writes
 # $work/ARCH-NAME-{N,2N}.tb (per-block counts for the CPI).
@@ -108,6 +111,7 @@ count() {
   n1=$(awk '/^insns/ {print $2}' $work/$arch-$name-$N.tb)
   n2=$(awk '/^insns/ {print $2}' $work/$arch-$name-$((2 * N)).tb)
   step_insns=$(( (n2 - n1) / N ))
+  step_iterations=$(iterations_per_step $work/$arch-$name-$N.json $work/$arch-$name-$((2 * N)).json)
 }
 
 # cpi ARCH NAME: llvm-mca CPI of the window's hot blocks; writes $work/ARCH-NAME.cpi.json
@@ -141,14 +145,15 @@ callgrind() {
     ir+=("$(awk '/^(summary|totals):/ {print $2; exit}' $work/cg-$build-$name-$f.out)")
   done
   step_insns=$(( (ir[1] - ir[0]) / N ))
+  step_iterations=$(iterations_per_step $work/cg-$build-$name-$N.json $work/cg-$build-$name-$((2 * N)).json)
 }
 
-declare -A I C
+declare -A I C T
 for name in default 22x16; do
   scene=$scene_default; [ $name = 22x16 ] && scene=$scene_big
   for arch in aarch64 armhf armhf-neon; do
     say "qemu-user instruction counts: $arch, $name, $N and $((2 * N)) frames"
-    count $arch $name "$scene"; I[$arch-$name]=$step_insns
+    count $arch $name "$scene"; I[$arch-$name]=$step_insns T[$arch-$name]=$step_iterations
     say "llvm-mca CPI: $arch, $name"
     cpi $arch $name
     C[$arch-$name]=$(python3 -c "import json; print(json.load(open('$work/$arch-$name.cpi.json'))['cpi'])")
@@ -160,7 +165,7 @@ for name in default 22x16; do
     fi
     for build in host x86-64-v3; do
       say "callgrind: $build, $name"
-      callgrind $build $name "$scene"; I[$build-$name]=$step_insns
+      callgrind $build $name "$scene"; I[$build-$name]=$step_insns T[$build-$name]=$step_iterations
     done
   fi
 done
@@ -193,15 +198,17 @@ md=$work/device-cost.md
   echo
   echo "Instructions of one solved step: folio-sim replays \`$gesture\` (the benchmark's first forward turn, every frame solved) on \`$scene_default\` (11x8, float, 1 Newton step: the default configuration) and on the same book at 22x16, for $N and for $((2 * N)) frames; the difference of the two counts divided by $N is one step (frames $((N + 1))-$((2 * N)) of the turn), with start-up and exit cancelled out. ARM: every guest instruction counted by \`scripts/device-cost/insn_count.c\` (a TCG plugin, inline add per translated block; checked on loops of known length, where N iterations must count exactly 3 N + 4 instructions, on aarch64 and on armhf in ARM and Thumb-2 state: \`tests/device_cost/\`, ctest \`insn_count_*\`, and at the start of this script) under qemu-user 7.2 emulating the core each build is for (\`-cpu cortex-a53\`, \`cortex-a9\`, \`cortex-a7\`), release builds of the presets \`aarch64\`, \`armhf\` (Debian's default FPU: VFPv3-D16, no NEON) and \`armhf-neon\` (\`FOLIO_ARMHF_FPU=neon-vfpv4\`: NEON + VFPv4, Cortex-A7 and newer). x86-64: callgrind's Ir, preset \`host\` (Release, no -march) and the same with \`-march=x86-64-v3\` (AVX2 + FMA; valgrind 3.19 cannot run the preset \`bench\`'s \`-march=native\` build on this AVX-512 machine)."
   echo
-  echo "| build | default (11x8) M instr / step | 22x16 M instr / step |"
-  echo "|---|---|---|"
+  echo "| build | default (11x8) M instr / step | Newton iterations / step | M instr / iteration | 22x16 M instr / step | Newton iterations / step |"
+  echo "|---|---|---|---|---|---|"
   for b in aarch64 armhf armhf-neon host x86-64-v3; do
     [ -n "${I[$b-default]:-}" ] || continue
     label=$b; [ $b = host ] && label="x86-64 portable (host)"; [ $b = x86-64-v3 ] && label="x86-64-v3"
     [ $b = aarch64 ] && label="aarch64 (qemu-aarch64)"; [ $b = armhf ] && label="armhf, VFPv3-D16 (qemu-arm)"
     [ $b = armhf-neon ] && label="armhf-neon, NEON + VFPv4 (qemu-arm)"
-    echo "| $label | $(fmt_m ${I[$b-default]}) | $(fmt_m ${I[$b-22x16]}) |"
+    echo "| $label | $(fmt_m ${I[$b-default]}) | ${T[$b-default]} | $(python3 -c "print(f'{${I[$b-default]} / ${T[$b-default]} / 1e6:.2f}')") | $(fmt_m ${I[$b-22x16]}) | ${T[$b-22x16]} |"
   done
+  echo
+  echo "Newton iterations: folio-sim's \`newton_iterations\` (JSON) of the two runs, the difference over $N; each factors the KKT once. The default takes one a step while the hand holds the page and four while a released page whose fore-edge lies on a block settles (1 + \`SimParams::max_corrections\`: the settling corrections never stop early, \`kSettleStep\` in \`src/sim/book_sim_step.h\`). The window ends in the turn's landing, which starts a few frames earlier or later in each build (their rounding parts the trajectories), so a step of the window is that mix, and an iteration is what one Newton step costs."
   echo
   echo "armhf-neon's step takes $(python3 -c "print(f'{100 * ${I[armhf-neon-default]} / ${I[armhf-default]}:.0f}')") % of the VFPv3-D16 build's instructions (22x16: $(python3 -c "print(f'{100 * ${I[armhf-neon-22x16]} / ${I[armhf-22x16]}:.0f}')") %): GCC auto-vectorises float arithmetic for NEON only with \`-funsafe-math-optimizations\` (ARMv7 NEON flushes denormals to zero; GCC's ARM options manual), which folio does not use, so the skyline's dense kernels (tile products, triangle, panel scaling and norms: \`src/solver/tile_kernels.h\`) are written with NEON intrinsics, and the rest of that build's float math stays scalar VFP (VFPv4: fused multiply-add, 32 double registers). The default armhf build (VFPv3-D16, no NEON) runs the same kernels as scalar loops."
   echo

@@ -162,6 +162,7 @@ int run(const Options& o) {
   double held_max_sum = 0, held_rms_sum = 0, rms_sq_sum = 0;
   long held_frames = 0;
   long page_frames = 0, nonfinite = 0, frames = 0, corrections = 0;
+  long newton_total = 0, step_corrections = 0;  // over the run (an iteration factors the KKT once)
   bool settled = false;
   std::size_t next_event = 0;
   folio::reader::TurnLifecycle turns;
@@ -177,6 +178,8 @@ int run(const Options& o) {
     ++frames;
     if (!info.finite) ++nonfinite;
     corrections += info.inertia_corrections;
+    newton_total += info.newton_iterations;
+    step_corrections += info.corrections;
     cres_max = std::max(cres_max, info.constraint_residual);
     const folio::sim::FrameMetrics m = sim->metrics();
     if (o.trace) {
@@ -192,10 +195,10 @@ int run(const Options& o) {
         fy *= 1e3 / (sim->gridY() + 1);
       }
       std::fprintf(stderr,
-                   "frame %ld t %.3f solved %d rest %d newton %d halvings %d corrections %d "
+                   "frame %ld t %.3f solved %d rest %d newton %d corrections %d halvings %d inertia %d "
                    "kkt_res %.2e c_res %.2e stretch %.4f rms %.5f pen %.3f mm speed %.4f m/s %.3f ms "
                    "left %d page %d held %d lying %d merged %d fore %.1f %.1f mm\n",
-                   f, t_ms * 1e-3, info.solved, info.at_rest, info.newton_iterations,
+                   f, t_ms * 1e-3, info.solved, info.at_rest, info.newton_iterations, info.corrections,
                    info.line_search_halvings, info.inertia_corrections, info.kkt_residual,
                    info.constraint_residual, m.stretch_max, m.stretch_rms, m.penetration * 1e3,
                    info.max_speed, ms,
@@ -243,11 +246,13 @@ int run(const Options& o) {
         "\"stretch_rmse_held\": %.6f, \"held_frames\": %ld, \"dog_residual_max\": %.6g, "
         "\"penetration_max_mm\": %.6f, "
         "\"constraint_residual_max\": %.6g, \"nonfinite_frames\": %ld, \"inertia_corrections\": %ld, "
+        "\"newton_iterations\": %ld, \"corrections\": %ld, "
         "\"settled\": %s, \"left_leaves_before\": %d, \"left_leaves_after\": %d, "
         "\"grid\": \"%dx%d\", \"precision\": \"%s\", \"dt\": %.6g, \"newton\": %d, "
         "\"kkt_size\": %d, \"kkt_bandwidth\": %d, \"state_bytes\": %zu}\n",
         frames, solved_ms.size(), med, p99, percentile(rest_ms, 0.5), stretch_max, mean_max,
         mean_rms, pooled_rms, held_max, held_rms, held_frames, dog_max, pen_max * 1e3, cres_max, nonfinite, corrections,
+        newton_total, step_corrections,
         settled ? "true" : "false", left_before, sim->leftLeaves(), sim->gridX(), sim->gridY(),
         spec.sim.precision == folio::book::Precision::Double ? "double" : "float", dt,
         spec.sim.newton_iterations, sim->kktSize(), sim->kktBandwidth(), sim->stateBytes());
