@@ -161,8 +161,8 @@ int run(const Options& o) {
   // and its RMSE may pool every edge of every frame: those variants too, to bound the comparison.
   double held_max_sum = 0, held_rms_sum = 0, rms_sq_sum = 0;
   long held_frames = 0;
-  long page_frames = 0, nonfinite = 0, frames = 0, corrections = 0;
-  long newton_total = 0, step_corrections = 0;  // over the run (an iteration factors the KKT once)
+  long page_frames = 0, nonfinite = 0, frames = 0, inertia_corrections = 0;
+  long newton_iterations = 0, corrections = 0;  // over the run (an iteration factors the KKT once)
   bool settled = false;
   std::size_t next_event = 0;
   folio::reader::TurnLifecycle turns;
@@ -177,9 +177,9 @@ int run(const Options& o) {
     (info.solved ? solved_ms : rest_ms).push_back(ms);
     ++frames;
     if (!info.finite) ++nonfinite;
-    corrections += info.inertia_corrections;
-    newton_total += info.newton_iterations;
-    step_corrections += info.corrections;
+    inertia_corrections += info.inertia_corrections;
+    newton_iterations += info.newton_iterations;
+    corrections += info.corrections;
     cres_max = std::max(cres_max, info.constraint_residual);
     const folio::sim::FrameMetrics m = sim->metrics();
     if (o.trace) {
@@ -237,7 +237,7 @@ int run(const Options& o) {
               "penetration max %.4f mm\n",
               stretch_max, mean_max, mean_rms, dog_max, pen_max * 1e3);
   std::printf("leaves left %d -> %d, settled %s, non-finite frames %ld, inertia corrections %ld\n",
-              left_before, sim->leftLeaves(), settled ? "yes" : "no", nonfinite, corrections);
+              left_before, sim->leftLeaves(), settled ? "yes" : "no", nonfinite, inertia_corrections);
   if (o.json) {
     std::printf(
         "{\"frames\": %ld, \"frames_solved\": %zu, \"step_ms_median\": %.6f, \"step_ms_p99\": %.6f, "
@@ -251,8 +251,8 @@ int run(const Options& o) {
         "\"grid\": \"%dx%d\", \"precision\": \"%s\", \"dt\": %.6g, \"newton\": %d, "
         "\"kkt_size\": %d, \"kkt_bandwidth\": %d, \"state_bytes\": %zu}\n",
         frames, solved_ms.size(), med, p99, percentile(rest_ms, 0.5), stretch_max, mean_max,
-        mean_rms, pooled_rms, held_max, held_rms, held_frames, dog_max, pen_max * 1e3, cres_max, nonfinite, corrections,
-        newton_total, step_corrections,
+        mean_rms, pooled_rms, held_max, held_rms, held_frames, dog_max, pen_max * 1e3, cres_max, nonfinite,
+        inertia_corrections, newton_iterations, corrections,
         settled ? "true" : "false", left_before, sim->leftLeaves(), sim->gridX(), sim->gridY(),
         spec.sim.precision == folio::book::Precision::Double ? "double" : "float", dt,
         spec.sim.newton_iterations, sim->kktSize(), sim->kktBandwidth(), sim->stateBytes());

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 
 #include "book/book_file.h"
 #include "input/gesture_driver.h"
@@ -13,6 +12,7 @@
 #include "sim/params.h"
 #include "sim/simulation_probe.h"
 #include "support/alloc_counter.h"
+#include "support/knife_edge.h"
 
 namespace folio {
 namespace {
@@ -124,10 +124,7 @@ void expectDroppedPageRests(int newton_iterations, book::Contact contact, double
   spec.sim.newton_iterations = newton_iterations;
   spec.sim.contact = contact;
   sim::SimParams params = sim::deriveParams(spec);
-  // For the knife-edge map (scripts/knife-edges.sh), as the stability suite: a perturbed solve, or
-  // the projected corrections. Unset in the test command.
-  if (const char* t = std::getenv("FOLIO_KNIFE_EDGE_KKT_TOLERANCE")) params.kkt_tolerance = std::atof(t);
-  if (const char* v = std::getenv("FOLIO_KNIFE_EDGE_PROJECT"); v && *v) params.project_corrections = true;
+  test::applyKnifeEdgePerturbation(params);  // scripts/knife-edges.sh; none in the test command
   BenchGesture g(4300, 5700, params);
   auto& sim = g.sim;
   const double dt_ms = sim->params().dt * 1e3;

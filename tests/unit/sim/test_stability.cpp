@@ -47,6 +47,7 @@
 
 #include "reader/turn_lifecycle.h"
 #include "sim/book_sim.h"
+#include "support/knife_edge.h"
 #include "support/scenes.h"
 
 namespace folio::sim {
@@ -167,10 +168,7 @@ Result run(const Case& c) {
   const auto t0 = std::chrono::steady_clock::now();
   SimParams p = c.book ? c.book() : test::sampleBook();
   c.tweak(p);
-  // For the knife-edge map (scripts/knife-edges.sh): every case with a perturbed solve, or the
-  // projected corrections. Unset in the test command.
-  if (const char* t = std::getenv("FOLIO_KNIFE_EDGE_KKT_TOLERANCE")) p.kkt_tolerance = std::atof(t);
-  if (const char* v = std::getenv("FOLIO_KNIFE_EDGE_PROJECT"); v && *v) p.project_corrections = true;
+  test::applyKnifeEdgePerturbation(p);  // scripts/knife-edges.sh; none in the test command
   Result r;
   r.name = c.name;
   int left0 = 0;
