@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Which results are knife edges: runs the stability suite (test_sim) and the benchmark's dropped
-# page (test_input, BenchGestures.PageDroppedOnItsBlockRests*) with the Newton systems refined to
-# other tolerances than the default 1e-6, with the Newton and with the projected corrections, and
-# prints what fails in each. A result that fails only under a perturbed solve passes by its
+# page (test_input, BenchGestures.PageDroppedOnItsBlockRests* and .PageLyingStill*: the page left
+# lying past the merge, its largest move a frame and its Newton iterations in 100 frames) with the
+# Newton systems refined to other tolerances than the default 1e-6, with the Newton and with the
+# projected corrections, and prints what fails in each. A result that fails only under a perturbed solve passes by its
 # rounding, not by a margin (see SimParams::kkt_tolerance).
 #   scripts/knife-edges.sh [BUILD_DIR]   (default build/host; builds test_sim and test_input first)
 set -euo pipefail
@@ -27,19 +28,25 @@ for project in "" 1; do
     printf '%-10s %-11s %s\n' "$tol" "$kind" "${failing:-none}"
   done
 done
-# The dropped page: its two tests print the largest reversal and the last frame's move (their
-# bounds are in tests/unit/input/test_frame_alloc.cpp).
-printf '\n%-10s %-11s %s\n' tolerance corrections "dropped page (Newton iterations a frame: reversal / last frame's move, mm)"
+# The dropped page: its two tests print the largest reversal and the last frame's move, the third
+# how far the page left lying moves and how many iterations it costs (their bounds are in
+# tests/unit/input/test_frame_alloc.cpp).
+printf '\n%-10s %-11s %s\n' tolerance corrections \
+  "dropped page (Newton iterations a frame: reversal / last frame's move, mm; left lying: largest move, iterations)"
 for project in "" 1; do
   for tol in $tolerances; do
     output=$(FOLIO_KNIFE_EDGE_KKT_TOLERANCE=$tol FOLIO_KNIFE_EDGE_PROJECT=$project \
-      "$build/tests/test_input" --gtest_filter='BenchGestures.PageDroppedOnItsBlockRests*' 2>&1) || true
+      "$build/tests/test_input" \
+      --gtest_filter='BenchGestures.PageDroppedOnItsBlockRests*:BenchGestures.PageLyingStill*' 2>&1) || true
     runs=$(sed -n 's/^dropped page, \([0-9]*\) Newton iterations: .*largest reversal \([0-9.]*\) mm, last frame.s move \([0-9.]*\) mm$/N\1: \2 \/ \3/p' \
       <<<"$output" | tr '\n' ' ')
+    still=$(sed -n 's/^page lying still: .*largest move \([0-9.]*\) mm, \([0-9]*\) Newton iterations$/still \1, \2 it./p' \
+      <<<"$output")
     failing=$(sed -n 's/^\[  FAILED  \] BenchGestures\.\([A-Za-z]*\) .*/\1/p' <<<"$output" | sort -u |
-      sed 's/PageDroppedOnItsBlockRests//' | tr '\n' ' ')
+      sed 's/PageDroppedOnItsBlockRests//; s/PageLyingStillOnItsBlockCostsOneIterationAFrame/LyingStill/' |
+      tr '\n' ' ')
     kind=newton
     [[ -n "$project" ]] && kind=projected
-    printf '%-10s %-11s %s failing: %s\n' "$tol" "$kind" "$runs" "${failing:-none}"
+    printf '%-10s %-11s %s %s failing: %s\n' "$tol" "$kind" "$runs" "$still" "${failing:-none}"
   done
 done

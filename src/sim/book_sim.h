@@ -197,6 +197,8 @@ class BookSim final : public SimulationProbe {
   void setTrial(const System& sys, S alpha);
   // x_ = xtrial_ on the free nodes; returns the largest coordinate move.
   S acceptTrial(const System& sys);
+  // A settling step's test for more corrections (book_sim_step.h); keeps x_ in xcollided_.
+  S settlingMove(const System& sys, bool first);
   // A correction that restores the rows alone (book_sim_step.h); false if it found no move that
   // brings them closer.
   bool projectOntoRows(System& sys, StepInfo& info, S& moved);
@@ -246,6 +248,8 @@ class BookSim final : public SimulationProbe {
   V2 fix_point_ = V2::Zero();
 
   std::array<V3, kMaxNodes> x_, xprev_, vel_, xpred_, xtrial_, xstart_;
+  // A settling step's nodes after the collisions before its last correction (book_sim_step.h).
+  std::array<V3, kMaxNodes> xcollided_;
   std::array<S, kMaxNodes> mass_{};
   std::array<std::array<bool, 3>, kMaxNodes> fixed_{};  // coordinate never solved for
   std::vector<Stencil> stencils_;

@@ -26,15 +26,16 @@ constexpr double kCorrectDog = 0.05;
 // rows were 1 mm off after the one linearized step. Ten times what a 200-leaf turn leaves.
 constexpr double kCorrectMetric = 2e-4;  // m
 // A released page whose fore-edge lies on a block is also iterated on (the same corrections)
-// until no node moves more than this in an iteration: one Newton step a frame against the
-// contacts can fall into a small limit cycle near the binding (0.05-0.15 mm a frame, period two
-// or three, for the 15 frames until the merge); a few more iterations bring it to rest.
-// In practice no settling frame stops early: the collisions before each correction lift the
-// blocks' midline nodes, which fall 3.5 mm in every iteration (the table is not in it), and push
-// out the page nodes over the block's corner near the binding, which the next iteration's
-// penalty pulls 0.23 mm back in (the benchmark's landing). So settling frames run all
-// max_corrections (the device-cost window, frames 37-72 of the benchmark's turn: 57 Newton
-// iterations in 36 steps on x86-64, 28 of them in its 7 settling frames).
+// until the collisions before a correction find the nodes where they found them before the last
+// one (or, before the first, where the step started), to within this: one Newton step a frame
+// against the contacts can fall into a small limit cycle near the binding (0.05-0.15 mm a frame,
+// period two or three, for the 15 frames until the merge); a few more iterations bring it to rest.
+// The test is on the nodes after the collisions, not on an iteration's own move: each iteration
+// drops the blocks' midline nodes 3.5 mm (the table is not in it) and pulls the page over the
+// block's corner near the binding 0.23 mm in, and the collisions undo both, so an iteration's own
+// move never fell below this and every settling frame ran all max_corrections (the benchmark's
+// turn: 240 corrections in 750 frames; 116 with this test, the dropped page's last frame 0.011 ->
+// 0.002 mm).
 constexpr double kSettleStep = 1e-5;  // m
 
 }  // namespace detail
@@ -76,7 +77,9 @@ StepInfo BookSim<S, QX, QY>::step() {
       constraintValuesAt(x_.data(), sys, scratch_.data());
       const RowResiduals res = rowResiduals(sys, scratch_.data());
       const bool rows_off = res.dog > S(detail::kCorrectDog) || res.metric > S(detail::kCorrectMetric);
-      if (!rows_off && !(settling && step_max > S(detail::kSettleStep))) break;
+      const bool first = it == p_.newton_iterations;
+      const bool unsettled = settling && settlingMove(sys, first) > S(detail::kSettleStep);
+      if (!rows_off && !unsettled) break;
       ++info.corrections;
       if (rows_off && p_.project_corrections && !settling) {
         // Rows far off restored by a projection, not another Newton iteration: with the hand,
@@ -196,6 +199,20 @@ typename BookSim<S, QX, QY>::RowResiduals BookSim<S, QX, QY>::rowResiduals(const
       out.metric = std::max(out.metric, row.kind == RowKind::Iso2D ? v / (2 * row.l0) : v);
   }
   return out;
+}
+
+// How far the collisions before a settling step's correction find the nodes from where they found
+// them before the last correction (from the step's start before the first), and keeps them for
+// the next.
+template <class S, int QX, int QY>
+S BookSim<S, QX, QY>::settlingMove(const System& sys, bool first) {
+  const auto& ref = first ? xstart_ : xcollided_;
+  S moved = 0;
+  for (std::int16_t n : sys.free_nodes) {
+    moved = std::max(moved, (x_[n] - ref[n]).norm());
+    xcollided_[n] = x_[n];
+  }
+  return moved;
 }
 
 // The fast projection of Goldenthal et al. (2007, "Efficient simulation of inextensible cloth"):

@@ -4,6 +4,7 @@
 // one leaf each.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "book/book_file.h"
@@ -182,6 +183,51 @@ TEST(BenchGestures, PageDroppedOnItsBlockRestsWithTheContactsInTheStep) {
   // 0.07 mm back at 3 iterations, 0.09-0.12 mm at 5, 10 and 30 (the model's own rebound, not
   // the solver's), and then settles.
   expectDroppedPageRests(3, book::Contact::Auto, 0.25e-3);
+}
+
+TEST(BenchGestures, PageLyingStillOnItsBlockCostsOneIterationAFrame) {
+  // The benchmark's peek again, stepped without the turn lifecycle, so the page is not merged:
+  // after the reader would have merged it (kMergeTime lying), it lies still on its block, and
+  // every frame must then stop after its one Newton iteration. While the settling corrections
+  // tested each iteration's own move, which never fell below kSettleStep (the collisions lift
+  // back the block's midline nodes that every iteration drops 3.5 mm, and the page over the
+  // block's corner that it pulls 0.23 mm in), a page at rest cost 1 + 3 iterations a frame.
+  // (Left lying longer than the reader ever leaves it, about 2 s, with solves refined less than
+  // the default, the column next to the binding can fall back into its limit cycle: 0.16 mm.)
+  constexpr int kCheckedFrames = 100;
+  constexpr double kStillMove = 5e-6;  // m: half the settling test's
+  book::SceneSpec spec = book::loadSceneFile(std::string(FOLIO_SOURCE_DIR) + "/tests/data/bench_book.ini");
+  sim::SimParams params = sim::deriveParams(spec);
+  test::applyKnifeEdgePerturbation(params);  // scripts/knife-edges.sh; none in the test command
+  BenchGesture g(4300, 5700, params);
+  auto& sim = g.sim;
+  const double dt_ms = sim->params().dt * 1e3;
+  const int merge_frames = int(std::ceil(reader::TurnLifecycle::kMergeTime / sim->params().dt));
+  const int nx = sim->gridX(), ny = sim->gridY();
+  std::vector<Eigen::Vector3d> before((nx + 1) * (ny + 1));
+  std::size_t next = 0;
+  int lying = 0, checked = 0, iterations = 0;
+  double move = 0;
+  for (int f = 0; checked < kCheckedFrames && f < 1000; ++f) {
+    while (next < g.events.size() && g.events[next].t_ms <= f * dt_ms) g.driver.apply(g.events[next++]);
+    g.driver.follow();
+    ASSERT_TRUE(sim->hasActivePage());
+    for (int i = 0; i <= nx; ++i)
+      for (int j = 0; j <= ny; ++j) before[i * (ny + 1) + j] = sim->pageNode(i, j);
+    const sim::StepInfo info = sim->step();
+    lying = info.fore_edge_lying && next == g.events.size() ? lying + 1 : 0;
+    if (lying <= merge_frames) continue;
+    for (int i = 0; i <= nx; ++i)
+      for (int j = 0; j <= ny; ++j)
+        move = std::max(move, (sim->pageNode(i, j) - before[i * (ny + 1) + j]).norm());
+    iterations += info.newton_iterations;
+    ++checked;
+  }
+  std::printf("page lying still: %d frames, largest move %.4f mm, %d Newton iterations\n", checked,
+              move * 1e3, iterations);
+  ASSERT_EQ(checked, kCheckedFrames) << "the page never lay on its block";
+  EXPECT_LT(move, kStillMove) << "m in a frame";
+  EXPECT_EQ(iterations, checked) << "Newton iterations";
 }
 
 }  // namespace
