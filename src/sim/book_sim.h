@@ -182,7 +182,9 @@ class BookSim final : public SimulationProbe {
   };
   RowResiduals rowResiduals(const System& sys, const S* cval) const;
   S meritPenalty(const V3* x, const System& sys);  // uses scratch_
-  void collide();
+  // The collisions (book_sim_contact.h); true when their last pass moved nothing, so that
+  // running them again would not move anything either.
+  bool collide();
   void findContacts();  // contact_ from the nodes at the start of a step
   bool contactsInStep() const {  // SimParams::contact, resolved for the iterations in use
     return p_.contact == book::Contact::Step || settle_contacts_ ||

@@ -321,7 +321,7 @@ S BookSim<S, QX, QY>::evalContacts(const V3* x, const System& sys, S* grad, Sink
 }
 
 template <class S, int QX, int QY>
-void BookSim<S, QX, QY>::collide() {
+bool BookSim<S, QX, QY>::collide() {
   const S half_page = S(0.5) * S(held_) * thick_;
   for (int pass = 0; pass < 3; ++pass) {
     bool moved = false;
@@ -406,8 +406,9 @@ void BookSim<S, QX, QY>::collide() {
         }
       }
     }
-    if (!moved) break;
+    if (!moved) return true;
   }
+  return false;
 }
 
 template <class S, int QX, int QY>

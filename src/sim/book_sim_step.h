@@ -69,17 +69,27 @@ StepInfo BookSim<S, QX, QY>::step() {
   settle_contacts_ = settling && p_.max_corrections > 0;
   findContacts();
   S step_max = 0;  // largest node move of the last iteration
+  // Set when the loop ends at a correction's test: the nodes are then where the collisions left
+  // them, no pass of theirs would move them, and `checked` holds their rows.
+  bool collided = false;
+  RowResiduals checked;
   for (int it = 0; it < p_.newton_iterations + p_.max_corrections; ++it) {
     if (it >= p_.newton_iterations) {  // a correction: only while the DOG rows are far off
       // after the collisions (their projection moves single nodes: the rows it breaks are the
       // ones a correction must restore, with the contacts where the projection put them).
-      if (!p_.sheet) collide();
+      const auto tc = clock::now();
+      const bool clear = p_.sheet || collide();
+      info.t_collisions += detail::seconds(tc, clock::now());
       constraintValuesAt(x_.data(), sys, scratch_.data());
       const RowResiduals res = rowResiduals(sys, scratch_.data());
       const bool rows_off = res.dog > S(detail::kCorrectDog) || res.metric > S(detail::kCorrectMetric);
       const bool first = it == p_.newton_iterations;
       const bool unsettled = settling && settlingMove(sys, first) > S(detail::kSettleStep);
-      if (!rows_off && !unsettled) break;
+      if (!rows_off && !unsettled) {
+        collided = clear;
+        checked = res;
+        break;
+      }
       ++info.corrections;
       if (rows_off && p_.project_corrections && !settling) {
         // Rows far off restored by a projection, not another Newton iteration: with the hand,
@@ -140,10 +150,17 @@ StepInfo BookSim<S, QX, QY>::step() {
       vel_[n].setZero();
     }
     std::fill(lambda_.begin(), lambda_.end(), S(0));
+    collided = false;
   }
-  const auto tc = clock::now();
-  if (!p_.sheet) collide();
-  info.t_collisions = detail::seconds(tc, clock::now());
+  // The collisions after the step, unless the loop ended where they had already run to rest.
+  // Rare today: a node pushed to exactly its clearance lands a rounding short of it, and each
+  // pass pushes it again by 0 to 1e-9 m, so collide() mostly runs all its passes (5 of the 36
+  // frames the device cost counts skip; aarch64 3.863 -> 3.834 M instructions a step).
+  if (!collided) {
+    const auto tc = clock::now();
+    if (!p_.sheet) collide();
+    info.t_collisions += detail::seconds(tc, clock::now());
+  }
 
   S vmax = 0, vpage = 0;
   const bool contacts = contactsInStep();
@@ -163,8 +180,11 @@ StepInfo BookSim<S, QX, QY>::step() {
     vmax = std::max(vmax, v);
     if (isPage(n)) vpage = std::max(vpage, v);
   }
-  constraintValuesAt(x_.data(), sys, scratch_.data());
-  const RowResiduals res = rowResiduals(sys, scratch_.data());
+  if (!collided) {
+    constraintValuesAt(x_.data(), sys, scratch_.data());
+    checked = rowResiduals(sys, scratch_.data());
+  }
+  const RowResiduals& res = checked;
   info.constraint_residual = double(res.all);
   info.dog_residual = double(res.dog);
   info.metric_residual = double(res.metric);

@@ -35,7 +35,8 @@ struct StepInfo {
   double metric_residual = 0.0;
   bool finite = true;         // every node coordinate finite after the step
   double max_speed = 0.0;     // fastest node after the step (m/s)
-  // Wall time of the parts (seconds), filled by the step itself.
+  // Wall time of the parts (seconds), filled by the step itself; t_collisions counts every
+  // collision pass of the step, those before the corrections' tests included.
   double t_assembly = 0.0, t_factor = 0.0, t_solve = 0.0, t_line_search = 0.0,
          t_collisions = 0.0;
 };
