@@ -3,8 +3,8 @@
 # page (test_input, BenchGestures.PageDroppedOnItsBlockRests* and .PageLyingStill*: the page left
 # lying past the merge, its largest move a frame and its Newton iterations in 100 frames) with the
 # Newton systems refined to other tolerances than the default 1e-6, with the Newton and with the
-# projected corrections, and prints what fails in each. A result that fails only under a perturbed solve passes by its
-# rounding, not by a margin (see SimParams::kkt_tolerance).
+# projected corrections, and prints what fails in each. A result that fails only under a
+# perturbed solve passes by its rounding, not by a margin (see SimParams::kkt_tolerance).
 #   scripts/knife-edges.sh [BUILD_DIR]   (default build/host; builds test_sim and test_input first)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
