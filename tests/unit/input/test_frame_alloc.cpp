@@ -79,6 +79,13 @@ struct BenchGesture {
   }
 };
 
+// The page's nodes, numbered i (gridY + 1) + j, into out (sized to fit).
+void copyPageNodes(const sim::SimulationProbe& sim, std::vector<Eigen::Vector3d>& out) {
+  const int nx = sim.gridX(), ny = sim.gridY();
+  for (int i = 0; i <= nx; ++i)
+    for (int j = 0; j <= ny; ++j) out[i * (ny + 1) + j] = sim.pageNode(i, j);
+}
+
 // One gesture of the benchmark (BenchGesture); runs until the page has merged or 5 s after the
 // last event. Returns how many leaves the left block gained (a back-turn: -1).
 int leavesTurnedBy(double t0_ms, double t1_ms) {
@@ -139,8 +146,7 @@ void expectDroppedPageRests(int newton_iterations, book::Contact contact, double
     while (next < g.events.size() && g.events[next].t_ms <= f * dt_ms) g.driver.apply(g.events[next++]);
     g.driver.follow();
     if (!sim->hasActivePage()) continue;
-    for (int i = 0; i <= nx; ++i)
-      for (int j = 0; j <= ny; ++j) before[i * (ny + 1) + j] = sim->pageNode(i, j);
+    copyPageNodes(*sim, before);
     const sim::StepInfo info = turns.step(*sim);
     if (info.merged) break;
     lying = info.fore_edge_lying ? lying + 1 : 0;
@@ -203,8 +209,8 @@ TEST(BenchGestures, PageLyingStillOnItsBlockCostsOneIterationAFrame) {
   auto& sim = g.sim;
   const double dt_ms = sim->params().dt * 1e3;
   const int merge_frames = int(std::ceil(reader::TurnLifecycle::kMergeTime / sim->params().dt));
-  const int nx = sim->gridX(), ny = sim->gridY();
-  std::vector<Eigen::Vector3d> before((nx + 1) * (ny + 1));
+  const int nodes = (sim->gridX() + 1) * (sim->gridY() + 1);
+  std::vector<Eigen::Vector3d> before(nodes), after(nodes);
   std::size_t next = 0;
   int lying = 0, checked = 0, iterations = 0;
   double move = 0;
@@ -212,14 +218,12 @@ TEST(BenchGestures, PageLyingStillOnItsBlockCostsOneIterationAFrame) {
     while (next < g.events.size() && g.events[next].t_ms <= f * dt_ms) g.driver.apply(g.events[next++]);
     g.driver.follow();
     ASSERT_TRUE(sim->hasActivePage());
-    for (int i = 0; i <= nx; ++i)
-      for (int j = 0; j <= ny; ++j) before[i * (ny + 1) + j] = sim->pageNode(i, j);
+    copyPageNodes(*sim, before);
     const sim::StepInfo info = sim->step();
     lying = info.fore_edge_lying && next == g.events.size() ? lying + 1 : 0;
     if (lying <= merge_frames) continue;
-    for (int i = 0; i <= nx; ++i)
-      for (int j = 0; j <= ny; ++j)
-        move = std::max(move, (sim->pageNode(i, j) - before[i * (ny + 1) + j]).norm());
+    copyPageNodes(*sim, after);
+    for (int k = 0; k < nodes; ++k) move = std::max(move, (after[k] - before[k]).norm());
     iterations += info.newton_iterations;
     ++checked;
   }
